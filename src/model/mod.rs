@@ -1,0 +1,5 @@
+//! Dynamics only: the Gauss ν-form (paper and exact variants) and the Cartesian check.
+
+pub mod gauss;
+
+pub use gauss::{rates, rates_rt, sun_pointing_components, Dynamics};
