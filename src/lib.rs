@@ -1,4 +1,9 @@
 #![doc = include_str!("../README.md")]
 
+pub mod case;
+pub mod constants;
+pub mod error;
 pub mod model;
 pub mod ode;
+pub mod propagate;
+pub mod thrust;

@@ -3,3 +3,4 @@
 pub mod gauss;
 
 pub use gauss::{rates, rates_rt, sun_pointing_components, Dynamics};
+pub mod cartesian;

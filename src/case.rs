@@ -1,0 +1,494 @@
+//! Case files: a TOML description of one smart dust on one design orbit, loaded and
+//! validated into a [`Case`]. Every number's unit is in its key name.
+//!
+//! ```toml
+//! name = "SPSD1"
+//! [orbit]            # exactly one pair: rp_re+ra_re, a0_re+e0, or a0_km+e0
+//! rp_re = 11.0
+//! ra_re = 23.0
+//! [thrust]
+//! model = "spsd"
+//! n = 1.8
+//! a_pmin_mm_s2 = 0.0794
+//! [problem]
+//! kind = "min_on_time"   # min_a_pmin | max_a_pmin | min_on_time
+//! [model]
+//! dynamics = "paper"     # paper | exact
+//! [constants]            # optional overrides
+//! r_earth_km = 6378.137
+//! [solver]               # optional
+//! rtol = 1e-12
+//! atol = 1e-12
+//! integrator = "adams"   # adams | dop853
+//! ```
+//!
+//! Unknown keys are errors; every validation error names the field and the bound.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::constants;
+use crate::error::CaseError;
+use crate::model::Dynamics;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    name: Option<String>,
+    description: Option<String>,
+    orbit: RawOrbit,
+    thrust: RawThrust,
+    problem: Option<RawProblem>,
+    model: Option<RawModel>,
+    constants: Option<RawConstants>,
+    solver: Option<RawSolver>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOrbit {
+    rp_re: Option<f64>,
+    ra_re: Option<f64>,
+    a0_re: Option<f64>,
+    a0_km: Option<f64>,
+    e0: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawThrust {
+    model: String,
+    n: Option<f64>,
+    a_pmin_mm_s2: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProblem {
+    kind: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    dynamics: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConstants {
+    r_earth_km: Option<f64>,
+    mu_km3_s2: Option<f64>,
+    omega_sun_deg_day: Option<f64>,
+    day_s: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSolver {
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    integrator: Option<String>,
+}
+
+/// The optimal-control problem a case asks for (seed 002, Sections 2.2–2.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ProblemKind {
+    /// Eqs (13)–(20): the smallest `a_pmin` that achieves the precession.
+    MinAPmin,
+    /// Eq (22): the largest `a_pmin` (H minimised).
+    MaxAPmin,
+    /// Eqs (24)–(26): `a_pmin` fixed, least ECS on-time.
+    MinOnTime,
+}
+
+impl ProblemKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ProblemKind::MinAPmin => "min_a_pmin",
+            ProblemKind::MaxAPmin => "max_a_pmin",
+            ProblemKind::MinOnTime => "min_on_time",
+        }
+    }
+    fn parse(s: &str) -> Result<Self, CaseError> {
+        match s {
+            "min_a_pmin" => Ok(ProblemKind::MinAPmin),
+            "max_a_pmin" => Ok(ProblemKind::MaxAPmin),
+            "min_on_time" => Ok(ProblemKind::MinOnTime),
+            other => Err(CaseError::invalid(
+                "problem.kind",
+                format!("unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time"),
+            )),
+        }
+    }
+}
+
+/// Which integrator flies the trajectories.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorKind {
+    /// Our variable-order Adams–Bashforth–Moulton (default).
+    Adams,
+    /// ode_solvers' DOP853, as a cross-check.
+    Dop853,
+}
+
+impl IntegratorKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            IntegratorKind::Adams => "adams",
+            IntegratorKind::Dop853 => "dop853",
+        }
+    }
+    /// Parses `adams` or `dop853`; `field` names where the value came from.
+    pub fn parse(s: &str, field: &str) -> Result<Self, CaseError> {
+        match s {
+            "adams" => Ok(IntegratorKind::Adams),
+            "dop853" => Ok(IntegratorKind::Dop853),
+            other => Err(CaseError::invalid(
+                field,
+                format!("unknown value {other:?}: must be adams or dop853"),
+            )),
+        }
+    }
+}
+
+/// Physical constants of a case.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Constants {
+    pub r_earth_km: f64,
+    pub mu_km3_s2: f64,
+    pub omega_sun_deg_day: f64,
+    pub day_s: f64,
+}
+
+impl Default for Constants {
+    fn default() -> Self {
+        Self {
+            r_earth_km: constants::R_EARTH_KM,
+            mu_km3_s2: constants::MU_EARTH_KM3_S2,
+            omega_sun_deg_day: constants::OMEGA_SUN_DEG_DAY,
+            day_s: constants::DAY_S,
+        }
+    }
+}
+
+impl Constants {
+    /// Ω⊕ in rad/s.
+    pub fn omega_sun_rad_s(&self) -> f64 {
+        self.omega_sun_deg_day.to_radians() / self.day_s
+    }
+}
+
+/// The design orbit, eq (12): semimajor axis and eccentricity.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Orbit {
+    pub a0_km: f64,
+    pub e0: f64,
+}
+
+/// The electrochromic Sun-pointing smart dust, eq (9).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SpsdThrust {
+    /// `n = a_pmax / a_pmin ∈ [1, 2]`.
+    pub n: f64,
+    /// Minimum acceleration (ECS off) in mm/s²; for min/max a_pmin only a first guess.
+    pub a_pmin_mm_s2: Option<f64>,
+}
+
+/// Integrator settings of a case.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SolverSettings {
+    pub rtol: f64,
+    pub atol: f64,
+    pub integrator: IntegratorKind,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-12,
+            atol: 1e-12,
+            integrator: IntegratorKind::Adams,
+        }
+    }
+}
+
+/// A validated case.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Case {
+    pub name: String,
+    pub orbit: Orbit,
+    pub thrust: SpsdThrust,
+    pub problem: ProblemKind,
+    pub dynamics: Dynamics,
+    pub constants: Constants,
+    pub solver: SolverSettings,
+}
+
+fn finite(field: &str, v: f64) -> Result<f64, CaseError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(CaseError::bounds(field, v, "a finite number"))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, CaseError> {
+    if finite(field, v)? > 0.0 {
+        Ok(v)
+    } else {
+        Err(CaseError::bounds(field, v, "> 0"))
+    }
+}
+
+impl Case {
+    /// Reads and validates a case file.
+    pub fn from_path(path: &Path) -> Result<Case, CaseError> {
+        let label = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
+            path: label.clone(),
+            what: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, &label)
+    }
+
+    /// Parses and validates case text; `label` names the source in errors.
+    pub fn from_toml_str(text: &str, label: &str) -> Result<Case, CaseError> {
+        let raw: RawCase = toml::from_str(text).map_err(|e| CaseError::Parse {
+            path: label.to_string(),
+            what: one_line_toml_error(text, &e),
+        })?;
+        let _ = raw.description;
+        let constants = validate_constants(raw.constants)?;
+        let orbit = validate_orbit(&raw.orbit, &constants)?;
+        let thrust = validate_thrust(&raw.thrust)?;
+        let problem = match raw.problem {
+            Some(p) => ProblemKind::parse(&p.kind)?,
+            None => ProblemKind::MinOnTime,
+        };
+        let dynamics = match raw.model.as_ref().map(|m| m.dynamics.as_str()) {
+            None | Some("paper") => Dynamics::Paper,
+            Some("exact") => Dynamics::Exact,
+            Some(other) => {
+                return Err(CaseError::invalid(
+                    "model.dynamics",
+                    format!("unknown value {other:?}: must be paper or exact"),
+                ))
+            }
+        };
+        let solver = validate_solver(raw.solver)?;
+        if problem == ProblemKind::MinOnTime && thrust.a_pmin_mm_s2.is_none() {
+            return Err(CaseError::invalid(
+                "thrust.a_pmin_mm_s2",
+                "missing: required for problem.kind = min_on_time",
+            ));
+        }
+        Ok(Case {
+            name: raw.name.unwrap_or_else(|| label.to_string()),
+            orbit,
+            thrust,
+            problem,
+            dynamics,
+            constants,
+            solver,
+        })
+    }
+
+    /// Units in which the solver integrates: `L = a0`, `T = sqrt(a0³/μ)` (so `μ = 1`).
+    pub fn units(&self) -> Units {
+        Units::new(self.orbit.a0_km, self.constants.mu_km3_s2)
+    }
+
+    /// `a_pmin` in mm/s², or an error naming the field when the case omits it.
+    pub fn a_pmin_mm_s2(&self) -> Result<f64, CaseError> {
+        self.thrust.a_pmin_mm_s2.ok_or_else(|| {
+            CaseError::invalid("thrust.a_pmin_mm_s2", "missing: required for this command")
+        })
+    }
+}
+
+/// Canonical units of one design orbit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Units {
+    /// Length unit in km (`a0`).
+    pub l_km: f64,
+    /// Time unit in s (`sqrt(a0³/μ)`).
+    pub t_s: f64,
+}
+
+impl Units {
+    pub fn new(a0_km: f64, mu_km3_s2: f64) -> Self {
+        Self {
+            l_km: a0_km,
+            t_s: (a0_km.powi(3) / mu_km3_s2).sqrt(),
+        }
+    }
+    /// mm/s² → L/T².
+    pub fn accel_from_mm_s2(&self, a: f64) -> f64 {
+        a * 1e-6 / (self.l_km / (self.t_s * self.t_s))
+    }
+    /// L/T² → mm/s².
+    pub fn accel_to_mm_s2(&self, a: f64) -> f64 {
+        a * (self.l_km / (self.t_s * self.t_s)) * 1e6
+    }
+    /// rad/s → rad/T.
+    pub fn rate_from_rad_s(&self, w: f64) -> f64 {
+        w * self.t_s
+    }
+    /// T → days.
+    pub fn time_to_days(&self, t: f64, day_s: f64) -> f64 {
+        t * self.t_s / day_s
+    }
+}
+
+fn validate_constants(raw: Option<RawConstants>) -> Result<Constants, CaseError> {
+    let mut c = Constants::default();
+    if let Some(r) = raw {
+        if let Some(v) = r.r_earth_km {
+            c.r_earth_km = positive("constants.r_earth_km", v)?;
+        }
+        if let Some(v) = r.mu_km3_s2 {
+            c.mu_km3_s2 = positive("constants.mu_km3_s2", v)?;
+        }
+        if let Some(v) = r.omega_sun_deg_day {
+            c.omega_sun_deg_day = finite("constants.omega_sun_deg_day", v)?;
+            if !(v > 0.0 && v < 360.0) {
+                return Err(CaseError::bounds(
+                    "constants.omega_sun_deg_day",
+                    v,
+                    "in (0, 360)",
+                ));
+            }
+        }
+        if let Some(v) = r.day_s {
+            c.day_s = positive("constants.day_s", v)?;
+        }
+    }
+    Ok(c)
+}
+
+fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
+    let pairs = [
+        o.rp_re.is_some() || o.ra_re.is_some(),
+        o.a0_re.is_some(),
+        o.a0_km.is_some(),
+    ];
+    let n_pairs = pairs.iter().filter(|&&b| b).count();
+    if n_pairs != 1 {
+        return Err(CaseError::invalid(
+            "orbit",
+            "give exactly one pair: rp_re+ra_re, a0_re+e0, or a0_km+e0",
+        ));
+    }
+    let orbit = if pairs[0] {
+        if o.e0.is_some() {
+            return Err(CaseError::invalid(
+                "orbit.e0",
+                "not allowed with rp_re+ra_re (exactly one orbit pair)",
+            ));
+        }
+        let rp = positive(
+            "orbit.rp_re",
+            o.rp_re
+                .ok_or_else(|| CaseError::invalid("orbit.rp_re", "missing: needed with ra_re"))?,
+        )?;
+        let ra = positive(
+            "orbit.ra_re",
+            o.ra_re
+                .ok_or_else(|| CaseError::invalid("orbit.ra_re", "missing: needed with rp_re"))?,
+        )?;
+        if ra <= rp {
+            return Err(CaseError::bounds(
+                "orbit.ra_re",
+                ra,
+                format!("> orbit.rp_re = {rp} (e0 must lie in (0, 1))"),
+            ));
+        }
+        Orbit {
+            a0_km: 0.5 * (rp + ra) * c.r_earth_km,
+            e0: (ra - rp) / (ra + rp),
+        }
+    } else {
+        let a0_km = if let Some(a) = o.a0_re {
+            positive("orbit.a0_re", a)? * c.r_earth_km
+        } else {
+            positive("orbit.a0_km", o.a0_km.unwrap_or(f64::NAN))?
+        };
+        let e0 = finite(
+            "orbit.e0",
+            o.e0.ok_or_else(|| CaseError::invalid("orbit.e0", "missing: needed with a0"))?,
+        )?;
+        if !(e0 > 0.0 && e0 < 1.0) {
+            return Err(CaseError::bounds("orbit.e0", e0, "in (0, 1)"));
+        }
+        Orbit { a0_km, e0 }
+    };
+    let rp_km = orbit.a0_km * (1.0 - orbit.e0);
+    if rp_km <= c.r_earth_km {
+        return Err(CaseError::bounds(
+            "orbit perigee radius (km)",
+            rp_km,
+            format!("> R⊕ = {} km", c.r_earth_km),
+        ));
+    }
+    Ok(orbit)
+}
+
+fn validate_thrust(t: &RawThrust) -> Result<SpsdThrust, CaseError> {
+    if t.model != "spsd" {
+        return Err(CaseError::invalid(
+            "thrust.model",
+            format!("unknown value {:?}: must be spsd", t.model),
+        ));
+    }
+    let n = finite(
+        "thrust.n",
+        t.n.ok_or_else(|| CaseError::invalid("thrust.n", "missing: required for model spsd"))?,
+    )?;
+    if !(1.0..=2.0).contains(&n) {
+        return Err(CaseError::bounds("thrust.n", n, "in [1, 2]"));
+    }
+    let a_pmin_mm_s2 = match t.a_pmin_mm_s2 {
+        Some(a) => Some(positive("thrust.a_pmin_mm_s2", a)?),
+        None => None,
+    };
+    Ok(SpsdThrust { n, a_pmin_mm_s2 })
+}
+
+fn validate_solver(raw: Option<RawSolver>) -> Result<SolverSettings, CaseError> {
+    let mut s = SolverSettings::default();
+    if let Some(r) = raw {
+        for (field, v, slot) in [
+            ("solver.rtol", r.rtol, &mut s.rtol),
+            ("solver.atol", r.atol, &mut s.atol),
+        ] {
+            if let Some(v) = v {
+                let v = finite(field, v)?;
+                if !(1e-14..=1e-3).contains(&v) {
+                    return Err(CaseError::bounds(field, v, "in [1e-14, 1e-3]"));
+                }
+                *slot = v;
+            }
+        }
+        if let Some(i) = r.integrator {
+            s.integrator = IntegratorKind::parse(&i, "solver.integrator")?;
+        }
+    }
+    Ok(s)
+}
+
+/// Folds a toml error (several lines with a source snippet) into one line with its line
+/// number.
+fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!("line {line}: {msg}")
+        }
+        None => msg,
+    }
+}

@@ -1,0 +1,49 @@
+//! The crate's typed errors. Each variant carries the numbers a user needs to act on it.
+
+use thiserror::Error;
+
+use crate::ode::OdeError;
+
+/// A case (or command-line input) that cannot be used, naming the field and the bound.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum CaseError {
+    #[error("cannot read case file {path}: {what}")]
+    Io { path: String, what: String },
+    #[error("case file {path}: {what}")]
+    Parse { path: String, what: String },
+    #[error("{field} = {value} is out of bounds: must be {bound}")]
+    OutOfBounds {
+        field: String,
+        value: f64,
+        bound: String,
+    },
+    #[error("{field}: {what}")]
+    Invalid { field: String, what: String },
+}
+
+impl CaseError {
+    pub fn bounds(field: impl Into<String>, value: f64, bound: impl Into<String>) -> Self {
+        CaseError::OutOfBounds {
+            field: field.into(),
+            value,
+            bound: bound.into(),
+        }
+    }
+    pub fn invalid(field: impl Into<String>, what: impl Into<String>) -> Self {
+        CaseError::Invalid {
+            field: field.into(),
+            what: what.into(),
+        }
+    }
+}
+
+/// Every failure of a smartdust computation.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum Error {
+    #[error(transparent)]
+    Case(#[from] CaseError),
+    #[error("integration failed: {0}")]
+    Ode(#[from] OdeError),
+    #[error("{0}")]
+    Other(String),
+}

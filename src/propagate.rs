@@ -1,0 +1,335 @@
+//! Flying a given switching law for one revolution (no optimisation).
+//!
+//! The state `[a, e, ω, t]` is integrated over `ν ∈ [0, 2π]` in canonical units
+//! (`L = a0`, `T = sqrt(a0³/μ)`), with the ECS state `τ` toggled at each prescribed switch.
+//! The integrator is stopped exactly at every switch and its multistep history restarted
+//! there. `max |ω − δ|` is found from the roots of `d(ω − δ)/dν` located as events on the
+//! dense output, plus the values at the switches and the ends (where `ω − δ` has kinks).
+
+use crate::case::{Case, IntegratorKind, SolverSettings, Units};
+use crate::error::{CaseError, Error};
+use crate::model::{cartesian, rates, Dynamics};
+use crate::ode::{Adams, Direction, Dop853, EventSpec, OdeSystem, Options, Stats, Stepper, Stop};
+use crate::thrust::Spsd;
+
+/// A design orbit and environment in canonical units (`a0 = 1`, `μ = 1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scaled {
+    pub dynamics: Dynamics,
+    /// Design eccentricity `e0`.
+    pub e0: f64,
+    /// `Ω⊕` in rad per time unit.
+    pub om: f64,
+    pub units: Units,
+    pub day_s: f64,
+}
+
+impl Scaled {
+    pub fn from_case(case: &Case) -> Self {
+        let units = case.units();
+        Self {
+            dynamics: case.dynamics,
+            e0: case.orbit.e0,
+            om: units.rate_from_rad_s(case.constants.omega_sun_rad_s()),
+            units,
+            day_s: case.constants.day_s,
+        }
+    }
+
+    /// Initial state of eq (12): perigee, `a = a0`, `e = e0`, `ω = 0`, `t = 0`.
+    pub fn x0(&self) -> [f64; 4] {
+        [1.0, self.e0, 0.0, 0.0]
+    }
+
+    /// Terminal residuals of eq (14): `[a/a0 − 1, e − e0, ω − Ω⊕ t]` (the last in rad).
+    pub fn terminal_residual(&self, x: &[f64]) -> [f64; 3] {
+        [x[0] - 1.0, x[1] - self.e0, x[2] - self.om * x[3]]
+    }
+}
+
+/// An ECS switching law: the state at `ν = 0` and the switch angles in `(0, 2π)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SwitchingLaw {
+    /// `τ` on `[0, ν₁)`: 0 (off) or 1 (on).
+    pub tau0: u8,
+    /// Strictly increasing switch angles in rad, inside `(0, 2π)`.
+    pub switches_rad: Vec<f64>,
+}
+
+impl SwitchingLaw {
+    /// Builds a law from angles in degrees, checking order and range.
+    pub fn from_degrees(tau0: u8, switches_deg: &[f64]) -> Result<Self, CaseError> {
+        if tau0 > 1 {
+            return Err(CaseError::bounds("--tau0", tau0 as f64, "0 or 1"));
+        }
+        let mut prev = 0.0;
+        for (i, &s) in switches_deg.iter().enumerate() {
+            if !s.is_finite() || s <= prev || s >= 360.0 {
+                return Err(CaseError::bounds(
+                    format!("--switches-deg[{i}]"),
+                    s,
+                    format!("strictly increasing, in ({prev}, 360)"),
+                ));
+            }
+            prev = s;
+        }
+        Ok(Self {
+            tau0,
+            switches_rad: switches_deg.iter().map(|d| d.to_radians()).collect(),
+        })
+    }
+
+    /// `τ` on the arc that starts after `k` switches.
+    pub fn tau_after(&self, k: usize) -> u8 {
+        if k % 2 == 0 {
+            self.tau0
+        } else {
+            1 - self.tau0
+        }
+    }
+
+    /// The on-arcs `[start, end)` in rad over `[0, 2π]`.
+    pub fn on_arcs(&self) -> Vec<(f64, f64)> {
+        let mut edges = vec![0.0];
+        edges.extend_from_slice(&self.switches_rad);
+        edges.push(std::f64::consts::TAU);
+        (0..edges.len() - 1)
+            .filter(|&k| self.tau_after(k) == 1)
+            .map(|k| (edges[k], edges[k + 1]))
+            .collect()
+    }
+
+    /// Fraction of `[0, 2π]` with the ECS on: `−J_ac / 2π` (eq 24).
+    pub fn on_fraction(&self) -> f64 {
+        self.on_arcs().iter().map(|(a, b)| b - a).sum::<f64>() / std::f64::consts::TAU
+    }
+}
+
+/// The state equations with a fixed thrust magnitude, and one event: the extrema of
+/// `ω − δ` (roots of `dω/dν − Ω⊕ dt/dν`).
+pub struct StateSystem {
+    pub dynamics: Dynamics,
+    pub om: f64,
+    /// Current thrust magnitude in L/T².
+    pub amag: f64,
+}
+
+impl OdeSystem for StateSystem {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+        let f = rates(
+            self.dynamics,
+            nu,
+            [y[0], y[1], y[2], y[3]],
+            self.amag,
+            1.0,
+            self.om,
+        );
+        dy.copy_from_slice(&f);
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, nu: f64, y: &[f64]) -> f64 {
+        let f = rates(
+            self.dynamics,
+            nu,
+            [y[0], y[1], y[2], y[3]],
+            self.amag,
+            1.0,
+            self.om,
+        );
+        f[2] - self.om * f[3]
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        EventSpec {
+            direction: Direction::Either,
+            terminal: false,
+        }
+    }
+}
+
+/// What one revolution along a switching law gives.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Flight {
+    /// Final `[a/a0, e, ω (rad), t (T)]` at `ν = 2π`.
+    pub x_f: [f64; 4],
+    /// `[a/a0 − 1, e − e0, ω − Ω⊕ t_f (deg)]`.
+    pub terminal_residual: [f64; 3],
+    /// Euclidean norm of the residual with ω in rad.
+    pub residual_norm: f64,
+    pub max_abs_omega_minus_delta_deg: f64,
+    pub max_at_nu_deg: f64,
+    pub t_f_days: f64,
+    pub stats: Stats,
+}
+
+/// Flies `law` for one revolution with thrust model `spsd` (accelerations in L/T²).
+pub fn fly<S: Stepper>(
+    stepper: &mut S,
+    scaled: &Scaled,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+) -> Result<Flight, Error> {
+    let mut sys = StateSystem {
+        dynamics: scaled.dynamics,
+        om: scaled.om,
+        amag: spsd.magnitude(law.tau_after(0) as f64),
+    };
+    let x0 = scaled.x0();
+    stepper.restart(&sys, 0.0, &x0)?;
+    let mut best = (0.0_f64, 0.0_f64); // (|ω − δ|, ν)
+    let mut consider = |nu: f64, y: &[f64]| {
+        let d = (y[2] - scaled.om * y[3]).abs();
+        if d > best.0 {
+            best = (d, nu);
+        }
+    };
+    let mut ends = law.switches_rad.clone();
+    ends.push(std::f64::consts::TAU);
+    for (k, &nu_end) in ends.iter().enumerate() {
+        if k > 0 {
+            sys.amag = spsd.magnitude(law.tau_after(k) as f64);
+            let (t, y) = (stepper.t(), stepper.y().to_vec());
+            stepper.restart(&sys, t, &y)?;
+        }
+        match stepper.advance(&sys, nu_end)? {
+            Stop::Reached => {}
+            other => {
+                return Err(Error::Other(format!(
+                    "unexpected stop {other:?} before ν = {nu_end}"
+                )))
+            }
+        }
+        for hit in stepper.event_log() {
+            consider(hit.t, &hit.y);
+        }
+        stepper.clear_event_log();
+        consider(stepper.t(), stepper.y());
+    }
+    let y = stepper.y();
+    let x_f = [y[0], y[1], y[2], y[3]];
+    let r = scaled.terminal_residual(&x_f);
+    Ok(Flight {
+        x_f,
+        terminal_residual: [r[0], r[1], r[2].to_degrees()],
+        residual_norm: (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt(),
+        max_abs_omega_minus_delta_deg: best.0.to_degrees(),
+        max_at_nu_deg: best.1.to_degrees(),
+        t_f_days: scaled.units.time_to_days(x_f[3], scaled.day_s),
+        stats: stepper.stats(),
+    })
+}
+
+/// Integrator options for a case's tolerances.
+pub fn ode_options(settings: &SolverSettings) -> Options {
+    Options {
+        rtol: settings.rtol,
+        atol: settings.atol,
+        ..Options::default()
+    }
+}
+
+/// [`fly`] with the integrator chosen by name.
+pub fn fly_with(
+    kind: IntegratorKind,
+    settings: &SolverSettings,
+    scaled: &Scaled,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+) -> Result<Flight, Error> {
+    let opts = ode_options(settings);
+    match kind {
+        IntegratorKind::Adams => fly(&mut Adams::new(opts)?, scaled, spsd, law),
+        IntegratorKind::Dop853 => fly(&mut Dop853::new(opts)?, scaled, spsd, law),
+    }
+}
+
+/// The Cartesian check system: thrust magnitude fixed per segment, one terminal event at
+/// osculating true anomaly `target` (root of `sin(ν − target)`, rising).
+struct CartesianSystem {
+    om: f64,
+    amag: f64,
+    target: f64,
+}
+
+impl OdeSystem for CartesianSystem {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        dy.copy_from_slice(&cartesian::rates(t, y, self.amag, self.om));
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, _t: f64, y: &[f64]) -> f64 {
+        let (_, _, _, nu) = cartesian::elements(y);
+        (nu - self.target).sin()
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        EventSpec {
+            direction: Direction::Rising,
+            terminal: true,
+        }
+    }
+}
+
+/// Osculating `[a/a0, e, ω (rad), t (T)]` at `ν = 2π` from the Cartesian check model.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CartesianFlight {
+    pub x_f: [f64; 4],
+    pub stats: Stats,
+}
+
+/// Flies `law` in the Cartesian check model: switches happen where the *osculating* true
+/// anomaly reaches each switch angle, as in the ν-forms. Intermediate stops every quarter
+/// revolution keep every event bracket shorter than π in ν.
+pub fn fly_cartesian<S: Stepper>(
+    stepper: &mut S,
+    scaled: &Scaled,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+) -> Result<CartesianFlight, Error> {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    // Targets: switches (toggle τ) and quarter-revolution stops (no toggle).
+    let mut targets: Vec<(f64, bool)> = law.switches_rad.iter().map(|&s| (s, true)).collect();
+    for q in [FRAC_PI_2, 2.0 * FRAC_PI_2, 3.0 * FRAC_PI_2, TAU] {
+        if law.switches_rad.iter().all(|s| (s - q).abs() > 1e-3) {
+            targets.push((q, false));
+        }
+    }
+    targets.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let period = TAU;
+    let mut switches_done = 0;
+    let mut sys = CartesianSystem {
+        om: scaled.om,
+        amag: spsd.magnitude(law.tau_after(0) as f64),
+        target: 0.0,
+    };
+    stepper.restart(&sys, 0.0, &cartesian::perigee_state(1.0, scaled.e0))?;
+    for &(target, toggles) in &targets {
+        sys.target = target;
+        let (t, y) = (stepper.t(), stepper.y().to_vec());
+        stepper.restart(&sys, t, &y)?;
+        match stepper.advance(&sys, 2.0 * period)? {
+            Stop::Event(_) => {}
+            other => {
+                return Err(Error::Other(format!(
+                    "Cartesian check: osculating ν = {target} not reached ({other:?})"
+                )))
+            }
+        }
+        if toggles {
+            switches_done += 1;
+            sys.amag = spsd.magnitude(law.tau_after(switches_done) as f64);
+        }
+    }
+    let (a, e, omega, _) = cartesian::elements(stepper.y());
+    Ok(CartesianFlight {
+        x_f: [a, e, omega, stepper.t()],
+        stats: stepper.stats(),
+    })
+}

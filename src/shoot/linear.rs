@@ -1,0 +1,299 @@
+//! Cold start without a prescribed switching structure: the linearised problem and its dual.
+//!
+//! The thrust of a smart dust is a perturbation of order 1e-3 of gravity, so the terminal
+//! constraints (14) are very nearly linear in the thrust history. Around a reference
+//! trajectory flown with a constant thrust `A_ref`,
+//!
+//! `ψ(A(·)) ≈ ψ_ref + ∫₀^{2π} v(ν) (A(ν) − A_ref) dν`,  `v_i(ν) = p_i(ν)·∂f/∂A`,
+//!
+//! where `p_i` solves the adjoint (costate) equation backward from `p_i(2π) = ∇ψ_i`. With
+//! this model the optimal-control problems become linear programs in `τ(ν) ∈ [0, 1]`, whose
+//! optimality conditions say: `τ = 1` exactly where `μ·w(ν)` exceeds the threshold of the
+//! problem, with the costates `λ(ν) = Σ μ_i p_i(ν)`. We solve for the three multipliers
+//! `μ` (plus `a_pmin` for min/max a_pmin) by Newton's method on quadrature over a fine grid,
+//! with the bang-bang law smoothed as `τ = ½(1 + tanh(g/ε))` and ε driven to zero. No
+//! structure is assumed: zero, one, two or more on-arcs come out of the sign pattern of
+//! `μ·w − threshold`. The result seeds the exact, event-located nonlinear shooting.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::case::ProblemKind;
+use crate::error::Error;
+use crate::model::Dynamics;
+use crate::ocp::pmp::{costate_rhs, df_damag, state_rhs};
+use crate::ode::{OdeSystem, Stats, Stepper, Stop};
+
+/// State plus three adjoint vectors along a constant-thrust reference.
+struct AdjointSweep {
+    dynamics: Dynamics,
+    om: f64,
+    amag: f64,
+}
+
+impl OdeSystem for AdjointSweep {
+    fn dim(&self) -> usize {
+        16
+    }
+    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+        let x = [y[0], y[1], y[2], y[3]];
+        dy[..4].copy_from_slice(&state_rhs(self.dynamics, nu, &x, self.amag, self.om));
+        for i in 0..3 {
+            let o = 4 + 4 * i;
+            let p = [y[o], y[o + 1], y[o + 2], y[o + 3]];
+            dy[o..o + 4].copy_from_slice(&costate_rhs(self.dynamics, nu, &x, &p, self.amag, self.om));
+        }
+    }
+}
+
+/// The reference sensitivities on a uniform grid of `ν`.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    /// Grid `ν_j = 2π j / (N − 1)`.
+    pub nu: Vec<f64>,
+    /// `v_i(ν_j) = p_i·∂f/∂A`, row per grid point.
+    pub v: Vec<[f64; 3]>,
+    /// `ψ` of the reference flight: `[a − 1, e − e0, ω − Ω⊕ t]` at `2π`.
+    pub psi_ref: [f64; 3],
+    /// Reference thrust magnitude.
+    pub a_ref: f64,
+    /// `p_i(0)`: costates at `ν = 0` of the three adjoint solutions.
+    pub p0: [[f64; 4]; 3],
+    pub stats: Stats,
+}
+
+/// Flies the constant-thrust reference forward, then the state and the three adjoints
+/// backward, sampling `v` on `n_grid` points with dense output.
+#[allow(clippy::too_many_arguments)]
+pub fn sensitivity<S: Stepper>(
+    stepper: &mut S,
+    dynamics: Dynamics,
+    e0: f64,
+    om: f64,
+    a_ref: f64,
+    n_grid: usize,
+) -> Result<Sensitivity, Error> {
+    use std::f64::consts::TAU;
+    let sys = AdjointSweep {
+        dynamics,
+        om,
+        amag: a_ref,
+    };
+    let mut y0 = [0.0; 16];
+    y0[..4].copy_from_slice(&[1.0, e0, 0.0, 0.0]);
+    stepper.restart(&sys, 0.0, &y0)?;
+    expect_reached(stepper.advance(&sys, TAU)?)?;
+    let xf = [stepper.y()[0], stepper.y()[1], stepper.y()[2], stepper.y()[3]];
+    let psi_ref = [xf[0] - 1.0, xf[1] - e0, xf[2] - om * xf[3]];
+    // Backward: p_i(2π) = ∇ψ_i.
+    let mut yf = [0.0; 16];
+    yf[..4].copy_from_slice(&xf);
+    yf[4] = 1.0; // ψ1 = a − 1
+    yf[9] = 1.0; // ψ2 = e − e0
+    yf[14] = 1.0; // ψ3 = ω − Ω⊕ t
+    yf[15] = -om;
+    stepper.restart(&sys, TAU, &yf)?;
+    let nu: Vec<f64> = (0..n_grid).map(|j| TAU * j as f64 / (n_grid - 1) as f64).collect();
+    let mut v = vec![[0.0; 3]; n_grid];
+    let mut buf = [0.0; 16];
+    let mut sample = |j: usize, y: &[f64]| {
+        let x = [y[0], y[1], y[2], y[3]];
+        let d = df_damag(dynamics, nu[j], &x, a_ref, om);
+        for i in 0..3 {
+            let o = 4 + 4 * i;
+            v[j][i] = (0..4).map(|k| y[o + k] * d[k]).sum();
+        }
+    };
+    sample(n_grid - 1, &yf);
+    let mut next = n_grid as isize - 2; // next grid index to fill, going down
+    loop {
+        let stop = stepper.step(&sys, 0.0)?;
+        let (lo, hi) = (stepper.t(), stepper.t_prev());
+        while next >= 0 && nu[next as usize] >= lo - 1e-15 && nu[next as usize] <= hi {
+            stepper.interpolate(nu[next as usize], &mut buf);
+            sample(next as usize, &buf);
+            next -= 1;
+        }
+        match stop {
+            Stop::Step => continue,
+            Stop::Reached => break,
+            Stop::Event(_) => return Err(Error::Other("unexpected event in adjoint sweep".into())),
+        }
+    }
+    let y = stepper.y();
+    if next >= 0 {
+        let yl = y.to_vec();
+        while next >= 0 {
+            sample(next as usize, &yl);
+            next -= 1;
+        }
+    }
+    let mut p0 = [[0.0; 4]; 3];
+    for (i, p) in p0.iter_mut().enumerate() {
+        p.copy_from_slice(&y[4 + 4 * i..8 + 4 * i]);
+    }
+    Ok(Sensitivity {
+        nu,
+        v,
+        psi_ref,
+        a_ref,
+        p0,
+        stats: stepper.stats(),
+    })
+}
+
+fn expect_reached(s: Stop) -> Result<(), Error> {
+    match s {
+        Stop::Reached => Ok(()),
+        other => Err(Error::Other(format!("unexpected stop {other:?}"))),
+    }
+}
+
+/// Solution of the linearised problem.
+#[derive(Debug, Clone)]
+pub struct LinearGuess {
+    /// Multipliers `μ` of the three terminal constraints.
+    pub mu: [f64; 3],
+    /// `a_pmin` (given for min on-time, solved for min/max a_pmin), L/T².
+    pub a_pmin: f64,
+    /// Initial costates `λ(0) = Σ μ_i p_i(0)`.
+    pub lambda0: [f64; 4],
+    /// Residual norm of the linearised conditions at the final ε.
+    pub residual: f64,
+    pub newton_iterations: usize,
+}
+
+/// Solves the linearised problem `kind` by smoothed Newton continuation in ε.
+/// `a_pmin` is the fixed value for min on-time and the first guess otherwise.
+pub fn solve_linear(
+    sens: &Sensitivity,
+    kind: ProblemKind,
+    n: f64,
+    a_pmin: f64,
+) -> Result<LinearGuess, Error> {
+    let m = sens.nu.len();
+    let h = sens.nu[1] - sens.nu[0];
+    // Trapezoid weights.
+    let wq: Vec<f64> = (0..m)
+        .map(|j| if j == 0 || j == m - 1 { 0.5 * h } else { h })
+        .collect();
+    let with_a = kind != ProblemKind::MinOnTime;
+    let dim = if with_a { 4 } else { 3 };
+    // Unknowns u = [μ1, μ2, μ3, (a)], scaled: μ in natural units of 1/(a(n−1)|v|).
+    let vscale = sens
+        .v
+        .iter()
+        .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    let sign = match kind {
+        ProblemKind::MaxAPmin => -1.0,
+        _ => 1.0,
+    };
+    // g(ν) = indicator whose sign picks τ; dg/dμ_i = gcoef * v_i.
+    let gcoef = |a: f64| match kind {
+        ProblemKind::MinOnTime => a * (n - 1.0),
+        _ => sign,
+    };
+    let thresh = if kind == ProblemKind::MinOnTime { 1.0 } else { 0.0 };
+    let residual_and_jac = |u: &[f64], eps: f64| -> (DVector<f64>, DMatrix<f64>) {
+        let mu = [u[0], u[1], u[2]];
+        let a = if with_a { u[3] } else { a_pmin };
+        let gc = gcoef(a);
+        let mut f = DVector::zeros(dim);
+        let mut jac = DMatrix::zeros(dim, dim);
+        for k in 0..3 {
+            f[k] = sens.psi_ref[k];
+        }
+        if with_a {
+            f[3] = -2.0;
+        }
+        for j in 0..m {
+            let v = &sens.v[j];
+            let mv = mu[0] * v[0] + mu[1] * v[1] + mu[2] * v[2];
+            let g = gc * mv - thresh;
+            let th = (g / eps).tanh();
+            let tau = 0.5 * (1.0 + th);
+            let dtau_dg = 0.5 * (1.0 - th * th) / eps;
+            let amag = a * (1.0 + tau * (n - 1.0));
+            let w = wq[j];
+            for k in 0..3 {
+                f[k] += w * v[k] * (amag - sens.a_ref);
+                for i in 0..3 {
+                    jac[(k, i)] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
+                }
+                if with_a {
+                    jac[(k, 3)] += w * v[k] * (1.0 + tau * (n - 1.0));
+                }
+            }
+            if with_a {
+                f[3] += w * mv * (1.0 + tau * (n - 1.0));
+                for i in 0..3 {
+                    jac[(3, i)] += w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
+                }
+            }
+        }
+        (f, jac)
+    };
+    // Residual scale: ψ is dimensionless; the normalisation row is O(1).
+    let mut u = vec![0.0; dim];
+    if with_a {
+        u[3] = a_pmin;
+    }
+    let g_scale = if kind == ProblemKind::MinOnTime { 1.0 } else { 0.3 };
+    let _ = vscale;
+    let mut eps = g_scale;
+    let mut iters = 0;
+    let mut res = f64::INFINITY;
+    let eps_min = 2e-4 * g_scale;
+    loop {
+        // Newton at this ε.
+        for _ in 0..30 {
+            let (f, jac) = residual_and_jac(&u, eps);
+            let fnorm = f.norm();
+            res = fnorm;
+            if fnorm < 1e-13 {
+                break;
+            }
+            let svd = jac.clone().svd(true, true);
+            let step = svd
+                .solve(&(-&f), 1e-12 * svd.singular_values.max())
+                .map_err(|e| Error::Other(format!("linearised Newton: {e}")))?;
+            // Backtracking on |F|.
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial: Vec<f64> = u.iter().zip(step.iter()).map(|(a, b)| a + t * b).collect();
+                let (ft, _) = residual_and_jac(&trial, eps);
+                if ft.norm() < (1.0 - 1e-4 * t) * fnorm {
+                    u = trial;
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            iters += 1;
+            if !accepted {
+                break;
+            }
+        }
+        if eps <= eps_min {
+            break;
+        }
+        eps = (eps * 0.25).max(eps_min);
+    }
+    let mu = [u[0], u[1], u[2]];
+    let a = if with_a { u[3] } else { a_pmin };
+    let mut lambda0 = [0.0; 4];
+    for (i, p) in sens.p0.iter().enumerate() {
+        for k in 0..4 {
+            lambda0[k] += mu[i] * p[k];
+        }
+    }
+    Ok(LinearGuess {
+        mu,
+        a_pmin: a,
+        lambda0,
+        residual: res,
+        newton_iterations: iters,
+    })
+}

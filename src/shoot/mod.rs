@@ -1,0 +1,486 @@
+//! Indirect shooting for the SPSD problems (seed 002, eqs 13–26). The only module that
+//! uses argmin.
+//!
+//! 1. [`admissible_interval`]: `a*` (eq 21) from constant-`τ` flights by the secant method,
+//!    and the interval `[a*/n, a*]` of eq (23).
+//! 2. [`linear`]: a cold start with no prescribed structure, from the dual of the
+//!    linearised problem.
+//! 3. Exact bang-bang shooting: the switching function is an integrator event, every switch
+//!    is integrated to exactly and the multistep history restarted there; the residuals of
+//!    eqs (14) and (20) are driven to zero by a minimum-norm Gauss–Newton method
+//!    ([`newton::MinNormGaussNewton`]) with finite-difference Jacobians across the located
+//!    switches.
+
+pub mod linear;
+pub mod newton;
+
+use std::cell::{Cell, RefCell};
+use std::time::Instant;
+
+use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State, TerminationReason};
+use nalgebra::{DMatrix, DVector};
+
+use crate::case::{Case, IntegratorKind, ProblemKind, SolverSettings};
+use crate::error::{CaseError, Error};
+use crate::model::Dynamics;
+use crate::ocp::pmp::{Control, PmpSystem, DIM};
+use crate::ode::{AnyStepper, Options, Stats, Stepper, Stop};
+use crate::propagate::{self, Flight, Scaled, SwitchingLaw};
+use crate::thrust::Spsd;
+
+/// How a solve is carried out.
+#[derive(Debug, Clone)]
+pub struct SolveOptions {
+    pub integrator: IntegratorKind,
+    pub ode: Options,
+    /// Converged when the scaled residual norm is at most this.
+    pub tol_residual: f64,
+    pub max_iterations: u64,
+    /// Relative singular-value cut for the numerical rank.
+    pub rank_rtol: f64,
+    /// Grid points of the linearised cold start.
+    pub n_grid: usize,
+    /// Forward-difference step on the scaled unknowns.
+    pub fd_step: f64,
+    /// Cap on the number of switches in one revolution (chattering guard).
+    pub max_switches: usize,
+}
+
+impl SolveOptions {
+    pub fn from_settings(s: &SolverSettings) -> Self {
+        Self {
+            integrator: s.integrator,
+            ode: propagate::ode_options(s),
+            tol_residual: 1e-10,
+            max_iterations: 40,
+            rank_rtol: 1e-7,
+            n_grid: 2001,
+            fd_step: 1e-7,
+            max_switches: 40,
+        }
+    }
+    fn stepper(&self) -> Result<AnyStepper, Error> {
+        Ok(AnyStepper::new(
+            self.integrator == IntegratorKind::Dop853,
+            self.ode.clone(),
+        )?)
+    }
+}
+
+/// Work counts of a solve.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct SolveStats {
+    pub rhs_evals: usize,
+    /// Trajectory integrations (each one revolution).
+    pub integrations: usize,
+    pub iterations: u64,
+    pub linear_newton_iterations: usize,
+    pub accepted_steps: usize,
+    pub rejected_steps: usize,
+    pub events_located: usize,
+    pub restarts: usize,
+    pub wall_ms: f64,
+}
+
+impl SolveStats {
+    fn add(&mut self, s: Stats) {
+        self.rhs_evals += s.rhs_evals;
+        self.accepted_steps += s.accepted_steps;
+        self.rejected_steps += s.rejected_steps;
+        self.events_located += s.events_located;
+        self.restarts += s.restarts;
+        self.integrations += 1;
+    }
+}
+
+/// The admissible interval of eq (23) for one `n`.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Admissible {
+    /// `a*` (eq 21) in L/T²: the constant thrust that achieves the precession.
+    pub a_star: f64,
+    /// `|ψ|` of the constant-thrust flight at `a*` (the a and e constraints are met by
+    /// the symmetry of the problem, not by the secant iteration).
+    pub residual_norm: f64,
+    pub secant_iterations: usize,
+}
+
+/// `a*` by the secant method on `ω(2π) − Ω⊕ t(2π)` of constant-thrust flights.
+pub fn a_star(scaled: &Scaled, opts: &SolveOptions, stats: &mut SolveStats) -> Result<Admissible, Error> {
+    let law = SwitchingLaw {
+        tau0: 0,
+        switches_rad: vec![],
+    };
+    let mut fly = |a: f64, stats: &mut SolveStats| -> Result<Flight, Error> {
+        let mut st = opts.stepper()?;
+        let f = propagate::fly(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
+        stats.add(f.stats);
+        Ok(f)
+    };
+    let psi = |f: &Flight| f.x_f[2] - scaled.om * f.x_f[3];
+    // ω(2π) is nearly linear in a: start from a = 0 (ω stays 0) and a first guess.
+    let (mut a0, mut f0) = (0.0, -scaled.om * std::f64::consts::TAU);
+    let mut a1 = 3e-3;
+    let mut fl = fly(a1, stats)?;
+    let mut f1 = psi(&fl);
+    let mut it = 1;
+    while f1.abs() > 1e-15 && it < 20 {
+        let a2 = a1 - f1 * (a1 - a0) / (f1 - f0);
+        (a0, f0) = (a1, f1);
+        a1 = a2;
+        fl = fly(a1, stats)?;
+        f1 = psi(&fl);
+        it += 1;
+        if (a1 - a0).abs() <= 1e-15 * a1.abs() {
+            break;
+        }
+    }
+    Ok(Admissible {
+        a_star: a1,
+        residual_norm: fl.residual_norm,
+        secant_iterations: it,
+    })
+}
+
+/// Outcome of a solve.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    Converged,
+    NotConverged(String),
+}
+
+impl Status {
+    pub fn label(&self) -> String {
+        match self {
+            Status::Converged => "converged".into(),
+            Status::NotConverged(why) => format!("not converged: {why}"),
+        }
+    }
+}
+
+/// A solved (or failed) switching law with everything a user needs to trust it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Solution {
+    pub status: Status,
+    pub problem: ProblemKind,
+    pub dynamics: Dynamics,
+    pub n: f64,
+    /// `a_pmin` in L/T² (the optimum for min/max a_pmin).
+    pub a_pmin: f64,
+    pub a_pmin_mm_s2: f64,
+    /// Initial costates `[λ_a, λ_e, λ_ω, λ_t]` at `ν = 0` (canonical units).
+    pub lambda0: [f64; 4],
+    pub law: SwitchingLawOut,
+    /// Performance index: `−a_pmin` (mm/s²) or `J_ac = −∫τ dν` (rad).
+    pub j: f64,
+    /// Scaled shooting residual (eq 14, eq 20).
+    pub residual: Vec<f64>,
+    pub residual_norm: f64,
+    /// Numerical rank of the shooting Jacobian at the last iteration, and its size.
+    pub jacobian_rank: usize,
+    pub jacobian_size: usize,
+    pub singular_values: Vec<f64>,
+    /// The law flown again with the state equations alone.
+    pub flight: Flight,
+    /// `[a*/n, a*]` in mm/s² (eq 23) when it was computed.
+    pub admissible_mm_s2: Option<[f64; 2]>,
+    pub stats: SolveStats,
+}
+
+/// The switching law in the units users read.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SwitchingLawOut {
+    pub tau0: u8,
+    pub switches_rad: Vec<f64>,
+}
+
+impl SwitchingLawOut {
+    pub fn law(&self) -> SwitchingLaw {
+        SwitchingLaw {
+            tau0: self.tau0,
+            switches_rad: self.switches_rad.clone(),
+        }
+    }
+}
+
+/// A bang-bang flight of the state–costate system.
+#[derive(Debug, Clone)]
+struct BangFlight {
+    y_f: [f64; DIM],
+    tau0: u8,
+    switches: Vec<f64>,
+}
+
+/// The shooting operator: unknowns (scaled) → residuals (scaled).
+struct ShootOp<'a> {
+    base: PmpSystem,
+    scaled: &'a Scaled,
+    opts: &'a SolveOptions,
+    /// Scale of each unknown: `z = u ⊙ scale`.
+    scale: Vec<f64>,
+    /// Scale of the costate transversality residual.
+    lambda_scale: f64,
+    stats: RefCell<SolveStats>,
+    last_rank_size: Cell<usize>,
+}
+
+impl ShootOp<'_> {
+    fn with_a(&self) -> bool {
+        self.base.problem != ProblemKind::MinOnTime
+    }
+
+    fn unpack(&self, u: &DVector<f64>) -> ([f64; 4], f64) {
+        let z: Vec<f64> = u.iter().zip(&self.scale).map(|(a, b)| a * b).collect();
+        let a = if self.with_a() { z[4] } else { self.base.a_pmin };
+        ([z[0], z[1], z[2], z[3]], a)
+    }
+
+    fn fly(&self, lam0: [f64; 4], a_pmin: f64) -> Result<BangFlight, Error> {
+        if !(a_pmin > 0.0) || !lam0.iter().all(|l| l.is_finite()) {
+            return Err(Error::Other(format!("unphysical iterate a_pmin = {a_pmin:e}")));
+        }
+        let mut sys = self.base;
+        sys.a_pmin = a_pmin;
+        let mut y0 = [0.0; DIM];
+        y0[..4].copy_from_slice(&self.scaled.x0());
+        y0[4..8].copy_from_slice(&lam0);
+        y0[8] = 1.0; // λ_ap(ν0) = 1, eq (20)
+        let tau0 = u8::from(sys.switch_indicator(0.0, &y0) > 0.0);
+        sys.control = Control::Bang(tau0);
+        let mut st = self.opts.stepper()?;
+        st.restart(&sys, 0.0, &y0)?;
+        let mut switches = Vec::new();
+        let mut tau = tau0;
+        let result = loop {
+            match st.advance(&sys, std::f64::consts::TAU) {
+                Ok(Stop::Reached) => break Ok(()),
+                Ok(Stop::Event(hit)) => {
+                    switches.push(hit.t);
+                    if switches.len() > self.opts.max_switches {
+                        break Err(Error::Other(format!(
+                            "more than {} switches in one revolution (chattering)",
+                            self.opts.max_switches
+                        )));
+                    }
+                    tau = 1 - tau;
+                    sys.control = Control::Bang(tau);
+                    if let Err(e) = st.restart(&sys, hit.t, &hit.y) {
+                        break Err(e.into());
+                    }
+                }
+                Ok(Stop::Step) => continue,
+                Err(e) => break Err(e.into()),
+            }
+        };
+        self.stats.borrow_mut().add(st.stats());
+        result?;
+        let mut y_f = [0.0; DIM];
+        y_f.copy_from_slice(st.y());
+        Ok(BangFlight {
+            y_f,
+            tau0,
+            switches,
+        })
+    }
+
+    fn residual_of(&self, f: &BangFlight) -> DVector<f64> {
+        let y = &f.y_f;
+        let psi = self.scaled.terminal_residual(y);
+        let mut r = vec![
+            psi[0],
+            psi[1],
+            psi[2],
+            // λ_t(ν_f) = −Ω⊕ λ_ω(ν_f), eq (20)
+            (y[7] + self.scaled.om * y[6]) / self.lambda_scale,
+        ];
+        if self.with_a() {
+            r.push(y[8] + 1.0); // λ_ap(ν_f) = −1, eq (20)
+        }
+        DVector::from_vec(r)
+    }
+}
+
+impl Operator for ShootOp<'_> {
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
+        let (lam0, a) = self.unpack(u);
+        let f = self.fly(lam0, a)?;
+        Ok(self.residual_of(&f))
+    }
+}
+
+impl Jacobian for ShootOp<'_> {
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
+        let r0 = self.apply(u)?;
+        let n = u.len();
+        let mut jac = DMatrix::zeros(r0.len(), n);
+        for j in 0..n {
+            let h = self.opts.fd_step * u[j].abs().max(1.0);
+            let mut up = u.clone();
+            up[j] += h;
+            let rp = self.apply(&up)?;
+            jac.set_column(j, &((rp - &r0) / h));
+        }
+        self.last_rank_size.set(n);
+        Ok(jac)
+    }
+}
+
+/// Solves the case's optimal-control problem.
+pub fn solve(case: &Case) -> Result<Solution, Error> {
+    solve_with(case, &SolveOptions::from_settings(&case.solver))
+}
+
+/// [`solve`] with explicit options.
+pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
+    let start = Instant::now();
+    let scaled = Scaled::from_case(case);
+    let units = scaled.units;
+    let n = case.thrust.n;
+    let kind = case.problem;
+    let mut stats = SolveStats::default();
+    let adm = a_star(&scaled, opts, &mut stats)?;
+    let a_star_v = adm.a_star;
+    let interval = [
+        units.accel_to_mm_s2(a_star_v / n),
+        units.accel_to_mm_s2(a_star_v),
+    ];
+    let a_case = case.thrust.a_pmin_mm_s2.map(|a| units.accel_from_mm_s2(a));
+    let (a_fixed, a_ref) = match kind {
+        ProblemKind::MinOnTime => {
+            let a = a_case.ok_or_else(|| {
+                CaseError::invalid("thrust.a_pmin_mm_s2", "missing: required for min_on_time")
+            })?;
+            let mm = units.accel_to_mm_s2(a);
+            if mm < interval[0] || mm > interval[1] {
+                return Err(CaseError::bounds(
+                    "thrust.a_pmin_mm_s2",
+                    mm,
+                    format!(
+                        "inside the admissible interval [a*/n, a*] = [{:.6}, {:.6}] mm/s² of eq (23) for n = {n} on this orbit",
+                        interval[0], interval[1]
+                    ),
+                )
+                .into());
+            }
+            (a, a_star_v)
+        }
+        ProblemKind::MinAPmin => (a_star_v / n, a_star_v),
+        ProblemKind::MaxAPmin => (a_star_v, a_star_v),
+    };
+    // Cold start: linearise about the constant thrust a* (which meets ψ₃ already).
+    let mut st = opts.stepper()?;
+    let sens = linear::sensitivity(&mut st, scaled.dynamics, scaled.e0, scaled.om, a_ref, opts.n_grid)?;
+    stats.add(sens.stats);
+    let guess = linear::solve_linear(&sens, kind, n, a_fixed)?;
+    stats.linear_newton_iterations = guess.newton_iterations;
+    let lambda_scale = guess.lambda0.iter().fold(0.0_f64, |m, l| m.max(l.abs())).max(1.0);
+    let mut scale = vec![lambda_scale; 4];
+    let with_a = kind != ProblemKind::MinOnTime;
+    if with_a {
+        scale.push(guess.a_pmin.abs().max(1e-12));
+    }
+    let op = ShootOp {
+        base: PmpSystem {
+            dynamics: scaled.dynamics,
+            problem: kind,
+            om: scaled.om,
+            n,
+            a_pmin: a_fixed,
+            control: Control::Bang(0),
+        },
+        scaled: &scaled,
+        opts,
+        scale: scale.clone(),
+        lambda_scale,
+        stats: RefCell::new(SolveStats::default()),
+        last_rank_size: Cell::new(0),
+    };
+    let mut u0: Vec<f64> = guess.lambda0.iter().map(|l| l / lambda_scale).collect();
+    if with_a {
+        u0.push(1.0);
+    }
+    let solver = newton::MinNormGaussNewton::new(opts.tol_residual, opts.rank_rtol);
+    let res = Executor::new(op, solver)
+        .configure(|s| s.param(DVector::from_vec(u0)).max_iters(opts.max_iterations))
+        .run()
+        .map_err(|e| Error::Other(format!("shooting failed: {e}")))?;
+    let op = res
+        .problem
+        .problem
+        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
+    let term = res.state.get_termination_reason().cloned();
+    let iterations = res.state.get_iter();
+    let u = res
+        .state
+        .get_best_param()
+        .or(res.state.get_param())
+        .cloned()
+        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
+    let (lam0, a_pmin) = op.unpack(&u);
+    let bang = op.fly(lam0, a_pmin)?;
+    let residual = op.residual_of(&bang);
+    let residual_norm = residual.norm();
+    let s = op.stats.borrow();
+    stats.rhs_evals += s.rhs_evals;
+    stats.integrations += s.integrations;
+    stats.accepted_steps += s.accepted_steps;
+    stats.rejected_steps += s.rejected_steps;
+    stats.events_located += s.events_located;
+    stats.restarts += s.restarts;
+    stats.iterations = iterations;
+    let status = if residual_norm <= opts.tol_residual {
+        Status::Converged
+    } else {
+        Status::NotConverged(match term {
+            Some(TerminationReason::SolverExit(why)) => {
+                format!("{why} (residual norm {residual_norm:.3e})")
+            }
+            Some(TerminationReason::MaxItersReached) => format!(
+                "{iterations} iterations without reaching residual norm {:.1e} (residual norm {residual_norm:.3e})",
+                opts.tol_residual
+            ),
+            other => format!("{other:?} (residual norm {residual_norm:.3e})"),
+        })
+    };
+    // Fly the law again with the state alone for max|ω − δ| and t_f.
+    let law = SwitchingLaw {
+        tau0: bang.tau0,
+        switches_rad: bang.switches.clone(),
+    };
+    let mut st = opts.stepper()?;
+    let flight = propagate::fly(&mut st, &scaled, Spsd { n, a_pmin }, &law)?;
+    stats.add(flight.stats);
+    let a_mm = units.accel_to_mm_s2(a_pmin);
+    let j = match kind {
+        ProblemKind::MinOnTime => -law.on_fraction() * std::f64::consts::TAU,
+        _ => -a_mm,
+    };
+    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let solver_state = res.solver;
+    Ok(Solution {
+        status,
+        problem: kind,
+        dynamics: scaled.dynamics,
+        n,
+        a_pmin,
+        a_pmin_mm_s2: a_mm,
+        lambda0: lam0,
+        law: SwitchingLawOut {
+            tau0: bang.tau0,
+            switches_rad: bang.switches,
+        },
+        j,
+        residual: residual.iter().copied().collect(),
+        residual_norm,
+        jacobian_rank: solver_state.rank,
+        jacobian_size: op.last_rank_size.get(),
+        singular_values: solver_state.singular_values.clone(),
+        flight,
+        admissible_mm_s2: Some(interval),
+        stats,
+    })
+}
