@@ -4,6 +4,7 @@ pub mod case;
 pub mod constants;
 pub mod error;
 pub mod model;
+pub mod ocp;
 pub mod ode;
 pub mod propagate;
 pub mod thrust;
