@@ -7,4 +7,5 @@ pub mod model;
 pub mod ocp;
 pub mod ode;
 pub mod propagate;
+pub mod shoot;
 pub mod thrust;

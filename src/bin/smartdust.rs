@@ -12,6 +12,7 @@ use serde_json::json;
 use smartdust::case::{Case, IntegratorKind};
 use smartdust::error::{CaseError, Error};
 use smartdust::propagate::{self, Flight, Scaled, SwitchingLaw};
+use smartdust::shoot::{self, Solution, SolveOptions, Status};
 use smartdust::thrust::Spsd;
 
 #[derive(Parser)]
@@ -23,6 +24,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Solve the case's optimal-control problem and print the switching law.
+    Solve {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// adams (default, or the case's solver.integrator) or dop853.
+        #[arg(long)]
+        integrator: Option<String>,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fly a given switching law for one revolution and report the terminal residuals.
     Propagate {
         /// Case file (TOML).
@@ -91,6 +103,11 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Solve {
+            case,
+            integrator,
+            json,
+        } => cmd_solve(case, integrator, json),
         Command::Propagate {
             case,
             switches_deg,
@@ -255,5 +272,128 @@ fn print_flight_table(
         f.stats.restarts,
         f.stats.max_order_used,
         wall_ms
+    );
+}
+
+fn cmd_solve(path: PathBuf, integrator: Option<String>, json_out: bool) -> Result<(), Failure> {
+    let mut case = Case::from_path(&path)?;
+    if let Some(s) = integrator {
+        case.solver.integrator = IntegratorKind::parse(&s, "--integrator")?;
+    }
+    let opts = SolveOptions::from_settings(&case.solver);
+    let sol = shoot::solve_with(&case, &opts)?;
+    if json_out {
+        println!("{}", solution_json(&case, &opts, &sol));
+    } else {
+        print_solution_table(&case, &opts, &sol);
+    }
+    match &sol.status {
+        Status::Converged => Ok(()),
+        Status::NotConverged(why) => Err(Failure {
+            code: 3,
+            message: format!("solve did not converge: {why}"),
+        }),
+    }
+}
+
+fn solution_json(case: &Case, opts: &SolveOptions, sol: &Solution) -> serde_json::Value {
+    let law = sol.law.law();
+    json!({
+        "status": sol.status.label(),
+        "command": "solve",
+        "case": case.name,
+        "problem": sol.problem.name(),
+        "dynamics": sol.dynamics.name(),
+        "integrator": opts.integrator.name(),
+        "rtol": opts.ode.rtol,
+        "atol": opts.ode.atol,
+        "tol_residual": opts.tol_residual,
+        "n": sol.n,
+        "a_pmin_mm_s2": sol.a_pmin_mm_s2,
+        "admissible_interval_mm_s2": sol.admissible_mm_s2,
+        "tau0": law.tau0,
+        "switches_deg": law.switches_rad.iter().map(|s| s.to_degrees()).collect::<Vec<_>>(),
+        "on_arcs_deg": arcs_deg(&law),
+        "on_fraction": law.on_fraction(),
+        "J": sol.j,
+        "residual": sol.residual,
+        "residual_norm": sol.residual_norm,
+        "terminal_residual": {
+            "a_over_a0_minus_1": sol.flight.terminal_residual[0],
+            "e_minus_e0": sol.flight.terminal_residual[1],
+            "omega_minus_omega_sun_t_deg": sol.flight.terminal_residual[2],
+        },
+        "max_abs_omega_minus_delta_deg": sol.flight.max_abs_omega_minus_delta_deg,
+        "t_f_days": sol.flight.t_f_days,
+        "lambda0": sol.lambda0,
+        "jacobian_rank": sol.jacobian_rank,
+        "jacobian_size": sol.jacobian_size,
+        "singular_values": sol.singular_values,
+        "stats": {
+            "rhs_evals": sol.stats.rhs_evals,
+            "integrations": sol.stats.integrations,
+            "iterations": sol.stats.iterations,
+            "linear_newton_iterations": sol.stats.linear_newton_iterations,
+            "accepted_steps": sol.stats.accepted_steps,
+            "rejected_steps": sol.stats.rejected_steps,
+            "events_located": sol.stats.events_located,
+            "restarts": sol.stats.restarts,
+            "wall_ms": sol.stats.wall_ms,
+        },
+    })
+}
+
+fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
+    let law = sol.law.law();
+    println!("smartdust solve — {} ({})", case.name, sol.problem.name());
+    println!("  status       : {}", sol.status.label());
+    println!(
+        "  model        : {} dynamics, integrator {}, rtol {:e}, atol {:e}, residual tolerance {:e}",
+        sol.dynamics.name(),
+        opts.integrator.name(),
+        opts.ode.rtol,
+        opts.ode.atol,
+        opts.tol_residual
+    );
+    if let Some([lo, hi]) = sol.admissible_mm_s2 {
+        println!("  admissible   : a_pmin ∈ [a*/n, a*] = [{lo:.6}, {hi:.6}] mm/s² (eq 23, n = {})", sol.n);
+    }
+    println!("  a_pmin       : {:.9} mm/s²", sol.a_pmin_mm_s2);
+    let arcs: Vec<String> = arcs_deg(&law)
+        .iter()
+        .map(|[a, b]| format!("[{a:.6}, {b:.6})"))
+        .collect();
+    println!(
+        "  ECS on (deg) : {}",
+        if arcs.is_empty() { "never".to_string() } else { arcs.join(" ∪ ") }
+    );
+    println!("  on-fraction  : {:.9}", law.on_fraction());
+    println!("  J            : {:.9e}", sol.j);
+    println!(
+        "  residuals    : a/a0−1 {:+.3e}, e−e0 {:+.3e}, ω−Ω⊕t_f {:+.3e} deg; shooting norm {:.3e}",
+        sol.flight.terminal_residual[0],
+        sol.flight.terminal_residual[1],
+        sol.flight.terminal_residual[2],
+        sol.residual_norm
+    );
+    println!("  max |ω − δ|  : {:.6} deg", sol.flight.max_abs_omega_minus_delta_deg);
+    println!("  t_f          : {:.9} days", sol.flight.t_f_days);
+    println!(
+        "  Jacobian     : rank {} of {} (singular values {})",
+        sol.jacobian_rank,
+        sol.jacobian_size,
+        sol.singular_values
+            .iter()
+            .map(|s| format!("{s:.2e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "  work         : {} Gauss-Newton iterations, {} integrations, {} rhs evaluations, {} events, {:.2} ms",
+        sol.stats.iterations,
+        sol.stats.integrations,
+        sol.stats.rhs_evals,
+        sol.stats.events_located,
+        sol.stats.wall_ms
     );
 }

@@ -5,3 +5,4 @@
 //! num-dual automatic differentiation and central differences in `tests/costates/`.
 
 pub mod generated;
+pub mod pmp;

@@ -15,11 +15,13 @@
 //! with the returned [`Stop`]: on a terminal event it may change the right-hand side (a
 //! bang-bang switch) and call [`Stepper::restart`], which clears the multistep history.
 
-// mod adams;
-// mod dop853;
+mod adams;
+mod any;
+mod dop853;
 
-// pub use adams::Adams;
-// pub use dop853::Dop853;
+pub use adams::Adams;
+pub use any::AnyStepper;
+pub use dop853::Dop853;
 
 use thiserror::Error;
 

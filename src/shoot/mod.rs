@@ -110,7 +110,7 @@ pub fn a_star(scaled: &Scaled, opts: &SolveOptions, stats: &mut SolveStats) -> R
         tau0: 0,
         switches_rad: vec![],
     };
-    let mut fly = |a: f64, stats: &mut SolveStats| -> Result<Flight, Error> {
+    let fly = |a: f64, stats: &mut SolveStats| -> Result<Flight, Error> {
         let mut st = opts.stepper()?;
         let f = propagate::fly(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
         stats.add(f.stats);

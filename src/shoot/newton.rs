@@ -8,7 +8,7 @@
 //! Convergence is judged by the residual norm against our own tolerance, never by argmin's
 //! cost-change stop.
 
-use argmin::core::{
+use argmin::core::{State,
     Error as ArgminError, IterState, Jacobian, Operator, Problem, Solver, TerminationReason,
     TerminationStatus, KV,
 };
