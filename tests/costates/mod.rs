@@ -132,7 +132,7 @@ fn run(name: &str, check: impl Fn(&Case) -> Result<f64, TestCaseError>) {
 /// Relative error `|got − want| / max(|want|, floor)`, failing above `rtol`.
 fn rel(what: &str, got: f64, want: f64, floor: f64, rtol: f64) -> Result<f64, TestCaseError> {
     let err = (got - want).abs() / want.abs().max(floor).max(f64::MIN_POSITIVE);
-    if !(err <= rtol) {
+    if err.is_nan() || err > rtol {
         return Err(TestCaseError::fail(format!(
             "{what}: got {got:e}, want {want:e}, floor {floor:e}, rel err {err:e} > {rtol:e}"
         )));
@@ -148,23 +148,18 @@ fn seeded_dual(v: [f64; 5], k: usize) -> [Dual64; 5] {
 
 /// `J[k][v] = ∂f_k/∂var_v` for `var = [a, e, ω, t, A]`, by forward-mode AD of `rates`.
 fn ad_first(d: Dynamics, c: &Case) -> [[f64; 5]; 4] {
-    let mut jac = [[0.0; 5]; 4];
-    for v in 0..5 {
+    let cols: [[f64; 4]; 5] = std::array::from_fn(|v| {
         let s = seeded_dual(c.vars(), v);
-        let f = rates(d, c.nu, [s[0], s[1], s[2], s[3]], s[4], MU, OM);
-        for k in 0..4 {
-            jac[k][v] = f[k].eps;
-        }
-    }
-    jac
+        rates(d, c.nu, [s[0], s[1], s[2], s[3]], s[4], MU, OM).map(|f| f.eps)
+    });
+    std::array::from_fn(|k| std::array::from_fn(|v| cols[v][k]))
 }
 
 /// `T[k][u][v] = ∂²f_k/∂var_u∂var_v`, by hyper-dual AD of `rates`.
 fn ad_second(d: Dynamics, c: &Case) -> [[[f64; 5]; 5]; 4] {
     let vars = c.vars();
-    let mut t = [[[0.0; 5]; 5]; 4];
-    for u in 0..5 {
-        for v in u..5 {
+    let t_uv: [[[f64; 4]; 5]; 5] = std::array::from_fn(|u| {
+        std::array::from_fn(|v| {
             let s: [HyperDual64; 5] = std::array::from_fn(|i| {
                 HyperDual64::new(
                     vars[i],
@@ -173,14 +168,10 @@ fn ad_second(d: Dynamics, c: &Case) -> [[[f64; 5]; 5]; 4] {
                     0.0,
                 )
             });
-            let f = rates(d, c.nu, [s[0], s[1], s[2], s[3]], s[4], MU, OM);
-            for k in 0..4 {
-                t[k][u][v] = f[k].eps1eps2;
-                t[k][v][u] = f[k].eps1eps2;
-            }
-        }
-    }
-    t
+            rates(d, c.nu, [s[0], s[1], s[2], s[3]], s[4], MU, OM).map(|f| f.eps1eps2)
+        })
+    });
+    std::array::from_fn(|k| std::array::from_fn(|u| std::array::from_fn(|v| t_uv[u][v][k])))
 }
 
 /// `Σ_k λ_k g_k` and the magnitude of its terms `Σ_k |λ_k g_k|` (the floor for a
@@ -192,10 +183,12 @@ fn lam_dot(lam: &[f64; 4], g: impl Fn(usize) -> f64) -> (f64, f64) {
     })
 }
 
-/// Floor for entries that are single derivatives (no λ-sum): a tiny fraction of the
-/// largest entry of the same row, so that an entry that is zero up to rounding passes.
+/// Floor for entries that are single derivatives (no λ-sum): `1e-4` of the largest
+/// entry of the same row, i.e. an absolute allowance of `1e-14 ≈ 45 ε` times the row
+/// maximum. An entry much smaller than its row is a cancellation of larger terms, and
+/// both codes round at the level of those terms.
 fn row_floor(row: &[f64]) -> f64 {
-    1e-8 * row.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+    1e-4 * row.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 fn ad_state_rhs(v: &Variant, c: &Case) -> Result<f64, TestCaseError> {
@@ -250,14 +243,15 @@ fn ad_second_order(v: &Variant, c: &Case) -> Result<f64, TestCaseError> {
     let dhx = (v.dh1_dx)(c.nu, &c.x, &c.lam, c.amag, MU, OM);
     let dha = (v.dh1_damag)(c.nu, &c.x, &c.lam, c.amag, MU, OM);
     let mut worst = 0.0f64;
-    // The scale of a whole Hessian row of H, as a floor for entries that vanish.
+    // The scale of a whole Hessian row of H; `1e-4` of it is a floor for entries that
+    // vanish by cancellation (as in `row_floor`).
     let row_scale = |u: usize| {
         (0..5)
             .map(|w| lam_dot(&c.lam, |k| t[k][u][w]).1)
             .fold(0.0f64, f64::max)
     };
     for i in 0..4 {
-        let rs = 1e-8 * row_scale(i);
+        let rs = 1e-4 * row_scale(i);
         for jj in 0..4 {
             let (s, m) = lam_dot(&c.lam, |k| t[k][i][jj]);
             let e = rel(
@@ -279,7 +273,7 @@ fn ad_second_order(v: &Variant, c: &Case) -> Result<f64, TestCaseError> {
         )?;
         worst = worst.max(e);
     }
-    let rs = 1e-8 * row_scale(4);
+    let rs = 1e-4 * row_scale(4);
     for jj in 0..4 {
         let (s, m) = lam_dot(&c.lam, |k| t[k][4][jj]);
         let e = rel(&format!("dh1_dx[{jj}]"), dhx[jj], s, m.max(rs), AD_RTOL)?;
