@@ -101,7 +101,8 @@ impl SwitchingLaw {
 
     /// Fraction of `[0, 2π]` with the ECS on: `−J_ac / 2π` (eq 24).
     pub fn on_fraction(&self) -> f64 {
-        self.on_arcs().iter().map(|(a, b)| b - a).sum::<f64>() / std::f64::consts::TAU
+        let on: f64 = self.on_arcs().iter().map(|(a, b)| b - a).sum();
+        (on + 0.0) / std::f64::consts::TAU
     }
 }
 

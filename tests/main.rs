@@ -1,3 +1,8 @@
 //! The one integration-test binary; each module checks one part against an independent
 //! reference (analytic solutions, automatic differentiation, the seed papers).
+
+mod case;
+mod cli;
 mod costates;
+mod dynamics;
+mod solve;

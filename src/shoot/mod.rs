@@ -456,7 +456,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     stats.add(flight.stats);
     let a_mm = units.accel_to_mm_s2(a_pmin);
     let j = match kind {
-        ProblemKind::MinOnTime => -law.on_fraction() * std::f64::consts::TAU,
+        ProblemKind::MinOnTime => 0.0 - law.on_fraction() * std::f64::consts::TAU,
         _ => -a_mm,
     };
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;

@@ -1,0 +1,147 @@
+//! The SPSD switching-law solver against seed 002's printed numbers (`paper_*`) and
+//! against itself across tolerances and integrators (`regress_*`).
+
+use smartdust::case::{Case, IntegratorKind, ProblemKind};
+use smartdust::model::Dynamics;
+use smartdust::shoot::{solve_with, Solution, SolveOptions, Status};
+
+fn case(name: &str) -> Case {
+    Case::from_path(std::path::Path::new(&format!("cases/{name}.toml"))).unwrap()
+}
+
+fn solve(c: &Case) -> Solution {
+    let s = solve_with(c, &SolveOptions::from_settings(&c.solver)).unwrap();
+    assert_eq!(s.status, Status::Converged, "{:?}", s.status);
+    assert!(s.residual_norm <= 1e-10, "{}", s.residual_norm);
+    s
+}
+
+fn switches_deg(s: &Solution) -> Vec<f64> {
+    s.law.switches_rad.iter().map(|x| x.to_degrees()).collect()
+}
+
+#[test]
+fn paper_a_star_and_min_a_pmin_is_a_star_over_n() {
+    let mut c = case("nominal_min_a_pmin");
+    let mut a_star = None;
+    for k in 0..=5 {
+        let n = 1.0 + 0.2 * k as f64;
+        c.thrust.n = n;
+        let s = solve(&c);
+        // τ ≡ 1 is found, not assumed: no switch, ECS on from the start. (At n = 1 the
+        // ECS changes nothing and S_W ≡ 0, so τ is immaterial.)
+        assert!(s.law.switches_rad.is_empty(), "n = {n}: {:?}", s.law);
+        if n > 1.0 {
+            assert_eq!(s.law.tau0, 1, "n = {n}");
+        }
+        let a = s.a_pmin_mm_s2 * n;
+        let a0 = *a_star.get_or_insert(a);
+        assert!((a - a0).abs() < 1e-9 * a0, "n a_min(n) = {a} vs a* = {a0}");
+        // Rank-deficient shooting Jacobian (a family of costates, one trajectory).
+        assert!(s.jacobian_rank < s.jacobian_size, "rank {}", s.jacobian_rank);
+    }
+    // Eq (21): a* ≈ 0.0974 mm/s² (printed to 3 significant digits).
+    let a = a_star.unwrap();
+    assert!((a - 0.0974).abs() < 5e-5, "a* = {a}");
+}
+
+#[test]
+fn paper_max_a_pmin_is_a_star_with_ecs_off() {
+    let c = case("nominal_max_a_pmin");
+    let s = solve(&c);
+    assert!(s.law.switches_rad.is_empty() && s.law.tau0 == 0, "{:?}", s.law);
+    assert!((s.a_pmin_mm_s2 - 0.0974).abs() < 5e-5, "{}", s.a_pmin_mm_s2);
+    let [lo, hi] = s.admissible_mm_s2.unwrap();
+    assert!((hi - s.a_pmin_mm_s2).abs() < 1e-9 && (lo * 1.8 - hi).abs() < 1e-12);
+}
+
+#[test]
+fn paper_spsd1_law_eq27() {
+    let s = solve(&case("spsd1"));
+    let sw = switches_deg(&s);
+    let printed = [119.6, 151.6, 208.4, 240.4];
+    assert_eq!(s.law.tau0, 0);
+    assert_eq!(sw.len(), 4, "{sw:?}");
+    for (a, b) in sw.iter().zip(printed) {
+        // Printed to 0.1 deg: ours must round to the printed value.
+        assert!((a - b).abs() <= 0.05, "switch {a} vs printed {b}");
+    }
+    // Fig. 9: max |ω − δ| < 0.25 deg.
+    assert!(s.flight.max_abs_omega_minus_delta_deg < 0.25);
+    assert!(s.flight.max_abs_omega_minus_delta_deg > 0.2);
+    // The symmetry about apogee comes out of the solve (it is not imposed).
+    assert!((sw[0] + sw[3] - 360.0).abs() < 1e-6, "{sw:?}");
+    assert!((sw[1] + sw[2] - 360.0).abs() < 1e-6, "{sw:?}");
+    assert_eq!(s.jacobian_rank, 4);
+}
+
+#[test]
+fn regress_spsd1_switches_settled_over_tolerances() {
+    let mut c = case("spsd1");
+    let mut laws = Vec::new();
+    for tol in [1e-11, 1e-12, 1e-13] {
+        c.solver.rtol = tol;
+        c.solver.atol = tol;
+        laws.push(switches_deg(&solve(&c)));
+    }
+    for k in 0..4 {
+        let d = (laws[1][k] - laws[2][k]).abs();
+        assert!(d < 1e-6, "switch {k}: 1e-12 vs 1e-13 differ by {d:e} deg");
+    }
+}
+
+#[test]
+fn regress_spsd1_adams_and_dop853_give_the_same_law() {
+    let mut c = case("spsd1");
+    let a = switches_deg(&solve(&c));
+    c.solver.integrator = IntegratorKind::Dop853;
+    let d = switches_deg(&solve(&c));
+    for k in 0..4 {
+        assert!((a[k] - d[k]).abs() < 1e-6, "switch {k}: {} vs {}", a[k], d[k]);
+    }
+}
+
+#[test]
+fn regress_exact_dynamics_shift_the_law_by_more_than_a_degree() {
+    let p = solve(&case("spsd1"));
+    let e = solve(&case("spsd1_exact"));
+    assert_eq!(e.dynamics, Dynamics::Exact);
+    let (sp, se) = (switches_deg(&p), switches_deg(&e));
+    assert_eq!(se.len(), 4);
+    assert!((sp[0] - se[0]).abs() > 1.0, "{sp:?} vs {se:?}");
+    let (ip, ie) = (p.admissible_mm_s2.unwrap(), e.admissible_mm_s2.unwrap());
+    let rel = (ip[1] - ie[1]).abs() / ip[1];
+    assert!(rel > 5e-3 && rel < 5e-2, "a* paper {} exact {}", ip[1], ie[1]);
+}
+
+#[test]
+fn regress_on_time_map_structures() {
+    // Near a*, a short on-time; near a*/n almost always on. Each solve finds its own
+    // structure from a cold start.
+    let mut c = case("spsd1");
+    let probe = solve(&c);
+    let [lo, hi] = probe.admissible_mm_s2.unwrap();
+    let mut last = 2.0;
+    for frac in [0.05, 0.3, 0.6, 0.9] {
+        c.thrust.a_pmin_mm_s2 = Some(lo + frac * (hi - lo));
+        let s = solve(&c);
+        let f = s.law.law().on_fraction();
+        assert!(f < last, "on-fraction must fall as a_pmin grows: {f} after {last}");
+        assert!(f > 0.0 && f < 1.0);
+        last = f;
+    }
+}
+
+#[test]
+fn regress_not_converged_is_reported() {
+    let c = case("spsd1");
+    let mut o = SolveOptions::from_settings(&c.solver);
+    o.max_iterations = 1;
+    o.tol_residual = 1e-300;
+    let s = solve_with(&c, &o).unwrap();
+    match s.status {
+        Status::NotConverged(why) => assert!(why.contains("residual norm"), "{why}"),
+        Status::Converged => panic!("cannot converge to 1e-300"),
+    }
+    assert_eq!(c.problem, ProblemKind::MinOnTime);
+}
