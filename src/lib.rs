@@ -4,3 +4,4 @@ pub mod analytic;
 pub mod constants;
 pub mod model;
 pub mod ode;
+pub mod plot;

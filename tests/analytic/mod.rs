@@ -316,3 +316,67 @@ fn paper_report_nominal_values_and_tables() {
         assert!(json.get(key).is_some(), "missing key {key}");
     }
 }
+
+/// PNG width and height from the IHDR chunk.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn regress_analytic_figures_are_written_at_full_size() {
+    use smartdust::plot::analytic_figures;
+    let r = report(&PhysicalConstants::default(), &AnalyticCase::default()).unwrap();
+    let dir = std::env::temp_dir().join(format!("smartdust_analytic_{}", std::process::id()));
+    let paths = analytic_figures(&r, &dir).unwrap();
+    let names: Vec<_> = paths
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "g_e0.png",
+            "requirements_vs_ra.png",
+            "dtsp_vs_ra.png",
+            "requirements_vs_dtsp.png"
+        ]
+    );
+    for p in &paths {
+        let (w, h) = png_size(p);
+        assert!(w >= 1200 && h >= 800, "{}: {w}x{h}", p.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn regress_plot_rejects_bad_data_with_the_path() {
+    use smartdust::plot::{palette, LineChart, Series};
+    let path = std::env::temp_dir().join(format!("smartdust_bad_{}.png", std::process::id()));
+    let mut c = LineChart::new("bad", "x (–)", "y (–)");
+    c.series.push(Series::line(
+        "nan",
+        vec![(0.0, 1.0), (1.0, f64::NAN)],
+        palette::BLUE,
+    ));
+    let err = c.render_png(&path, 1200, 800).unwrap_err();
+    assert_eq!(err.path, path);
+    assert!(err.what.contains("non-finite"), "{err}");
+    let empty = LineChart::new("empty", "x", "y");
+    assert!(empty
+        .render_png(&path, 1200, 800)
+        .unwrap_err()
+        .what
+        .contains("no data"));
+    let missing = std::env::temp_dir().join("smartdust_no_such_dir/x.png");
+    c.series[0].points[1].1 = 2.0;
+    assert!(c.render_png(&missing, 1200, 800).is_err());
+    assert!(!path.exists());
+}
