@@ -146,12 +146,12 @@ fn paper_fit_eq36_abs_error_claim_fails_near_e0_0_9() {
 fn paper_eq39_nominal_orbit_is_0_096_mm_s2() {
     let a0 = 17.0 * RE;
     let a = a_pmin_max_eq39(a0, E0_NOMINAL, MU, OMEGA_SUN_RAD_S).unwrap();
-    // Closed form: (2/3) Ω e0 √(μ/a0)/√(1 − e0²) = 0.095998 mm/s².
+    // Closed form: (2/3) Ω e0 √(μ/a0)/√(1 − e0²) = 0.0959979 mm/s².
     let closed = 2.0 / 3.0 * OMEGA_SUN_RAD_S * E0_NOMINAL * (MU / a0).sqrt()
         / (1.0 - E0_NOMINAL * E0_NOMINAL).sqrt()
         * 1e6;
     assert!(rel(a, closed) < 1e-14);
-    assert!((a - 0.095_998_1).abs() < 1e-6, "eq (39) = {a}");
+    assert!((a - 0.095_997_860_954).abs() < 1e-11, "eq (39) = {a}");
     // The paper prints ≈ 0.096 (two significant figures).
     assert!((a - 0.096).abs() < 5e-4);
     // With the fit (36) at e0 = 12/34 the fit is almost exact there (ΔG ≈ −5.5e-4).
@@ -292,6 +292,7 @@ fn paper_report_nominal_values_and_tables() {
         .unwrap();
     let growth = last.a_pmin_min_eq41_mm_s2 / at23.a_pmin_min_eq41_mm_s2 - 1.0;
     assert!((growth - 0.26).abs() < 0.01, "growth {growth}");
+    assert!((growth - 0.262_476).abs() < 1e-5, "growth {growth}");
     assert!(rel(at23.a_pmin_max_eq39_mm_s2, r.a_pmin_max_eq39_mm_s2) < 1e-14);
     // Monotone sweeps (Figs 11 and 12).
     for w in r.ra_sweep.windows(2) {
@@ -379,4 +380,67 @@ fn regress_plot_rejects_bad_data_with_the_path() {
     c.series[0].points[1].1 = 2.0;
     assert!(c.render_png(&missing, 1200, 800).is_err());
     assert!(!path.exists());
+}
+
+#[test]
+fn regress_plot_helper_draws_every_element_kind() {
+    use smartdust::plot::*;
+    let mut c = LineChart::new("every kind", "ν (deg)", "τ (–)");
+    let nu: Vec<f64> = (0..=36).map(|i| 10.0 * i as f64).collect();
+    let tau: Vec<(f64, f64)> = nu
+        .iter()
+        .map(|&v| (v, f64::from(u8::from((120.0..240.0).contains(&v)))))
+        .collect();
+    c.series
+        .push(Series::line("τ(ν) step", tau, palette::BLUE).step());
+    let kinds = [
+        Marker::Circle,
+        Marker::Ring,
+        Marker::Square,
+        Marker::Triangle,
+        Marker::Cross,
+    ];
+    for (k, m) in kinds.into_iter().enumerate() {
+        let y = 0.1 + 0.15 * k as f64;
+        let pts: Vec<(f64, f64)> = nu.iter().step_by(6).map(|&v| (v, y)).collect();
+        let s = if k % 2 == 0 {
+            Series::line(format!("{m:?}"), pts, palette::RED).markers(m)
+        } else {
+            Series::line(format!("{m:?}"), pts, palette::GREEN).line_markers(m)
+        };
+        c.series.push(s);
+    }
+    c.series
+        .push(Series::line("dashed", vec![(0.0, 0.5), (360.0, 0.9)], palette::GREY).dashed());
+    c.bands.push(Band {
+        name: "band".into(),
+        points: nu.iter().map(|&v| (v, 0.2, 0.4)).collect(),
+        color: palette::PURPLE,
+        opacity: 0.2,
+    });
+    c.ref_lines
+        .push(RefLine::vertical(180.0, "apogee", palette::BLACK).place(LabelPlace::BottomLeft));
+    c.ref_lines
+        .push(RefLine::horizontal(0.5, "half", palette::BLACK));
+    c.annotations.push(Annotation {
+        at: (90.0, 0.7),
+        text: "note".into(),
+        offset_px: (8, 8),
+        color: palette::BROWN,
+    });
+    c.legend = LegendPos::MiddleRight;
+    let mut fig = Figure::stacked(vec![c.clone(), c], vec![2.0, 1.0]);
+    fig.title = Some("plot helper smoke test".into());
+    let path = std::env::temp_dir().join(format!("smartdust_kinds_{}.png", std::process::id()));
+    fig.render_png(&path, 1200, 1000).unwrap();
+    assert_eq!(png_size(&path), (1200, 1000));
+    if std::env::var_os("SMARTDUST_KEEP_PNG").is_none() {
+        std::fs::remove_file(&path).unwrap();
+    }
+    fig.row_weights = vec![1.0];
+    assert!(fig
+        .render_png(&path, 1200, 1000)
+        .unwrap_err()
+        .what
+        .contains("row_weights"));
 }
