@@ -1,11 +1,13 @@
 #![doc = include_str!("../README.md")]
 
+pub mod analytic;
 pub mod case;
 pub mod constants;
 pub mod error;
 pub mod model;
 pub mod ocp;
 pub mod ode;
+pub mod plot;
 pub mod propagate;
 pub mod shoot;
 pub mod thrust;

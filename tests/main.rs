@@ -1,6 +1,7 @@
 //! The one integration-test binary; each module checks one part against an independent
 //! reference (analytic solutions, automatic differentiation, the seed papers).
 
+mod analytic;
 mod case;
 mod cli;
 mod costates;
