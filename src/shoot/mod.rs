@@ -44,6 +44,17 @@ pub struct SolveOptions {
     pub fd_step: f64,
     /// Cap on the number of switches in one revolution (chattering guard).
     pub max_switches: usize,
+    /// Start the shooting from these costates (continuation) instead of the cold start.
+    pub warm_start: Option<WarmStart>,
+    /// `a*` in L/T² if already known for this orbit (it does not depend on `n`).
+    pub a_star_hint: Option<f64>,
+}
+
+/// Initial costates and `a_pmin` (L/T²) from a neighbouring solution.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WarmStart {
+    pub lambda0: [f64; 4],
+    pub a_pmin: f64,
 }
 
 impl SolveOptions {
@@ -57,6 +68,8 @@ impl SolveOptions {
             n_grid: 2001,
             fd_step: 1e-7,
             max_switches: 40,
+            warm_start: None,
+            a_star_hint: None,
         }
     }
     fn stepper(&self) -> Result<AnyStepper, Error> {
@@ -184,6 +197,8 @@ pub struct Solution {
     pub flight: Flight,
     /// `[a*/n, a*]` in mm/s² (eq 23) when it was computed.
     pub admissible_mm_s2: Option<[f64; 2]>,
+    /// `a*` in L/T² for this orbit.
+    pub a_star: f64,
     pub stats: SolveStats,
 }
 
@@ -192,6 +207,16 @@ pub struct Solution {
 pub struct SwitchingLawOut {
     pub tau0: u8,
     pub switches_rad: Vec<f64>,
+}
+
+impl Solution {
+    /// Costates and `a_pmin` to warm-start a neighbouring solve.
+    pub fn warm_start(&self) -> WarmStart {
+        WarmStart {
+            lambda0: self.lambda0,
+            a_pmin: self.a_pmin,
+        }
+    }
 }
 
 impl SwitchingLawOut {
@@ -211,6 +236,139 @@ struct BangFlight {
     switches: Vec<f64>,
 }
 
+/// One point of a sampled solution (for plots and tables).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sample {
+    pub nu_deg: f64,
+    pub tau: f64,
+    pub a_over_a0: f64,
+    pub e_over_e0: f64,
+    pub omega_deg: f64,
+    pub delta_deg: f64,
+    pub omega_minus_delta_deg: f64,
+    /// Switching function `S_W` (eq 19); τ = 1 where it exceeds `threshold`
+    /// (for max a_pmin, where it is below).
+    pub s_w: f64,
+    pub threshold: f64,
+}
+
+/// Flies the bang-bang state–costate system from `λ(0) = lam0`, switching at the located
+/// roots of the switching function. With `samples = Some((grid, out))`, the solution is
+/// sampled on the increasing `ν` grid (rad) with dense output.
+fn fly_bang(
+    mut sys: PmpSystem,
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    lam0: [f64; 4],
+    mut samples: Option<(&[f64], &mut Vec<Sample>)>,
+) -> (Result<BangFlight, Error>, Option<Stats>) {
+    if !(sys.a_pmin > 0.0) || !lam0.iter().all(|l| l.is_finite()) {
+        let why = format!("unphysical iterate a_pmin = {:e}", sys.a_pmin);
+        return (Err(Error::Other(why)), None);
+    }
+    let mut y0 = [0.0; DIM];
+    y0[..4].copy_from_slice(&scaled.x0());
+    y0[4..8].copy_from_slice(&lam0);
+    y0[8] = 1.0; // λ_ap(ν0) = 1, eq (20)
+    let tau0 = u8::from(sys.switch_indicator(0.0, &y0) > 0.0);
+    sys.control = Control::Bang(tau0);
+    let mut st = match opts.stepper() {
+        Ok(s) => s,
+        Err(e) => return (Err(e), None),
+    };
+    if let Err(e) = st.restart(&sys, 0.0, &y0) {
+        return (Err(e.into()), None);
+    }
+    let mut switches = Vec::new();
+    let mut tau = tau0;
+    let mut next_sample = 0;
+    let mut buf = [0.0; DIM];
+    let threshold = if sys.problem == ProblemKind::MinOnTime { 1.0 } else { 0.0 };
+    let mut take_samples = |st: &AnyStepper, sys: &PmpSystem, upto: f64| {
+        if let Some((grid, out)) = samples.as_mut() {
+            while next_sample < grid.len() && grid[next_sample] <= upto {
+                let nu = grid[next_sample];
+                st.interpolate(nu, &mut buf);
+                let delta = scaled.om * buf[3];
+                out.push(Sample {
+                    nu_deg: nu.to_degrees(),
+                    tau: sys.tau(nu, &buf),
+                    a_over_a0: buf[0],
+                    e_over_e0: buf[1] / scaled.e0,
+                    omega_deg: buf[2].to_degrees(),
+                    delta_deg: delta.to_degrees(),
+                    omega_minus_delta_deg: (buf[2] - delta).to_degrees(),
+                    s_w: sys.switching_function(nu, &buf),
+                    threshold,
+                });
+                next_sample += 1;
+            }
+        }
+    };
+    let result = loop {
+        match st.step(&sys, std::f64::consts::TAU) {
+            Ok(Stop::Reached) => {
+                take_samples(&st, &sys, f64::INFINITY);
+                break Ok(());
+            }
+            Ok(Stop::Event(hit)) => {
+                take_samples(&st, &sys, hit.t);
+                switches.push(hit.t);
+                if switches.len() > opts.max_switches {
+                    break Err(Error::Other(format!(
+                        "more than {} switches in one revolution (chattering)",
+                        opts.max_switches
+                    )));
+                }
+                tau = 1 - tau;
+                sys.control = Control::Bang(tau);
+                if let Err(e) = st.restart(&sys, hit.t, &hit.y) {
+                    break Err(e.into());
+                }
+            }
+            Ok(Stop::Step) => {
+                let t = st.t();
+                take_samples(&st, &sys, t);
+            }
+            Err(e) => break Err(e.into()),
+        }
+    };
+    let stats = st.stats();
+    let out = result.map(|()| {
+        let mut y_f = [0.0; DIM];
+        y_f.copy_from_slice(st.y());
+        BangFlight {
+            y_f,
+            tau0,
+            switches,
+        }
+    });
+    (out, Some(stats))
+}
+
+/// Samples a solved law on `n_points` values of `ν` over `[0, 2π]`, including the
+/// switching function: the Figs 7–9 of seed 002.
+pub fn sample(case: &Case, sol: &Solution, n_points: usize) -> Result<Vec<Sample>, Error> {
+    let scaled = Scaled::from_case(case);
+    let opts = SolveOptions::from_settings(&case.solver);
+    let sys = PmpSystem {
+        dynamics: scaled.dynamics,
+        problem: sol.problem,
+        om: scaled.om,
+        n: sol.n,
+        a_pmin: sol.a_pmin,
+        control: Control::Bang(0),
+    };
+    let m = n_points.max(2);
+    let grid: Vec<f64> = (0..m)
+        .map(|j| std::f64::consts::TAU * j as f64 / (m - 1) as f64)
+        .collect();
+    let mut out = Vec::with_capacity(m);
+    let (r, _) = fly_bang(sys, &scaled, &opts, sol.lambda0, Some((&grid, &mut out)));
+    r?;
+    Ok(out)
+}
+
 /// The shooting operator: unknowns (scaled) → residuals (scaled).
 struct ShootOp<'a> {
     base: PmpSystem,
@@ -222,6 +380,8 @@ struct ShootOp<'a> {
     lambda_scale: f64,
     stats: RefCell<SolveStats>,
     last_rank_size: Cell<usize>,
+    /// The last `(u, r(u))` evaluated, so the Jacobian does not fly its base point again.
+    last: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
 }
 
 impl ShootOp<'_> {
@@ -236,51 +396,13 @@ impl ShootOp<'_> {
     }
 
     fn fly(&self, lam0: [f64; 4], a_pmin: f64) -> Result<BangFlight, Error> {
-        if !(a_pmin > 0.0) || !lam0.iter().all(|l| l.is_finite()) {
-            return Err(Error::Other(format!("unphysical iterate a_pmin = {a_pmin:e}")));
-        }
         let mut sys = self.base;
         sys.a_pmin = a_pmin;
-        let mut y0 = [0.0; DIM];
-        y0[..4].copy_from_slice(&self.scaled.x0());
-        y0[4..8].copy_from_slice(&lam0);
-        y0[8] = 1.0; // λ_ap(ν0) = 1, eq (20)
-        let tau0 = u8::from(sys.switch_indicator(0.0, &y0) > 0.0);
-        sys.control = Control::Bang(tau0);
-        let mut st = self.opts.stepper()?;
-        st.restart(&sys, 0.0, &y0)?;
-        let mut switches = Vec::new();
-        let mut tau = tau0;
-        let result = loop {
-            match st.advance(&sys, std::f64::consts::TAU) {
-                Ok(Stop::Reached) => break Ok(()),
-                Ok(Stop::Event(hit)) => {
-                    switches.push(hit.t);
-                    if switches.len() > self.opts.max_switches {
-                        break Err(Error::Other(format!(
-                            "more than {} switches in one revolution (chattering)",
-                            self.opts.max_switches
-                        )));
-                    }
-                    tau = 1 - tau;
-                    sys.control = Control::Bang(tau);
-                    if let Err(e) = st.restart(&sys, hit.t, &hit.y) {
-                        break Err(e.into());
-                    }
-                }
-                Ok(Stop::Step) => continue,
-                Err(e) => break Err(e.into()),
-            }
-        };
-        self.stats.borrow_mut().add(st.stats());
-        result?;
-        let mut y_f = [0.0; DIM];
-        y_f.copy_from_slice(st.y());
-        Ok(BangFlight {
-            y_f,
-            tau0,
-            switches,
-        })
+        let (result, st) = fly_bang(sys, self.scaled, self.opts, lam0, None);
+        if let Some(st) = st {
+            self.stats.borrow_mut().add(st);
+        }
+        result
     }
 
     fn residual_of(&self, f: &BangFlight) -> DVector<f64> {
@@ -304,9 +426,16 @@ impl Operator for ShootOp<'_> {
     type Param = DVector<f64>;
     type Output = DVector<f64>;
     fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
+        if let Some((lu, lr)) = self.last.borrow().as_ref() {
+            if lu == u {
+                return Ok(lr.clone());
+            }
+        }
         let (lam0, a) = self.unpack(u);
         let f = self.fly(lam0, a)?;
-        Ok(self.residual_of(&f))
+        let r = self.residual_of(&f);
+        *self.last.borrow_mut() = Some((u.clone(), r.clone()));
+        Ok(r)
     }
 }
 
@@ -316,6 +445,8 @@ impl Jacobian for ShootOp<'_> {
     fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
         let r0 = self.apply(u)?;
         let n = u.len();
+        // Perturbed flights must not replace the cached base point.
+        let base = self.last.borrow().clone();
         let mut jac = DMatrix::zeros(r0.len(), n);
         for j in 0..n {
             let h = self.opts.fd_step * u[j].abs().max(1.0);
@@ -324,6 +455,7 @@ impl Jacobian for ShootOp<'_> {
             let rp = self.apply(&up)?;
             jac.set_column(j, &((rp - &r0) / h));
         }
+        *self.last.borrow_mut() = base;
         self.last_rank_size.set(n);
         Ok(jac)
     }
@@ -342,8 +474,10 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let n = case.thrust.n;
     let kind = case.problem;
     let mut stats = SolveStats::default();
-    let adm = a_star(&scaled, opts, &mut stats)?;
-    let a_star_v = adm.a_star;
+    let a_star_v = match opts.a_star_hint {
+        Some(a) => a,
+        None => a_star(&scaled, opts, &mut stats)?.a_star,
+    };
     let interval = [
         units.accel_to_mm_s2(a_star_v / n),
         units.accel_to_mm_s2(a_star_v),
@@ -371,12 +505,24 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         ProblemKind::MinAPmin => (a_star_v / n, a_star_v),
         ProblemKind::MaxAPmin => (a_star_v, a_star_v),
     };
-    // Cold start: linearise about the constant thrust a* (which meets ψ₃ already).
-    let mut st = opts.stepper()?;
-    let sens = linear::sensitivity(&mut st, scaled.dynamics, scaled.e0, scaled.om, a_ref, opts.n_grid)?;
-    stats.add(sens.stats);
-    let guess = linear::solve_linear(&sens, kind, n, a_fixed)?;
-    stats.linear_newton_iterations = guess.newton_iterations;
+    let guess = match opts.warm_start {
+        Some(w) => WarmStart {
+            lambda0: w.lambda0,
+            a_pmin: if kind == ProblemKind::MinOnTime { a_fixed } else { w.a_pmin },
+        },
+        None => {
+            // Cold start: linearise about the constant thrust a* (which meets ψ₃ already).
+            let mut st = opts.stepper()?;
+            let sens = linear::sensitivity(&mut st, scaled.dynamics, scaled.e0, scaled.om, a_ref, opts.n_grid)?;
+            stats.add(sens.stats);
+            let g = linear::solve_linear(&sens, kind, n, a_fixed)?;
+            stats.linear_newton_iterations = g.newton_iterations;
+            WarmStart {
+                lambda0: g.lambda0,
+                a_pmin: g.a_pmin,
+            }
+        }
+    };
     let lambda_scale = guess.lambda0.iter().fold(0.0_f64, |m, l| m.max(l.abs())).max(1.0);
     let mut scale = vec![lambda_scale; 4];
     let with_a = kind != ProblemKind::MinOnTime;
@@ -398,6 +544,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         lambda_scale,
         stats: RefCell::new(SolveStats::default()),
         last_rank_size: Cell::new(0),
+        last: RefCell::new(None),
     };
     let mut u0: Vec<f64> = guess.lambda0.iter().map(|l| l / lambda_scale).collect();
     if with_a {
@@ -481,6 +628,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         singular_values: solver_state.singular_values.clone(),
         flight,
         admissible_mm_s2: Some(interval),
+        a_star: a_star_v,
         stats,
     })
 }
