@@ -130,20 +130,28 @@ pub fn a_star(scaled: &Scaled, opts: &SolveOptions, stats: &mut SolveStats) -> R
         Ok(f)
     };
     let psi = |f: &Flight| f.x_f[2] - scaled.om * f.x_f[3];
-    // ω(2π) is nearly linear in a: start from a = 0 (ω stays 0) and a first guess.
+    // ω(2π) − Ω⊕ t(2π) is nearly linear in a: the secant starts from a = 0 (ω stays 0,
+    // t = 2π) and from the analytic estimate of eq (39) in canonical units.
+    let e0 = scaled.e0;
+    let a39 = std::f64::consts::TAU * scaled.om * e0
+        / (crate::analytic::g_exact(e0) * (1.0 - e0 * e0).powi(2));
     let (mut a0, mut f0) = (0.0, -scaled.om * std::f64::consts::TAU);
-    let mut a1 = 3e-3;
+    let mut a1 = a39;
     let mut fl = fly(a1, stats)?;
     let mut f1 = psi(&fl);
     let mut it = 1;
-    while f1.abs() > 1e-15 && it < 20 {
+    while it < 12 {
         let a2 = a1 - f1 * (a1 - a0) / (f1 - f0);
+        if !a2.is_finite() {
+            break;
+        }
         (a0, f0) = (a1, f1);
         a1 = a2;
         fl = fly(a1, stats)?;
         f1 = psi(&fl);
         it += 1;
-        if (a1 - a0).abs() <= 1e-15 * a1.abs() {
+        // Converged when the update is at the level of the integration error.
+        if (a1 - a0).abs() <= 1e-11 * a1.abs() || f1.abs() < 1e-14 {
             break;
         }
     }
