@@ -65,7 +65,7 @@ impl SolveOptions {
             tol_residual: 1e-10,
             max_iterations: 40,
             rank_rtol: 1e-7,
-            n_grid: 2001,
+            n_grid: 721,
             fd_step: 1e-7,
             max_switches: 40,
             warm_start: None,
