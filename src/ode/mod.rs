@@ -15,11 +15,12 @@
 //! with the returned [`Stop`]: on a terminal event it may change the right-hand side (a
 //! bang-bang switch) and call [`Stepper::restart`], which clears the multistep history.
 
-// mod adams;
-// mod dop853;
+mod adams;
+mod dop853;
+mod events;
 
-// pub use adams::Adams;
-// pub use dop853::Dop853;
+pub use adams::Adams;
+pub use dop853::Dop853;
 
 use thiserror::Error;
 
@@ -132,6 +133,22 @@ impl Options {
         }
         if !(1..=12).contains(&self.max_order) {
             return bad("max_order", "in 1..=12", self.max_order as f64);
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", ">= 1", 0.0);
+        }
+        if let Some(h) = self.h_init {
+            if !(h.is_finite() && h > 0.0) {
+                return bad("h_init", "> 0 and finite", h);
+            }
+        }
+        if let Some((h, k)) = self.fixed {
+            if !(h.is_finite() && h > 0.0) {
+                return bad("fixed.0 (step)", "> 0 and finite", h);
+            }
+            if !(1..=12).contains(&k) {
+                return bad("fixed.1 (order)", "in 1..=12", k as f64);
+            }
         }
         Ok(())
     }
