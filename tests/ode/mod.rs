@@ -139,3 +139,320 @@ fn analytic_kepler_adams() {
     assert!(pos_a <= 1e-9 && en_a <= 1e-9);
     assert!(a.stats().max_order_used >= 10);
 }
+
+/// `y' = cos t` with `y(t0) = sin t0`: `y = sin t`; event `g = y` (roots at `nπ`).
+struct SineEvents {
+    spec: EventSpec,
+}
+impl OdeSystem for SineEvents {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, _y: &[f64], dy: &mut [f64]) {
+        dy[0] = t.cos();
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, _t: f64, y: &[f64]) -> f64 {
+        y[0]
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        self.spec
+    }
+}
+
+fn log_times<T: Stepper>(s: &T) -> Vec<f64> {
+    s.event_log().iter().map(|h| h.t).collect()
+}
+
+fn assert_roots(found: &[f64], exact: &[f64]) {
+    assert_eq!(found.len(), exact.len(), "found {found:?}, expected {exact:?}");
+    for (f, e) in found.iter().zip(exact) {
+        assert!((f - e).abs() <= 1e-12 * e.abs(), "root {f} vs {e}: {:e}", (f - e) / e);
+    }
+}
+
+fn sine_log(dir: Direction, t0: f64, t1: f64) -> Vec<f64> {
+    let sys = SineEvents {
+        spec: EventSpec {
+            direction: dir,
+            terminal: false,
+        },
+    };
+    let mut s = Adams::new(Options::with_tol(1e-12)).unwrap();
+    s.restart(&sys, t0, &[t0.sin()]).unwrap();
+    assert_eq!(s.advance(&sys, t1).unwrap(), Stop::Reached);
+    assert_eq!(s.stats().events_located, s.event_log().len());
+    log_times(&s)
+}
+
+#[test]
+fn analytic_adams_event_directions() {
+    let (t0, t1) = (0.5, 10.0);
+    assert_roots(&sine_log(Direction::Either, t0, t1), &[PI, 2.0 * PI, 3.0 * PI]);
+    assert_roots(&sine_log(Direction::Rising, t0, t1), &[2.0 * PI]);
+    assert_roots(&sine_log(Direction::Falling, t0, t1), &[PI, 3.0 * PI]);
+}
+
+#[test]
+fn analytic_adams_events_backward() {
+    assert_roots(&sine_log(Direction::Either, 10.0, 0.5), &[3.0 * PI, 2.0 * PI, PI]);
+    // Backward in t a rising crossing of g(t) is a falling one in the direction of travel:
+    // `Rising` means g goes from negative to positive as the integration proceeds.
+    assert_roots(&sine_log(Direction::Rising, 10.0, 0.5), &[3.0 * PI, PI]);
+}
+
+/// `y' = 1`, event `g = (y − 0.4)(y − 0.6)`: two roots inside one step.
+struct TwoClose;
+impl OdeSystem for TwoClose {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+        dy[0] = 1.0;
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, _t: f64, y: &[f64]) -> f64 {
+        (y[0] - 0.4) * (y[0] - 0.6)
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        EventSpec {
+            direction: Direction::Either,
+            terminal: false,
+        }
+    }
+}
+
+#[test]
+fn analytic_adams_two_roots_in_one_step() {
+    let opts = Options {
+        h_init: Some(1.0),
+        ..Options::with_tol(1e-10)
+    };
+    let mut s = Adams::new(opts).unwrap();
+    s.restart(&TwoClose, 0.0, &[0.0]).unwrap();
+    assert_eq!(s.advance(&TwoClose, 1.0).unwrap(), Stop::Reached);
+    assert_eq!(s.stats().accepted_steps, 1);
+    assert_roots(&log_times(&s), &[0.4, 0.6]);
+}
+
+#[test]
+fn analytic_adams_terminal_event_no_retrigger() {
+    let sys = SineEvents {
+        spec: EventSpec {
+            direction: Direction::Falling,
+            terminal: true,
+        },
+    };
+    let mut s = Adams::new(Options::with_tol(1e-12)).unwrap();
+    s.restart(&sys, 0.5, &[0.5f64.sin()]).unwrap();
+    let Stop::Event(hit) = s.advance(&sys, 12.0).unwrap() else {
+        panic!("no event")
+    };
+    assert_roots(&[hit.t], &[PI]);
+    assert_eq!((s.t(), s.y()[0]), (hit.t, hit.y[0]));
+    assert!(hit.y[0].abs() < 1e-12);
+    // Continuing without an explicit restart restarts at the root and finds the next one.
+    let Stop::Event(next) = s.advance(&sys, 12.0).unwrap() else {
+        panic!("no second event")
+    };
+    assert_roots(&[next.t], &[3.0 * PI]);
+    assert_eq!(s.stats().restarts, 1);
+    assert_eq!(s.stats().events_located, 2);
+    // An explicit restart a hair before the root (g still slightly positive) must not
+    // report the root just handled either.
+    let t_before = next.t * (1.0 - 2.0 * f64::EPSILON);
+    s.restart(&sys, t_before, &[t_before.sin()]).unwrap();
+    assert_eq!(s.order(), 1);
+    assert_eq!(s.advance(&sys, 12.0).unwrap(), Stop::Reached);
+    assert_eq!(s.stats().restarts, 2);
+}
+
+/// Forced oscillator `y'' = −y + F` with `F = 0` before `t_j` and `F = 1` after; the mode
+/// flag is flipped by the driving loop at a terminal event `g = t − t_j`.
+struct Jump {
+    t_j: f64,
+    forced: Cell<bool>,
+}
+impl OdeSystem for Jump {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[1];
+        dy[1] = -y[0] + if self.forced.get() { 1.0 } else { 0.0 };
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, t: f64, _y: &[f64]) -> f64 {
+        t - self.t_j
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        EventSpec {
+            direction: Direction::Rising,
+            terminal: true,
+        }
+    }
+}
+
+fn jump_exact(t_j: f64, t: f64) -> [f64; 2] {
+    // y = cos t before t_j; after: y = 1 + A cos(t − t_j) + B sin(t − t_j).
+    let (a, b) = (t_j.cos() - 1.0, -t_j.sin());
+    let s = t - t_j;
+    [1.0 + a * s.cos() + b * s.sin(), -a * s.sin() + b * s.cos()]
+}
+
+#[test]
+fn analytic_adams_restart_at_discontinuity() {
+    let t_j = 2.3;
+    let t_end = 9.0;
+    let sys = Jump {
+        t_j,
+        forced: Cell::new(false),
+    };
+    let mut s = Adams::new(Options::with_tol(1e-12)).unwrap();
+    s.restart(&sys, 0.0, &[1.0, 0.0]).unwrap();
+    let Stop::Event(hit) = s.advance(&sys, t_end).unwrap() else {
+        panic!("jump not detected")
+    };
+    assert!((hit.t - t_j).abs() <= 4.0 * f64::EPSILON * t_j);
+    assert!(s.order() > 4, "order before the jump {}", s.order());
+    sys.forced.set(true);
+    s.restart(&sys, hit.t, &hit.y).unwrap();
+    assert_eq!(s.order(), 1);
+    assert_eq!(s.stats().restarts, 1);
+    assert_eq!(s.advance(&sys, t_end).unwrap(), Stop::Reached);
+
+    // A fresh integrator started at the jump gives the same result: no history survives.
+    let mut fresh = Adams::new(Options::with_tol(1e-12)).unwrap();
+    fresh.restart(&sys, hit.t, &hit.y).unwrap();
+    assert_eq!(fresh.advance(&sys, t_end).unwrap(), Stop::Reached);
+    for (a, b) in s.y().iter().zip(fresh.y()) {
+        assert!((a - b).abs() <= 1e-13, "{a} vs {b}");
+    }
+    let ex = jump_exact(t_j, t_end);
+    for (a, e) in s.y().iter().zip(&ex) {
+        assert!((a - e).abs() <= 1e-10, "{a} vs exact {e}");
+    }
+}
+
+#[test]
+fn analytic_adams_dense_output_inside_step() {
+    let e = 0.35;
+    let y0 = kepler_exact(e, 0.0);
+    let mut s = Adams::new(Options::with_tol(1e-12)).unwrap();
+    s.restart(&Kepler, 0.0, &y0).unwrap();
+    let mut worst = 0.0f64;
+    let mut out = [0.0; 4];
+    while s.t() < 7.0 {
+        s.step(&Kepler, 7.0).unwrap();
+        if s.t() < 1.0 {
+            continue;
+        }
+        let (a, b) = (s.t_prev(), s.t());
+        for j in 1..10 {
+            let t = a + (b - a) * j as f64 / 10.0;
+            s.interpolate(t, &mut out);
+            let ex = kepler_exact(e, t);
+            for c in 0..4 {
+                worst = worst.max((out[c] - ex[c]).abs());
+            }
+        }
+    }
+    println!("dense output: worst error {worst:.3e}");
+    assert!(worst < 1e-10, "dense output error {worst:e}");
+}
+
+/// `y' = sqrt(1 − t)`: NaN past `t = 1`.
+struct SqrtRhs;
+impl OdeSystem for SqrtRhs {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, _y: &[f64], dy: &mut [f64]) {
+        dy[0] = (1.0 - t).sqrt();
+    }
+}
+
+/// `y' = y²`, `y(0) = 1`: blows up at `t = 1`.
+struct BlowUp;
+impl OdeSystem for BlowUp {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        dy[0] = y[0] * y[0];
+    }
+}
+
+#[test]
+fn regress_adams_errors() {
+    let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
+    s.restart(&SqrtRhs, 0.0, &[0.0]).unwrap();
+    let err = s.advance(&SqrtRhs, 2.0).unwrap_err();
+    assert!(matches!(err, OdeError::NonFinite { t } if t > 1.0), "{err:?}");
+
+    let opts = Options {
+        max_steps: 10,
+        ..Options::with_tol(1e-12)
+    };
+    let mut s = Adams::new(opts).unwrap();
+    s.restart(&Kepler, 0.0, &kepler_exact(0.35, 0.0)).unwrap();
+    let err = s.advance(&Kepler, 10.0).unwrap_err();
+    assert!(matches!(err, OdeError::MaxSteps { max_steps: 10, .. }), "{err:?}");
+
+    let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
+    s.restart(&BlowUp, 0.0, &[1.0]).unwrap();
+    let err = s.advance(&BlowUp, 2.0).unwrap_err();
+    println!("blow-up: {err:?}");
+    assert!(
+        matches!(err, OdeError::StepTooSmall { t, .. } if (t - 1.0).abs() < 1e-3)
+            || matches!(err, OdeError::NonFinite { t } if (t - 1.0).abs() < 1e-3),
+        "{err:?}"
+    );
+
+    let bad = |o: Options| match Adams::new(o) {
+        Err(OdeError::BadOption { field, .. }) => field,
+        other => panic!("accepted: {other:?}"),
+    };
+    assert_eq!(bad(Options::with_tol(-1.0)), "rtol");
+    assert_eq!(
+        bad(Options {
+            atol: f64::NAN,
+            ..Options::default()
+        }),
+        "atol"
+    );
+    assert_eq!(
+        bad(Options {
+            max_order: 13,
+            ..Options::default()
+        }),
+        "max_order"
+    );
+    assert_eq!(
+        bad(Options {
+            h_max: 0.0,
+            ..Options::default()
+        }),
+        "h_max"
+    );
+    assert_eq!(
+        bad(Options {
+            fixed: Some((0.1, 0)),
+            ..Options::default()
+        }),
+        "fixed.1 (order)"
+    );
+    assert_eq!(
+        bad(Options {
+            h_init: Some(-1.0),
+            ..Options::default()
+        }),
+        "h_init"
+    );
+}
