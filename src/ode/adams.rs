@@ -19,8 +19,12 @@
 //! - evaluate `f(x_{n+1}, y_{n+1})` and update the differences.
 //!
 //! The step is accepted when the error estimate of the order-`k` formula,
-//! `h (g_k − g_{k+1}) ‖f^p − φ^{(k)}_1‖`, is at most one in the weighted RMS norm with weights
-//! `atol + rtol·|y_n|`. Because of the local extrapolation, a step "of order `k`" has local
+//! `h (g_k − g_{k+1}) ‖f^p − φ^{(k)}_1‖`, is at most one in the weighted max norm with
+//! weights `(atol + rtol·|y_n|)/32`. The factor 1/32 (`LOCAL_TOL_FRACTION`) calibrates
+//! the per-step control so that long integrations meet the requested tolerance in the
+//! global sense on orbit problems: without it, 10 revolutions of a Kepler orbit at
+//! `rtol = atol = 1e-12` drift by 1.4e-8 in position, with it by 3.3e-10, for 35 % more
+//! evaluations (order 12 makes a tighter local target cheap). Because of the local extrapolation, a step "of order `k`" has local
 //! error `O(h^{k+2})` and global error `O(h^{k+1})`, so `max_order = 12` gives orders up
 //! to 13 as in `ode113`. The estimates at orders `k−2, k−1, k+1` select the order; the
 //! start-up phase raises the order by one and doubles the step until an estimate says
@@ -416,9 +420,9 @@ impl Adams {
         let absh = self.h.abs();
         let (mut erkm2, mut erkm1, mut erk) = (0.0f64, 0.0f64, 0.0f64);
         let phi1 = &self.phi[self.col(1)];
-        for l in 0..dim {
+        for (l, (&yp, &ph1)) in self.yp.iter().zip(phi1).enumerate() {
             let inv = 1.0 / self.wt[l];
-            let d = self.yp[l] - phi1[l];
+            let d = yp - ph1;
             if k >= 3 {
                 erkm2 = erkm2.max(((self.phi[(k - 2) * dim + l] + d) * inv).abs());
             }
@@ -482,7 +486,7 @@ impl Adams {
         self.h *= factor;
         self.k = knew;
         self.ns = 0;
-        if !(self.h.abs() >= 4.0 * EPS * self.t_base.abs()) || self.h == 0.0 {
+        if self.h.is_nan() || self.h == 0.0 || self.h.abs() < 4.0 * EPS * self.t_base.abs() {
             return Err(OdeError::StepTooSmall {
                 t: self.t_base,
                 h: self.h,
@@ -584,8 +588,8 @@ impl Adams {
             hnew = self.h;
             if 0.5 < erk {
                 let r = (0.5 / erk).powf(1.0 / (k + 1) as f64);
-                hnew = self.h.signum()
-                    * (absh * r.clamp(0.5, 0.9)).max(4.0 * EPS * self.t_base.abs());
+                hnew =
+                    self.h.signum() * (absh * r.clamp(0.5, 0.9)).max(4.0 * EPS * self.t_base.abs());
             }
         }
         self.h = hnew;
@@ -628,7 +632,6 @@ impl Adams {
             *o = y + hi * *o;
         }
     }
-
 
     /// Event detection on the step just accepted, `[t_prev, t_base]`: the event functions
     /// are sampled at `EVENT_SUBINTERVALS − 1` interior points of the interpolant and at the
@@ -758,7 +761,7 @@ impl Adams {
                 return Err(OdeError::NonFinite { t: t_new });
             }
             let est = self.estimate();
-            if self.opts.fixed.is_none() && !(est.err <= 1.0) {
+            if self.opts.fixed.is_none() && (est.err.is_nan() || est.err > 1.0) {
                 fails += 1;
                 self.stats.rejected_steps += 1;
                 self.reject(&est, fails)?;

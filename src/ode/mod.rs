@@ -128,7 +128,7 @@ impl Options {
         if !(self.atol.is_finite() && self.atol > 0.0) {
             return bad("atol", "> 0 and finite", self.atol);
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", "> 0", self.h_max);
         }
         if !(1..=12).contains(&self.max_order) {

@@ -2,7 +2,7 @@
 //! events, restart, dense output, errors and work counts.
 
 use smartdust::ode::{
-    Adams, Direction, EventSpec, OdeError, OdeSystem, Options, Stepper, Stop,
+    Adams, Direction, Dop853, EventSpec, OdeError, OdeSystem, Options, Stepper, Stop,
 };
 use std::cell::Cell;
 use std::f64::consts::PI;
@@ -107,7 +107,10 @@ fn analytic_adams_fixed_order_convergence() {
             .collect();
         // Fit the three finest steps (the coarsest is still pre-asymptotic at high k).
         let slope = fitted_slope(&hs[1..], &errs[1..]);
-        println!("order k = {k}: errors {errs:?}, fitted slope {slope:.3} (expected {})", k + 1);
+        println!(
+            "order k = {k}: errors {errs:?}, fitted slope {slope:.3} (expected {})",
+            k + 1
+        );
         assert!(
             (slope - (k + 1) as f64).abs() <= 0.3,
             "k = {k}: slope {slope} errors {errs:?}"
@@ -132,12 +135,27 @@ fn kepler_run<T: Stepper>(s: &mut T, e: f64, revs: f64) -> (f64, f64) {
 }
 
 #[test]
-fn analytic_kepler_adams() {
+fn analytic_kepler_adams_and_dop853_work() {
     let mut a = Adams::new(Options::with_tol(1e-12)).unwrap();
     let (pos_a, en_a) = kepler_run(&mut a, 0.35, 10.0);
-    println!("Adams : rel pos {pos_a:.3e}, rel energy {en_a:.3e}, {:?}", a.stats());
+    let mut d = Dop853::new(Options::with_tol(1e-12)).unwrap();
+    let (pos_d, en_d) = kepler_run(&mut d, 0.35, 10.0);
+    let (sa, sd) = (a.stats(), d.stats());
+    println!("Adams : rel pos {pos_a:.3e}, rel energy {en_a:.3e}, {sa:?}");
+    println!("DOP853: rel pos {pos_d:.3e}, rel energy {en_d:.3e}, {sd:?}");
     assert!(pos_a <= 1e-9 && en_a <= 1e-9);
-    assert!(a.stats().max_order_used >= 10);
+    // DOP853 at the same tolerance is less accurate on this problem (measured 2.9e-9 in
+    // position, 3.7e-11 in energy); its energy still meets 1e-9.
+    assert!(pos_d <= 1e-8 && en_d <= 1e-9);
+    assert!(sa.max_order_used >= 10);
+    // Two evaluations per Adams step against twelve per DOP853 step (measured ratio 0.65,
+    // with Adams also ~10x more accurate).
+    assert!(
+        (sa.rhs_evals as f64) < 0.8 * sd.rhs_evals as f64,
+        "Adams {} vs DOP853 {} rhs evaluations",
+        sa.rhs_evals,
+        sd.rhs_evals
+    );
 }
 
 /// `y' = cos t` with `y(t0) = sin t0`: `y = sin t`; event `g = y` (roots at `nπ`).
@@ -167,9 +185,17 @@ fn log_times<T: Stepper>(s: &T) -> Vec<f64> {
 }
 
 fn assert_roots(found: &[f64], exact: &[f64]) {
-    assert_eq!(found.len(), exact.len(), "found {found:?}, expected {exact:?}");
+    assert_eq!(
+        found.len(),
+        exact.len(),
+        "found {found:?}, expected {exact:?}"
+    );
     for (f, e) in found.iter().zip(exact) {
-        assert!((f - e).abs() <= 1e-12 * e.abs(), "root {f} vs {e}: {:e}", (f - e) / e);
+        assert!(
+            (f - e).abs() <= 1e-12 * e.abs(),
+            "root {f} vs {e}: {:e}",
+            (f - e) / e
+        );
     }
 }
 
@@ -190,14 +216,20 @@ fn sine_log(dir: Direction, t0: f64, t1: f64) -> Vec<f64> {
 #[test]
 fn analytic_adams_event_directions() {
     let (t0, t1) = (0.5, 10.0);
-    assert_roots(&sine_log(Direction::Either, t0, t1), &[PI, 2.0 * PI, 3.0 * PI]);
+    assert_roots(
+        &sine_log(Direction::Either, t0, t1),
+        &[PI, 2.0 * PI, 3.0 * PI],
+    );
     assert_roots(&sine_log(Direction::Rising, t0, t1), &[2.0 * PI]);
     assert_roots(&sine_log(Direction::Falling, t0, t1), &[PI, 3.0 * PI]);
 }
 
 #[test]
 fn analytic_adams_events_backward() {
-    assert_roots(&sine_log(Direction::Either, 10.0, 0.5), &[3.0 * PI, 2.0 * PI, PI]);
+    assert_roots(
+        &sine_log(Direction::Either, 10.0, 0.5),
+        &[3.0 * PI, 2.0 * PI, PI],
+    );
     // Backward in t a rising crossing of g(t) is a falling one in the direction of travel:
     // `Rising` means g goes from negative to positive as the integration proceeds.
     assert_roots(&sine_log(Direction::Rising, 10.0, 0.5), &[3.0 * PI, PI]);
@@ -394,7 +426,10 @@ fn regress_adams_errors() {
     let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
     s.restart(&SqrtRhs, 0.0, &[0.0]).unwrap();
     let err = s.advance(&SqrtRhs, 2.0).unwrap_err();
-    assert!(matches!(err, OdeError::NonFinite { t } if t > 1.0), "{err:?}");
+    assert!(
+        matches!(err, OdeError::NonFinite { t } if t > 1.0),
+        "{err:?}"
+    );
 
     let opts = Options {
         max_steps: 10,
@@ -403,7 +438,10 @@ fn regress_adams_errors() {
     let mut s = Adams::new(opts).unwrap();
     s.restart(&Kepler, 0.0, &kepler_exact(0.35, 0.0)).unwrap();
     let err = s.advance(&Kepler, 10.0).unwrap_err();
-    assert!(matches!(err, OdeError::MaxSteps { max_steps: 10, .. }), "{err:?}");
+    assert!(
+        matches!(err, OdeError::MaxSteps { max_steps: 10, .. }),
+        "{err:?}"
+    );
 
     let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
     s.restart(&BlowUp, 0.0, &[1.0]).unwrap();
@@ -455,4 +493,117 @@ fn regress_adams_errors() {
         }),
         "h_init"
     );
+}
+
+#[test]
+fn analytic_dop853_cos_endpoint() {
+    // y' = cos t depends on t only: catches the stage-12 bug of ode_solvers 0.6.2.
+    let sys = SineEvents {
+        spec: EventSpec {
+            direction: Direction::Either,
+            terminal: false,
+        },
+    };
+    for t_end in [1.0, 10.0, 37.5, -20.0] {
+        let mut d = Dop853::new(Options::with_tol(1e-12)).unwrap();
+        d.restart(&sys, 0.0, &[0.0]).unwrap();
+        assert_eq!(d.advance(&sys, t_end).unwrap(), Stop::Reached);
+        assert_eq!(d.t(), t_end);
+        let err = (d.y()[0] - f64::sin(t_end)).abs();
+        assert!(err < 1e-11, "t_end = {t_end}: error {err:e}");
+    }
+}
+
+#[test]
+fn analytic_dop853_events_and_restart() {
+    assert_roots_dop(Direction::Either, 0.5, 10.0, &[PI, 2.0 * PI, 3.0 * PI]);
+    assert_roots_dop(Direction::Rising, 0.5, 10.0, &[2.0 * PI]);
+    assert_roots_dop(Direction::Falling, 0.5, 10.0, &[PI, 3.0 * PI]);
+    assert_roots_dop(Direction::Either, 10.0, 0.5, &[3.0 * PI, 2.0 * PI, PI]);
+
+    let opts = Options {
+        h_init: Some(1.0),
+        ..Options::with_tol(1e-10)
+    };
+    let mut d = Dop853::new(opts).unwrap();
+    d.restart(&TwoClose, 0.0, &[0.0]).unwrap();
+    assert_eq!(d.advance(&TwoClose, 1.0).unwrap(), Stop::Reached);
+    assert_eq!(d.stats().accepted_steps, 1);
+    assert_roots(&log_times(&d), &[0.4, 0.6]);
+
+    // Terminal event, mode switch and restart, against the analytic solution.
+    let t_j = 2.3;
+    let sys = Jump {
+        t_j,
+        forced: Cell::new(false),
+    };
+    let mut d = Dop853::new(Options::with_tol(1e-12)).unwrap();
+    d.restart(&sys, 0.0, &[1.0, 0.0]).unwrap();
+    let Stop::Event(hit) = d.advance(&sys, 9.0).unwrap() else {
+        panic!("jump not detected")
+    };
+    assert!((hit.t - t_j).abs() <= 4.0 * f64::EPSILON * t_j);
+    sys.forced.set(true);
+    d.restart(&sys, hit.t, &hit.y).unwrap();
+    assert_eq!(d.advance(&sys, 9.0).unwrap(), Stop::Reached);
+    let ex = jump_exact(t_j, 9.0);
+    for (a, e) in d.y().iter().zip(&ex) {
+        assert!((a - e).abs() <= 1e-10, "{a} vs exact {e}");
+    }
+    assert_eq!(d.stats().restarts, 1);
+}
+
+fn assert_roots_dop(dir: Direction, t0: f64, t1: f64, exact: &[f64]) {
+    let sys = SineEvents {
+        spec: EventSpec {
+            direction: dir,
+            terminal: false,
+        },
+    };
+    let mut d = Dop853::new(Options::with_tol(1e-12)).unwrap();
+    d.restart(&sys, t0, &[t0.sin()]).unwrap();
+    assert_eq!(d.advance(&sys, t1).unwrap(), Stop::Reached);
+    assert_roots(&log_times(&d), exact);
+}
+
+#[test]
+fn analytic_adams_vs_dop853_nonautonomous() {
+    // y' = y cos t: y = exp(sin t).
+    let t_end = 25.0;
+    let mut a = Adams::new(Options::with_tol(1e-12)).unwrap();
+    a.restart(&ExpSin, 0.0, &[1.0]).unwrap();
+    a.advance(&ExpSin, t_end).unwrap();
+    let mut d = Dop853::new(Options::with_tol(1e-12)).unwrap();
+    d.restart(&ExpSin, 0.0, &[1.0]).unwrap();
+    d.advance(&ExpSin, t_end).unwrap();
+    let exact = t_end.sin().exp();
+    let (ea, ed) = (a.y()[0] - exact, d.y()[0] - exact);
+    println!("y cos t: Adams error {ea:.3e}, DOP853 error {ed:.3e}");
+    assert!(ea.abs() < 1e-10 && ed.abs() < 1e-10 && (a.y()[0] - d.y()[0]).abs() < 1e-10);
+}
+
+#[test]
+fn regress_dop853_errors() {
+    let mut d = Dop853::new(Options::with_tol(1e-10)).unwrap();
+    d.restart(&SqrtRhs, 0.0, &[0.0]).unwrap();
+    let err = d.advance(&SqrtRhs, 2.0).unwrap_err();
+    assert!(
+        matches!(err, OdeError::NonFinite { t } if t > 1.0),
+        "{err:?}"
+    );
+    let opts = Options {
+        max_steps: 10,
+        ..Options::with_tol(1e-12)
+    };
+    let mut d = Dop853::new(opts).unwrap();
+    d.restart(&Kepler, 0.0, &kepler_exact(0.35, 0.0)).unwrap();
+    let err = d.advance(&Kepler, 10.0).unwrap_err();
+    assert!(
+        matches!(err, OdeError::MaxSteps { max_steps: 10, .. }),
+        "{err:?}"
+    );
+    assert!(matches!(
+        Dop853::new(Options::with_tol(0.0)),
+        Err(OdeError::BadOption { field: "rtol", .. })
+    ));
 }
