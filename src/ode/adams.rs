@@ -64,6 +64,9 @@ const LAST_STEP_STRETCH: f64 = 1.01;
 /// sequence of bare [`Stepper::step`] calls is counted since the last `advance` call or
 /// restart, whichever is later.
 ///
+/// Event directions refer to the direction of integration: backward in `t`, `Rising`
+/// means `g` goes from negative to positive as `t` decreases.
+///
 /// The stepper never steps beyond `t_end`: the last step is shortened to land on it
 /// exactly (the step after that resumes with the unshortened step size).
 ///

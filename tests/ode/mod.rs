@@ -607,3 +607,25 @@ fn regress_dop853_errors() {
         Err(OdeError::BadOption { field: "rtol", .. })
     ));
 }
+
+#[test]
+fn regress_adams_order_cap_and_h_max() {
+    let opts = Options {
+        max_order: 5,
+        ..Options::with_tol(1e-12)
+    };
+    let mut s = Adams::new(opts).unwrap();
+    s.restart(&Kepler, 0.0, &kepler_exact(0.35, 0.0)).unwrap();
+    s.advance(&Kepler, 5.0).unwrap();
+    assert_eq!(s.stats().max_order_used, 5);
+
+    let opts = Options {
+        h_max: 0.01,
+        ..Options::with_tol(1e-6)
+    };
+    let mut s = Adams::new(opts).unwrap();
+    s.restart(&Growth, 0.0, &[1.0]).unwrap();
+    s.advance(&Growth, 1.0).unwrap();
+    assert!(s.stats().accepted_steps >= 100);
+    assert!((s.y()[0] - 1f64.exp()).abs() < 1e-6);
+}
