@@ -18,6 +18,7 @@
 mod adams;
 mod any;
 mod dop853;
+mod events;
 
 pub use adams::Adams;
 pub use any::AnyStepper;
@@ -129,11 +130,27 @@ impl Options {
         if !(self.atol.is_finite() && self.atol > 0.0) {
             return bad("atol", "> 0 and finite", self.atol);
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", "> 0", self.h_max);
         }
         if !(1..=12).contains(&self.max_order) {
             return bad("max_order", "in 1..=12", self.max_order as f64);
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", ">= 1", 0.0);
+        }
+        if let Some(h) = self.h_init {
+            if !(h.is_finite() && h > 0.0) {
+                return bad("h_init", "> 0 and finite", h);
+            }
+        }
+        if let Some((h, k)) = self.fixed {
+            if !(h.is_finite() && h > 0.0) {
+                return bad("fixed.0 (step)", "> 0 and finite", h);
+            }
+            if !(1..=12).contains(&k) {
+                return bad("fixed.1 (order)", "in 1..=12", k as f64);
+            }
         }
         Ok(())
     }
