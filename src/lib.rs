@@ -3,11 +3,13 @@
 pub mod analytic;
 pub mod case;
 pub mod constants;
+pub mod design;
 pub mod error;
 pub mod model;
 pub mod ocp;
 pub mod ode;
 pub mod plot;
 pub mod propagate;
+pub mod region;
 pub mod shoot;
 pub mod thrust;

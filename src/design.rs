@@ -1,0 +1,214 @@
+//! The inverse question: on which orbits can a given smart dust fly the mission?
+//!
+//! With the perigee radius fixed (seed 002 Section 3.3: `r_p = 11 R⊕`), the SPSD
+//! `(n, a_pmin)` is admissible on the orbit with apogee `r_a` when
+//! `a*(r_a)/n ≤ a_pmin ≤ a*(r_a)` (eq 23), where `a*(r_a)` is the optimum of the
+//! max a_pmin TPBVP on that orbit. `a*` grows with `r_a`, so the admissible apogees form
+//! an interval `[r_a,min, r_a,max]`: `a*(r_a,min) = a_pmin` and `a*(r_a,max) = n·a_pmin`.
+//! Each end is found by bracketing on a scan and refining with the Illinois method on
+//! solved TPBVPs, and reported with the scientific-phase time `Δt_sp` of eqs (43)–(45).
+
+use crate::analytic;
+use crate::case::{Case, Orbit, ProblemKind};
+use crate::error::{CaseError, Error};
+use crate::shoot::{self, SolveOptions, Status};
+
+/// Beyond this apogee (lunar distance, ≈ 60.3 R⊕) lunisolar gravity is no longer
+/// negligible against the smart dust's thrust and the model of seed 002 stops being
+/// credible (the paper neglects it, Section 2).
+pub const LUNAR_DISTANCE_RE: f64 = 60.3;
+
+/// What the user asks.
+#[derive(Debug, Clone)]
+pub struct DesignQuery {
+    pub n: f64,
+    pub a_pmin_mm_s2: f64,
+    pub rp_re: f64,
+    /// Searched apogee range, R⊕.
+    pub ra_re_range: [f64; 2],
+    /// Scientific phase starts at `r > r*`, R⊕.
+    pub r_star_re: f64,
+}
+
+/// One end of the admissible apogee interval.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DesignEnd {
+    /// Apogee radius in R⊕, or `None` when the end is not inside the searched range.
+    pub ra_re: Option<f64>,
+    /// Why there is no value, when there is none.
+    pub reason: Option<String>,
+    /// `a*` (mm/s²) at the end: equals `a_pmin` (lower end) or `n·a_pmin` (upper end).
+    pub a_star_mm_s2: Option<f64>,
+    /// `Δt_sp` at the end, days.
+    pub delta_t_sp_days: Option<f64>,
+    /// TPBVP solves used to locate it.
+    pub solves: usize,
+}
+
+/// The answer.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Design {
+    pub n: f64,
+    pub a_pmin_mm_s2: f64,
+    pub rp_re: f64,
+    pub ra_re_range: [f64; 2],
+    pub r_star_re: f64,
+    pub lower: DesignEnd,
+    pub upper: DesignEnd,
+    /// `(r_a, a*)` samples of the scan, R⊕ and mm/s².
+    pub scan: Vec<[f64; 2]>,
+}
+
+/// Validates a query, naming the flag and the bound.
+pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
+    let fin = |f: &str, v: f64| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(CaseError::bounds(f, v, "a finite number"))
+        }
+    };
+    fin("--n", q.n)?;
+    if !(1.0..=2.0).contains(&q.n) {
+        return Err(CaseError::bounds("--n", q.n, "in [1, 2]"));
+    }
+    fin("--a-pmin-mm-s2", q.a_pmin_mm_s2)?;
+    if q.a_pmin_mm_s2 <= 0.0 {
+        return Err(CaseError::bounds("--a-pmin-mm-s2", q.a_pmin_mm_s2, "> 0"));
+    }
+    fin("--rp-re", q.rp_re)?;
+    if q.rp_re <= 1.0 {
+        return Err(CaseError::bounds("--rp-re", q.rp_re, "> 1 (above the Earth's surface)"));
+    }
+    let [lo, hi] = q.ra_re_range;
+    fin("--ra-re-range", lo)?;
+    fin("--ra-re-range", hi)?;
+    if lo <= q.rp_re * 1.0001 {
+        return Err(CaseError::bounds(
+            "--ra-re-range (low end)",
+            lo,
+            format!("> --rp-re = {} (e0 must be > 0)", q.rp_re),
+        ));
+    }
+    if hi <= lo {
+        return Err(CaseError::bounds("--ra-re-range (high end)", hi, format!("> low end {lo}")));
+    }
+    fin("--r-star-re", q.r_star_re)?;
+    if q.r_star_re <= 0.0 {
+        return Err(CaseError::bounds("--r-star-re", q.r_star_re, "> 0"));
+    }
+    Ok(())
+}
+
+/// `a*` (mm/s²) on the orbit `r_p × r_a` from the max a_pmin TPBVP.
+fn a_star_mm_s2(base: &Case, rp_re: f64, ra_re: f64, n: f64) -> Result<f64, Error> {
+    let mut c = base.clone();
+    let re = c.constants.r_earth_km;
+    c.orbit = Orbit {
+        a0_km: 0.5 * (rp_re + ra_re) * re,
+        e0: (ra_re - rp_re) / (ra_re + rp_re),
+    };
+    c.problem = ProblemKind::MaxAPmin;
+    c.thrust.n = n;
+    let s = shoot::solve_with(&c, &SolveOptions::from_settings(&c.solver))?;
+    match s.status {
+        Status::Converged => Ok(s.a_pmin_mm_s2),
+        Status::NotConverged(why) => Err(Error::Other(format!(
+            "max a_pmin TPBVP at r_a = {ra_re} R⊕ did not converge: {why}"
+        ))),
+    }
+}
+
+/// Solves the design question. `base` supplies constants, dynamics and tolerances.
+pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
+    validate(q)?;
+    let [lo, hi] = q.ra_re_range;
+    let n_scan = 9;
+    let mut scan = Vec::with_capacity(n_scan);
+    for i in 0..n_scan {
+        // Geometric spacing: a* varies fastest near r_p.
+        let ra = lo * (hi / lo).powf(i as f64 / (n_scan - 1) as f64);
+        scan.push([ra, a_star_mm_s2(base, q.rp_re, ra, q.n)?]);
+    }
+    let re = base.constants.r_earth_km;
+    let mu = base.constants.mu_km3_s2;
+    let dtsp = |ra: f64| {
+        analytic::delta_t_sp_days(q.rp_re * re, ra * re, q.r_star_re * re, mu).ok()
+    };
+    let find = |target: f64, which: &str| -> Result<DesignEnd, Error> {
+        let mut solves = scan.len();
+        // First bracket where a* − target changes sign.
+        let k = scan.windows(2).position(|w| (w[0][1] - target) * (w[1][1] - target) <= 0.0);
+        let Some(k) = k else {
+            let reason = if scan[0][1] > target {
+                format!(
+                    "a* > {target:.6} mm/s² already at r_a = {lo} R⊕: the {which} end lies below the searched range"
+                )
+            } else if hi >= LUNAR_DISTANCE_RE {
+                format!(
+                    "a* < {target:.6} mm/s² up to r_a = {hi} R⊕, beyond lunar distance ({LUNAR_DISTANCE_RE} R⊕) where the model (no lunisolar gravity) is not credible"
+                )
+            } else {
+                format!(
+                    "a* < {target:.6} mm/s² up to r_a = {hi} R⊕: the {which} end lies above the searched range"
+                )
+            };
+            return Ok(DesignEnd {
+                ra_re: None,
+                reason: Some(reason),
+                a_star_mm_s2: None,
+                delta_t_sp_days: None,
+                solves,
+            });
+        };
+        // Illinois on f(r_a) = a*(r_a) − target.
+        let (mut x0, mut f0) = (scan[k][0], scan[k][1] - target);
+        let (mut x1, mut f1) = (scan[k + 1][0], scan[k + 1][1] - target);
+        let mut side = 0;
+        for _ in 0..60 {
+            if f1 == 0.0 || (x1 - x0).abs() < 1e-9 * x1.abs() {
+                break;
+            }
+            let x = x1 - f1 * (x1 - x0) / (f1 - f0);
+            let f = a_star_mm_s2(base, q.rp_re, x, q.n)? - target;
+            solves += 1;
+            if f * f1 < 0.0 {
+                (x0, f0) = (x1, f1);
+                side = 0;
+            } else {
+                side += 1;
+                if side >= 1 {
+                    f0 *= 0.5;
+                }
+            }
+            (x1, f1) = (x, f);
+            if f.abs() < 1e-12 * target {
+                break;
+            }
+        }
+        let beyond_moon = x1 > LUNAR_DISTANCE_RE;
+        Ok(DesignEnd {
+            ra_re: if beyond_moon { None } else { Some(x1) },
+            reason: beyond_moon.then(|| {
+                format!(
+                    "the root r_a = {x1:.3} R⊕ lies beyond lunar distance ({LUNAR_DISTANCE_RE} R⊕), where the model is not credible"
+                )
+            }),
+            a_star_mm_s2: Some(f1 + target),
+            delta_t_sp_days: dtsp(x1),
+            solves,
+        })
+    };
+    let lower = find(q.a_pmin_mm_s2, "lower")?;
+    let upper = find(q.n * q.a_pmin_mm_s2, "upper")?;
+    Ok(Design {
+        n: q.n,
+        a_pmin_mm_s2: q.a_pmin_mm_s2,
+        rp_re: q.rp_re,
+        ra_re_range: q.ra_re_range,
+        r_star_re: q.r_star_re,
+        lower,
+        upper,
+        scan,
+    })
+}
