@@ -19,8 +19,14 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    for name in ["spsd1", "spsd1_exact", "nominal_min_a_pmin", "nominal_max_a_pmin"] {
-        let case = Case::from_path(std::path::Path::new(&format!("cases/{name}.toml"))).expect("case");
+    for name in [
+        "spsd1",
+        "spsd1_exact",
+        "nominal_min_a_pmin",
+        "nominal_max_a_pmin",
+    ] {
+        let case =
+            Case::from_path(std::path::Path::new(&format!("cases/{name}.toml"))).expect("case");
         let opts = SolveOptions::from_settings(&case.solver);
         let reps = 50;
         let mut times = Vec::with_capacity(reps);
@@ -36,7 +42,16 @@ fn main() {
         // One propagation of the state equations along the solved law, same tolerance.
         let scaled = Scaled::from_case(&case);
         let mut st = AnyStepper::new(false, Options::with_tol(case.solver.rtol)).expect("options");
-        let one = fly(&mut st, &scaled, Spsd { n: s.n, a_pmin: s.a_pmin }, &s.law.law()).expect("flight");
+        let one = fly(
+            &mut st,
+            &scaled,
+            Spsd {
+                n: s.n,
+                a_pmin: s.a_pmin,
+            },
+            &s.law.law(),
+        )
+        .expect("flight");
         let q25 = {
             let mut t = times.clone();
             t.sort_by(|a, b| a.total_cmp(b));

@@ -119,7 +119,9 @@ impl ProblemKind {
             "min_on_time" => Ok(ProblemKind::MinOnTime),
             other => Err(CaseError::invalid(
                 "problem.kind",
-                format!("unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time"),
+                format!(
+                    "unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time"
+                ),
             )),
         }
     }

@@ -78,7 +78,11 @@ pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
     }
     fin("--rp-re", q.rp_re)?;
     if q.rp_re <= 1.0 {
-        return Err(CaseError::bounds("--rp-re", q.rp_re, "> 1 (above the Earth's surface)"));
+        return Err(CaseError::bounds(
+            "--rp-re",
+            q.rp_re,
+            "> 1 (above the Earth's surface)",
+        ));
     }
     let [lo, hi] = q.ra_re_range;
     fin("--ra-re-range", lo)?;
@@ -91,7 +95,11 @@ pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
         ));
     }
     if hi <= lo {
-        return Err(CaseError::bounds("--ra-re-range (high end)", hi, format!("> low end {lo}")));
+        return Err(CaseError::bounds(
+            "--ra-re-range (high end)",
+            hi,
+            format!("> low end {lo}"),
+        ));
     }
     fin("--r-star-re", q.r_star_re)?;
     if q.r_star_re <= 0.0 {
@@ -132,13 +140,14 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
     }
     let re = base.constants.r_earth_km;
     let mu = base.constants.mu_km3_s2;
-    let dtsp = |ra: f64| {
-        analytic::delta_t_sp_days(q.rp_re * re, ra * re, q.r_star_re * re, mu).ok()
-    };
+    let dtsp =
+        |ra: f64| analytic::delta_t_sp_days(q.rp_re * re, ra * re, q.r_star_re * re, mu).ok();
     let find = |target: f64, which: &str| -> Result<DesignEnd, Error> {
         let mut solves = scan.len();
         // First bracket where a* − target changes sign.
-        let k = scan.windows(2).position(|w| (w[0][1] - target) * (w[1][1] - target) <= 0.0);
+        let k = scan
+            .windows(2)
+            .position(|w| (w[0][1] - target) * (w[1][1] - target) <= 0.0);
         let Some(k) = k else {
             let reason = if scan[0][1] > target {
                 format!(

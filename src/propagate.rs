@@ -81,7 +81,7 @@ impl SwitchingLaw {
 
     /// `τ` on the arc that starts after `k` switches.
     pub fn tau_after(&self, k: usize) -> u8 {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             self.tau0
         } else {
             1 - self.tau0

@@ -118,7 +118,10 @@ impl RegionSetup {
     /// `[a*/n, a*]` in mm/s².
     pub fn interval_mm_s2(&self, n: f64) -> [f64; 2] {
         let u = self.units();
-        [u.accel_to_mm_s2(self.a_star / n), u.accel_to_mm_s2(self.a_star)]
+        [
+            u.accel_to_mm_s2(self.a_star / n),
+            u.accel_to_mm_s2(self.a_star),
+        ]
     }
 
     /// Solves both boundary problems at `n`.
@@ -193,10 +196,18 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
     check_n(n_min).map_err(|_| CaseError::bounds("--n-min", n_min, "in [1, 2]"))?;
     check_n(n_max).map_err(|_| CaseError::bounds("--n-max", n_max, "in [1, 2]"))?;
     if n_max < n_min {
-        return Err(CaseError::bounds("--n-max", n_max, format!(">= --n-min = {n_min}")));
+        return Err(CaseError::bounds(
+            "--n-max",
+            n_max,
+            format!(">= --n-min = {n_min}"),
+        ));
     }
     if points == 0 || (points == 1 && n_max > n_min) {
-        return Err(CaseError::bounds("--points", points as f64, ">= 2 (or 1 with --n-min = --n-max)"));
+        return Err(CaseError::bounds(
+            "--points",
+            points as f64,
+            ">= 2 (or 1 with --n-min = --n-max)",
+        ));
     }
     Ok((0..points)
         .map(|i| {

@@ -16,7 +16,11 @@ use smartdust::shoot::{self, Solution, SolveOptions, Status};
 use smartdust::thrust::Spsd;
 
 #[derive(Parser)]
-#[command(name = "smartdust", version, about = "Optimal steering of Sun-pointing smart dust and solar sails in Earth orbit")]
+#[command(
+    name = "smartdust",
+    version,
+    about = "Optimal steering of Sun-pointing smart dust and solar sails in Earth orbit"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -141,7 +145,9 @@ fn cmd_propagate(
     let tau0 = match tau0.trim() {
         "0" => 0,
         "1" => 1,
-        other => return Err(CaseError::invalid("--tau0", format!("{other:?}: must be 0 or 1")).into()),
+        other => {
+            return Err(CaseError::invalid("--tau0", format!("{other:?}: must be 0 or 1")).into())
+        }
     };
     let law = SwitchingLaw::from_degrees(tau0, &switches_deg)?;
     let kind = match integrator {
@@ -231,7 +237,10 @@ fn print_flight_table(
     f: &Flight,
     wall_ms: f64,
 ) {
-    println!("smartdust propagate — {} (one revolution, no optimisation)", case.name);
+    println!(
+        "smartdust propagate — {} (one revolution, no optimisation)",
+        case.name
+    );
     println!(
         "  model        : {} dynamics, integrator {}, rtol {:e}, atol {:e}",
         case.dynamics.name(),
@@ -251,13 +260,20 @@ fn print_flight_table(
         .collect();
     println!(
         "  on-arcs (deg): {}   on-fraction {:.6}",
-        if arcs.is_empty() { "none".to_string() } else { arcs.join(" ∪ ") },
+        if arcs.is_empty() {
+            "none".to_string()
+        } else {
+            arcs.join(" ∪ ")
+        },
         law.on_fraction()
     );
     println!("  terminal residuals (eq 14):");
     println!("    a/a0 − 1          = {:+.6e}", f.terminal_residual[0]);
     println!("    e − e0            = {:+.6e}", f.terminal_residual[1]);
-    println!("    ω − Ω⊕ t_f        = {:+.6e} deg", f.terminal_residual[2]);
+    println!(
+        "    ω − Ω⊕ t_f        = {:+.6e} deg",
+        f.terminal_residual[2]
+    );
     println!("    norm (ω in rad)   = {:.6e}", f.residual_norm);
     println!(
         "  max |ω − δ|  : {:.6} deg at ν = {:.4} deg",
@@ -356,7 +372,10 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         opts.tol_residual
     );
     if let Some([lo, hi]) = sol.admissible_mm_s2 {
-        println!("  admissible   : a_pmin ∈ [a*/n, a*] = [{lo:.6}, {hi:.6}] mm/s² (eq 23, n = {})", sol.n);
+        println!(
+            "  admissible   : a_pmin ∈ [a*/n, a*] = [{lo:.6}, {hi:.6}] mm/s² (eq 23, n = {})",
+            sol.n
+        );
     }
     println!("  a_pmin       : {:.9} mm/s²", sol.a_pmin_mm_s2);
     let arcs: Vec<String> = arcs_deg(&law)
@@ -365,7 +384,11 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         .collect();
     println!(
         "  ECS on (deg) : {}",
-        if arcs.is_empty() { "never".to_string() } else { arcs.join(" ∪ ") }
+        if arcs.is_empty() {
+            "never".to_string()
+        } else {
+            arcs.join(" ∪ ")
+        }
     );
     println!("  on-fraction  : {:.9}", law.on_fraction());
     println!("  J            : {:.9e}", sol.j);
@@ -376,7 +399,10 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         sol.flight.terminal_residual[2],
         sol.residual_norm
     );
-    println!("  max |ω − δ|  : {:.6} deg", sol.flight.max_abs_omega_minus_delta_deg);
+    println!(
+        "  max |ω − δ|  : {:.6} deg",
+        sol.flight.max_abs_omega_minus_delta_deg
+    );
     println!("  t_f          : {:.9} days", sol.flight.t_f_days);
     println!(
         "  Jacobian     : rank {} of {} (singular values {})",

@@ -23,7 +23,14 @@ pub fn state_rhs(d: Dynamics, nu: f64, x: &[f64; 4], amag: f64, om: f64) -> [f64
 
 /// `−∂H/∂x` with `H = λ·f` (eq 18).
 #[inline]
-pub fn costate_rhs(d: Dynamics, nu: f64, x: &[f64; 4], lam: &[f64; 4], amag: f64, om: f64) -> [f64; 4] {
+pub fn costate_rhs(
+    d: Dynamics,
+    nu: f64,
+    x: &[f64; 4],
+    lam: &[f64; 4],
+    amag: f64,
+    om: f64,
+) -> [f64; 4] {
     match d {
         Dynamics::Paper => paper::costate_rhs(nu, x, lam, amag, 1.0, om),
         Dynamics::Exact => exact::costate_rhs(nu, x, lam, amag, 1.0, om),
@@ -88,7 +95,9 @@ impl PmpSystem {
         let x = [y[0], y[1], y[2], y[3]];
         let lam = [y[4], y[5], y[6], y[7]];
         match self.dynamics {
-            Dynamics::Paper => self.a_pmin * (self.n - 1.0) * h1(self.dynamics, nu, &x, &lam, self.a_pmin, self.om),
+            Dynamics::Paper => {
+                self.a_pmin * (self.n - 1.0) * h1(self.dynamics, nu, &x, &lam, self.a_pmin, self.om)
+            }
             Dynamics::Exact => {
                 let on = state_rhs(self.dynamics, nu, &x, self.amag(1.0), self.om);
                 let off = state_rhs(self.dynamics, nu, &x, self.amag(0.0), self.om);

@@ -4,6 +4,7 @@ use super::{Adams, Dop853, EventHit, OdeError, OdeSystem, Options, Stats, Steppe
 
 /// [`Adams`] or [`Dop853`], dispatched by `match` (the [`Stepper`] trait is generic, so it
 /// is not object safe).
+#[allow(clippy::large_enum_variant)] // one per flight, on the stack; boxing buys nothing
 pub enum AnyStepper {
     Adams(Adams),
     Dop853(Dop853),

@@ -15,6 +15,8 @@
 //! structure is assumed: zero, one, two or more on-arcs come out of the sign pattern of
 //! `μ·w − threshold`. The result seeds the exact, event-located nonlinear shooting.
 
+#![allow(clippy::needless_range_loop)] // quadrature kernels read best with explicit indices
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::case::ProblemKind;
@@ -40,7 +42,14 @@ impl OdeSystem for AdjointSweep {
         for i in 0..3 {
             let o = 4 + 4 * i;
             let p = [y[o], y[o + 1], y[o + 2], y[o + 3]];
-            dy[o..o + 4].copy_from_slice(&costate_rhs(self.dynamics, nu, &x, &p, self.amag, self.om));
+            dy[o..o + 4].copy_from_slice(&costate_rhs(
+                self.dynamics,
+                nu,
+                &x,
+                &p,
+                self.amag,
+                self.om,
+            ));
         }
     }
 }
@@ -82,7 +91,12 @@ pub fn sensitivity<S: Stepper>(
     y0[..4].copy_from_slice(&[1.0, e0, 0.0, 0.0]);
     stepper.restart(&sys, 0.0, &y0)?;
     expect_reached(stepper.advance(&sys, TAU)?)?;
-    let xf = [stepper.y()[0], stepper.y()[1], stepper.y()[2], stepper.y()[3]];
+    let xf = [
+        stepper.y()[0],
+        stepper.y()[1],
+        stepper.y()[2],
+        stepper.y()[3],
+    ];
     let psi_ref = [xf[0] - 1.0, xf[1] - e0, xf[2] - om * xf[3]];
     // Backward: p_i(2π) = ∇ψ_i.
     let mut yf = [0.0; 16];
@@ -92,7 +106,9 @@ pub fn sensitivity<S: Stepper>(
     yf[14] = 1.0; // ψ3 = ω − Ω⊕ t
     yf[15] = -om;
     stepper.restart(&sys, TAU, &yf)?;
-    let nu: Vec<f64> = (0..n_grid).map(|j| TAU * j as f64 / (n_grid - 1) as f64).collect();
+    let nu: Vec<f64> = (0..n_grid)
+        .map(|j| TAU * j as f64 / (n_grid - 1) as f64)
+        .collect();
     let mut v = vec![[0.0; 3]; n_grid];
     let mut buf = [0.0; 16];
     let mut sample = |j: usize, y: &[f64]| {
@@ -194,7 +210,11 @@ pub fn solve_linear(
         ProblemKind::MinOnTime => a * (n - 1.0),
         _ => sign,
     };
-    let thresh = if kind == ProblemKind::MinOnTime { 1.0 } else { 0.0 };
+    let thresh = if kind == ProblemKind::MinOnTime {
+        1.0
+    } else {
+        0.0
+    };
     let residual_and_jac = |u: &[f64], eps: f64| -> (DVector<f64>, DMatrix<f64>) {
         let mu = [u[0], u[1], u[2]];
         let a = if with_a { u[3] } else { a_pmin };
@@ -228,7 +248,8 @@ pub fn solve_linear(
             if with_a {
                 f[3] += w * mv * (1.0 + tau * (n - 1.0));
                 for i in 0..3 {
-                    jac[(3, i)] += w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
+                    jac[(3, i)] +=
+                        w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
                 }
             }
         }
@@ -239,7 +260,11 @@ pub fn solve_linear(
     if with_a {
         u[3] = a_pmin;
     }
-    let g_scale = if kind == ProblemKind::MinOnTime { 1.0 } else { 0.3 };
+    let g_scale = if kind == ProblemKind::MinOnTime {
+        1.0
+    } else {
+        0.3
+    };
     let _ = vscale;
     let mut eps = g_scale;
     let mut iters = 0;

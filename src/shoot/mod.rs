@@ -118,7 +118,11 @@ pub struct Admissible {
 }
 
 /// `a*` by the secant method on `ω(2π) − Ω⊕ t(2π)` of constant-thrust flights.
-pub fn a_star(scaled: &Scaled, opts: &SolveOptions, stats: &mut SolveStats) -> Result<Admissible, Error> {
+pub fn a_star(
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    stats: &mut SolveStats,
+) -> Result<Admissible, Error> {
     let law = SwitchingLaw {
         tau0: 0,
         switches_rad: vec![],
@@ -270,7 +274,7 @@ fn fly_bang(
     lam0: [f64; 4],
     mut samples: Option<(&[f64], &mut Vec<Sample>)>,
 ) -> (Result<BangFlight, Error>, Option<Stats>) {
-    if !(sys.a_pmin > 0.0) || !lam0.iter().all(|l| l.is_finite()) {
+    if sys.a_pmin.is_nan() || sys.a_pmin <= 0.0 || !lam0.iter().all(|l| l.is_finite()) {
         let why = format!("unphysical iterate a_pmin = {:e}", sys.a_pmin);
         return (Err(Error::Other(why)), None);
     }
@@ -291,7 +295,11 @@ fn fly_bang(
     let mut tau = tau0;
     let mut next_sample = 0;
     let mut buf = [0.0; DIM];
-    let threshold = if sys.problem == ProblemKind::MinOnTime { 1.0 } else { 0.0 };
+    let threshold = if sys.problem == ProblemKind::MinOnTime {
+        1.0
+    } else {
+        0.0
+    };
     let mut take_samples = |st: &AnyStepper, sys: &PmpSystem, upto: f64| {
         if let Some((grid, out)) = samples.as_mut() {
             while next_sample < grid.len() && grid[next_sample] <= upto {
@@ -399,7 +407,11 @@ impl ShootOp<'_> {
 
     fn unpack(&self, u: &DVector<f64>) -> ([f64; 4], f64) {
         let z: Vec<f64> = u.iter().zip(&self.scale).map(|(a, b)| a * b).collect();
-        let a = if self.with_a() { z[4] } else { self.base.a_pmin };
+        let a = if self.with_a() {
+            z[4]
+        } else {
+            self.base.a_pmin
+        };
         ([z[0], z[1], z[2], z[3]], a)
     }
 
@@ -516,12 +528,23 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let guess = match opts.warm_start {
         Some(w) => WarmStart {
             lambda0: w.lambda0,
-            a_pmin: if kind == ProblemKind::MinOnTime { a_fixed } else { w.a_pmin },
+            a_pmin: if kind == ProblemKind::MinOnTime {
+                a_fixed
+            } else {
+                w.a_pmin
+            },
         },
         None => {
             // Cold start: linearise about the constant thrust a* (which meets ψ₃ already).
             let mut st = opts.stepper()?;
-            let sens = linear::sensitivity(&mut st, scaled.dynamics, scaled.e0, scaled.om, a_ref, opts.n_grid)?;
+            let sens = linear::sensitivity(
+                &mut st,
+                scaled.dynamics,
+                scaled.e0,
+                scaled.om,
+                a_ref,
+                opts.n_grid,
+            )?;
             stats.add(sens.stats);
             let g = linear::solve_linear(&sens, kind, n, a_fixed)?;
             stats.linear_newton_iterations = g.newton_iterations;
@@ -531,7 +554,11 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
             }
         }
     };
-    let lambda_scale = guess.lambda0.iter().fold(0.0_f64, |m, l| m.max(l.abs())).max(1.0);
+    let lambda_scale = guess
+        .lambda0
+        .iter()
+        .fold(0.0_f64, |m, l| m.max(l.abs()))
+        .max(1.0);
     let mut scale = vec![lambda_scale; 4];
     let with_a = kind != ProblemKind::MinOnTime;
     if with_a {
@@ -560,7 +587,10 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     }
     let solver = newton::MinNormGaussNewton::new(opts.tol_residual, opts.rank_rtol);
     let res = Executor::new(op, solver)
-        .configure(|s| s.param(DVector::from_vec(u0)).max_iters(opts.max_iterations))
+        .configure(|s| {
+            s.param(DVector::from_vec(u0))
+                .max_iters(opts.max_iterations)
+        })
         .run()
         .map_err(|e| Error::Other(format!("shooting failed: {e}")))?;
     let op = res

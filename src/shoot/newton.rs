@@ -8,8 +8,8 @@
 //! Convergence is judged by the residual norm against our own tolerance, never by argmin's
 //! cost-change stop.
 
-use argmin::core::{State,
-    Error as ArgminError, IterState, Jacobian, Operator, Problem, Solver, TerminationReason,
+use argmin::core::{
+    Error as ArgminError, IterState, Jacobian, Operator, Problem, Solver, State, TerminationReason,
     TerminationStatus, KV,
 };
 use nalgebra::{DMatrix, DVector};

@@ -37,7 +37,10 @@ fn regress_nominal_orbit_from_rp_ra() {
 
 #[test]
 fn regress_the_three_orbit_pairs_agree() {
-    let a = GOOD.replace("rp_re = 11.0\nra_re = 23.0", "a0_re = 17.0\ne0 = 0.35294117647058826");
+    let a = GOOD.replace(
+        "rp_re = 11.0\nra_re = 23.0",
+        "a0_re = 17.0\ne0 = 0.35294117647058826",
+    );
     let b = GOOD.replace(
         "rp_re = 11.0\nra_re = 23.0",
         "a0_km = 108428.329\ne0 = 0.35294117647058826",
@@ -65,12 +68,37 @@ fn regress_bad_values_name_field_and_bound() {
     let cases = [
         ("n = 1.8", "n = 2.5", "thrust.n", "[1, 2]"),
         ("n = 1.8", "n = nan", "thrust.n", "finite"),
-        ("a_pmin_mm_s2 = 0.0794", "a_pmin_mm_s2 = -1.0", "thrust.a_pmin_mm_s2", "> 0"),
-        ("a_pmin_mm_s2 = 0.0794", "a_pmin_mm_s2 = 0.0", "thrust.a_pmin_mm_s2", "> 0"),
+        (
+            "a_pmin_mm_s2 = 0.0794",
+            "a_pmin_mm_s2 = -1.0",
+            "thrust.a_pmin_mm_s2",
+            "> 0",
+        ),
+        (
+            "a_pmin_mm_s2 = 0.0794",
+            "a_pmin_mm_s2 = 0.0",
+            "thrust.a_pmin_mm_s2",
+            "> 0",
+        ),
         ("ra_re = 23.0", "ra_re = 10.0", "orbit.ra_re", "orbit.rp_re"),
-        ("kind = \"min_on_time\"", "kind = \"fastest\"", "problem.kind", "min_a_pmin"),
-        ("dynamics = \"exact\"", "dynamics = \"exactish\"", "model.dynamics", "paper or exact"),
-        ("model = \"spsd\"", "model = \"ion\"", "thrust.model", "spsd"),
+        (
+            "kind = \"min_on_time\"",
+            "kind = \"fastest\"",
+            "problem.kind",
+            "min_a_pmin",
+        ),
+        (
+            "dynamics = \"exact\"",
+            "dynamics = \"exactish\"",
+            "model.dynamics",
+            "paper or exact",
+        ),
+        (
+            "model = \"spsd\"",
+            "model = \"ion\"",
+            "thrust.model",
+            "spsd",
+        ),
     ];
     for (from, to, field, bound) in cases {
         let text = GOOD.replace(from, to);
@@ -83,7 +111,10 @@ fn regress_bad_values_name_field_and_bound() {
 #[test]
 fn regress_eccentricity_bounds() {
     for e0 in ["0.0", "1.0", "1.5", "-0.2"] {
-        let text = GOOD.replace("rp_re = 11.0\nra_re = 23.0", &format!("a0_re = 17.0\ne0 = {e0}"));
+        let text = GOOD.replace(
+            "rp_re = 11.0\nra_re = 23.0",
+            &format!("a0_re = 17.0\ne0 = {e0}"),
+        );
         let m = err(&text);
         assert!(m.contains("orbit.e0") && m.contains("(0, 1)"), "{m}");
     }
@@ -97,7 +128,10 @@ fn regress_unknown_key_and_two_orbit_pairs_are_errors() {
     let m = err(&GOOD.replace("rp_re = 11.0", "rp_re = 11.0\na0_re = 17.0"));
     assert!(m.contains("exactly one"), "{m}");
     let m = err(&GOOD.replace("a_pmin_mm_s2 = 0.0794\n", ""));
-    assert!(m.contains("thrust.a_pmin_mm_s2") && m.contains("min_on_time"), "{m}");
+    assert!(
+        m.contains("thrust.a_pmin_mm_s2") && m.contains("min_on_time"),
+        "{m}"
+    );
 }
 
 #[test]

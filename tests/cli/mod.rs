@@ -76,8 +76,22 @@ fn regress_bad_input_exit_code_and_one_line() {
         vec!["propagate", "cases/nope.toml", "--switches-deg", "10"],
         vec!["propagate", "cases/spsd1.toml", "--switches-deg", "200,100"],
         vec!["propagate", "cases/spsd1.toml", "--switches-deg", "abc"],
-        vec!["propagate", "cases/spsd1.toml", "--switches-deg", "10", "--tau0", "2"],
-        vec!["propagate", "cases/spsd1.toml", "--switches-deg", "10", "--integrator", "rk4"],
+        vec![
+            "propagate",
+            "cases/spsd1.toml",
+            "--switches-deg",
+            "10",
+            "--tau0",
+            "2",
+        ],
+        vec![
+            "propagate",
+            "cases/spsd1.toml",
+            "--switches-deg",
+            "10",
+            "--integrator",
+            "rk4",
+        ],
         vec!["solve", "cases/spsd2.toml"],
     ];
     for args in bad {
@@ -93,7 +107,10 @@ fn regress_bad_input_exit_code_and_one_line() {
 fn regress_spsd2_refused_with_interval() {
     let (code, _, err) = smartdust(&["solve", "cases/spsd2.toml", "--json"]);
     assert_eq!(code, 2);
-    assert!(err.contains("thrust.a_pmin_mm_s2") && err.contains("[a*/n, a*]"), "{err}");
+    assert!(
+        err.contains("thrust.a_pmin_mm_s2") && err.contains("[a*/n, a*]"),
+        "{err}"
+    );
 }
 
 #[test]

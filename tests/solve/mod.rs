@@ -38,7 +38,11 @@ fn paper_a_star_and_min_a_pmin_is_a_star_over_n() {
         let a0 = *a_star.get_or_insert(a);
         assert!((a - a0).abs() < 1e-9 * a0, "n a_min(n) = {a} vs a* = {a0}");
         // Rank-deficient shooting Jacobian (a family of costates, one trajectory).
-        assert!(s.jacobian_rank < s.jacobian_size, "rank {}", s.jacobian_rank);
+        assert!(
+            s.jacobian_rank < s.jacobian_size,
+            "rank {}",
+            s.jacobian_rank
+        );
     }
     // Eq (21): a* ≈ 0.0974 mm/s² (printed to 3 significant digits).
     let a = a_star.unwrap();
@@ -49,7 +53,11 @@ fn paper_a_star_and_min_a_pmin_is_a_star_over_n() {
 fn paper_max_a_pmin_is_a_star_with_ecs_off() {
     let c = case("nominal_max_a_pmin");
     let s = solve(&c);
-    assert!(s.law.switches_rad.is_empty() && s.law.tau0 == 0, "{:?}", s.law);
+    assert!(
+        s.law.switches_rad.is_empty() && s.law.tau0 == 0,
+        "{:?}",
+        s.law
+    );
     assert!((s.a_pmin_mm_s2 - 0.0974).abs() < 5e-5, "{}", s.a_pmin_mm_s2);
     let [lo, hi] = s.admissible_mm_s2.unwrap();
     assert!((hi - s.a_pmin_mm_s2).abs() < 1e-9 && (lo * 1.8 - hi).abs() < 1e-12);
@@ -84,8 +92,9 @@ fn regress_spsd1_switches_settled_over_tolerances() {
         c.solver.atol = tol;
         laws.push(switches_deg(&solve(&c)));
     }
-    for k in 0..4 {
-        let d = (laws[1][k] - laws[2][k]).abs();
+    assert_eq!(laws[1].len(), 4);
+    for (k, (a, b)) in laws[1].iter().zip(&laws[2]).enumerate() {
+        let d = (a - b).abs();
         assert!(d < 1e-6, "switch {k}: 1e-12 vs 1e-13 differ by {d:e} deg");
     }
 }
@@ -97,7 +106,12 @@ fn regress_spsd1_adams_and_dop853_give_the_same_law() {
     c.solver.integrator = IntegratorKind::Dop853;
     let d = switches_deg(&solve(&c));
     for k in 0..4 {
-        assert!((a[k] - d[k]).abs() < 1e-6, "switch {k}: {} vs {}", a[k], d[k]);
+        assert!(
+            (a[k] - d[k]).abs() < 1e-6,
+            "switch {k}: {} vs {}",
+            a[k],
+            d[k]
+        );
     }
 }
 
@@ -111,7 +125,12 @@ fn regress_exact_dynamics_shift_the_law_by_more_than_a_degree() {
     assert!((sp[0] - se[0]).abs() > 1.0, "{sp:?} vs {se:?}");
     let (ip, ie) = (p.admissible_mm_s2.unwrap(), e.admissible_mm_s2.unwrap());
     let rel = (ip[1] - ie[1]).abs() / ip[1];
-    assert!(rel > 5e-3 && rel < 5e-2, "a* paper {} exact {}", ip[1], ie[1]);
+    assert!(
+        rel > 5e-3 && rel < 5e-2,
+        "a* paper {} exact {}",
+        ip[1],
+        ie[1]
+    );
 }
 
 #[test]
@@ -126,7 +145,10 @@ fn regress_on_time_map_structures() {
         c.thrust.a_pmin_mm_s2 = Some(lo + frac * (hi - lo));
         let s = solve(&c);
         let f = s.law.law().on_fraction();
-        assert!(f < last, "on-fraction must fall as a_pmin grows: {f} after {last}");
+        assert!(
+            f < last,
+            "on-fraction must fall as a_pmin grows: {f} after {last}"
+        );
         assert!(f > 0.0 && f < 1.0);
         last = f;
     }
