@@ -12,4 +12,5 @@ pub mod plot;
 pub mod propagate;
 pub mod region;
 pub mod shoot;
+pub mod sweep;
 pub mod thrust;
