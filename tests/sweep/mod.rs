@@ -106,13 +106,15 @@ fn journal(out: &Path) -> PathBuf {
     PathBuf::from(format!("{}.journal", out.display()))
 }
 
-/// Runs a sweep whose function panics on its `fail_at`-th call, leaving a partial journal;
-/// returns the number of rows in that journal.
+/// Runs a sweep on one thread whose function panics from its `fail_at`-th call on, leaving
+/// a partial journal of `fail_at - 1` rows; returns that number.
 fn interrupted_run(points: &[(f64, f64)], out: &Path, fail_at: usize) -> usize {
     let calls = AtomicUsize::new(0);
     let result = catch_unwind(AssertUnwindSafe(|| {
         run(points, &opts(Some(out), None, Some(1)), |k, p| {
-            if calls.fetch_add(1, Ordering::SeqCst) + 1 == fail_at {
+            // From the `fail_at`-th call on, every call dies (rayon finishes the other
+            // halves of a join before it propagates a panic).
+            if calls.fetch_add(1, Ordering::SeqCst) + 1 >= fail_at {
                 panic!("simulated interruption at point {k}");
             }
             solve(k, p)
@@ -121,7 +123,9 @@ fn interrupted_run(points: &[(f64, f64)], out: &Path, fail_at: usize) -> usize {
     assert!(result.is_err(), "the run should have been interrupted");
     assert!(!out.exists(), "an interrupted run must not write the CSV");
     // Header line + one line per finished row.
-    read(&journal(out)).lines().count() - 1
+    let rows = read(&journal(out)).lines().count() - 1;
+    assert_eq!(rows, fail_at - 1);
+    rows
 }
 
 #[test]
@@ -300,7 +304,7 @@ fn regress_truncated_journal_is_repaired_before_appending() {
     let calls = AtomicUsize::new(0);
     let second = catch_unwind(AssertUnwindSafe(|| {
         run(&points, &opts(Some(&out), None, Some(1)), |k, p| {
-            if calls.fetch_add(1, Ordering::SeqCst) == 4 {
+            if calls.fetch_add(1, Ordering::SeqCst) >= 4 {
                 panic!("second interruption");
             }
             solve(k, p)
