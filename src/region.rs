@@ -235,3 +235,40 @@ pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f
     }
     Ok(cells)
 }
+
+impl RegionRow {
+    /// A row for an `n` whose solves failed outright (integration error).
+    pub fn failed(n: f64) -> Self {
+        Self {
+            n,
+            a_pmin_min_mm_s2: f64::NAN,
+            a_pmin_max_mm_s2: f64::NAN,
+            a_pmin_min_eq41_mm_s2: f64::NAN,
+            a_pmin_max_eq39_mm_s2: f64::NAN,
+            min_converged: false,
+            max_converged: false,
+            min_residual_norm: f64::NAN,
+            max_residual_norm: f64::NAN,
+            min_on_fraction: f64::NAN,
+            max_on_fraction: f64::NAN,
+            rhs_evals: 0,
+        }
+    }
+}
+
+impl OnTimeRow {
+    /// A cell whose solve failed outright (integration error).
+    pub fn failed(n: f64, frac: f64) -> Self {
+        Self {
+            n,
+            a_pmin_mm_s2: f64::NAN,
+            fraction_of_interval: frac,
+            converged: false,
+            on_fraction: f64::NAN,
+            n_arcs: 0,
+            switches_deg: String::new(),
+            residual_norm: f64::NAN,
+            rhs_evals: 0,
+        }
+    }
+}

@@ -1,6 +1,7 @@
 //! The `smartdust` command line. Each error kind maps to an exit code:
 //! 0 success, 1 unexpected failure, 2 bad input (names the field and the bound),
-//! 3 a solve that did not converge, 4 a numerical failure (integrator).
+//! 3 a solve that did not converge, 4 a numerical failure (integrator), 5 a file that
+//! could not be written or merged.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -28,6 +29,97 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The admissible (n, a_pmin) region from solved TPBVPs, beside eqs (39)/(41).
+    Region {
+        /// Case file (TOML): orbit, constants, dynamics, tolerances; its SPSD is marked.
+        case: PathBuf,
+        #[arg(long, default_value_t = 1.0)]
+        n_min: f64,
+        #[arg(long, default_value_t = 2.0)]
+        n_max: f64,
+        /// Number of n values.
+        #[arg(long, default_value_t = 51)]
+        points: usize,
+        /// Region figure (Fig 6); a* /n figure (Fig 5) and the on-time map are written beside it.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Boundary rows as CSV (resumable: rerun to continue an interrupted sweep).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Also solve min on-time on a grid inside S and colour S by the on-time fraction.
+        #[arg(long)]
+        on_time_map: bool,
+        /// Grid size per axis of the on-time map.
+        #[arg(long, default_value_t = 21)]
+        map_points: usize,
+        /// On-time map cells as CSV (resumable).
+        #[arg(long)]
+        map_csv: Option<PathBuf>,
+        /// Evaluate only shard i of N (0 ≤ i < N); join shard CSVs with `smartdust merge`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar on stderr.
+        #[arg(long)]
+        quiet: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// G(e0) exact vs quadrature vs fit (36), eqs (39), (41) and Δt_sp (43)-(45).
+    Analytic {
+        /// Fig 10 counterpart (G and the fit error); Figs 11-13 are written beside it.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        #[arg(long, default_value_t = 11.0)]
+        rp_re: f64,
+        #[arg(long, default_value_t = 23.0)]
+        ra_re: f64,
+        #[arg(long, default_value_t = 1.8)]
+        n: f64,
+        #[arg(long, default_value_t = 15.0)]
+        r_star_re: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Apogee radii on which a given smart dust is admissible (eq 23), by root finding on TPBVPs.
+    Design {
+        #[arg(long)]
+        n: f64,
+        #[arg(long)]
+        a_pmin_mm_s2: f64,
+        #[arg(long)]
+        rp_re: f64,
+        /// Searched apogee range LO,HI in R⊕ (default: 1.05·rp to lunar distance).
+        #[arg(long, value_delimiter = ',')]
+        ra_re_range: Option<Vec<f64>>,
+        /// The scientific phase is r > r* (R⊕).
+        #[arg(long, default_value_t = 15.0)]
+        r_star_re: f64,
+        /// Case file for constants, dynamics and tolerances (its orbit is ignored).
+        #[arg(long)]
+        case: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Plot a solved law: τ(ν), a/a0 and e/e0, ω and δ, ω − δ, S_W(ν) (Figs 7-9).
+    Plot {
+        case: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Samples over one revolution.
+        #[arg(long, default_value_t = 1441)]
+        samples: usize,
+    },
+    /// Join shard CSVs of a sweep into one, sorted by point index.
+    Merge {
+        /// Output CSV.
+        #[arg(long)]
+        out: PathBuf,
+        /// Shard CSVs.
+        inputs: Vec<PathBuf>,
+    },
     /// Solve the case's optimal-control problem and print the switching law.
     Solve {
         /// Case file (TOML).
@@ -73,6 +165,24 @@ impl From<CaseError> for Failure {
     }
 }
 
+impl From<smartdust::sweep::SweepError> for Failure {
+    fn from(e: smartdust::sweep::SweepError) -> Self {
+        Failure {
+            code: 5,
+            message: e.to_string(),
+        }
+    }
+}
+
+impl From<smartdust::plot::PlotError> for Failure {
+    fn from(e: smartdust::plot::PlotError) -> Self {
+        Failure {
+            code: 5,
+            message: e.to_string(),
+        }
+    }
+}
+
 impl From<Error> for Failure {
     fn from(e: Error) -> Self {
         let code = match e {
@@ -107,6 +217,54 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Region {
+            case,
+            n_min,
+            n_max,
+            points,
+            png,
+            csv,
+            on_time_map,
+            map_points,
+            map_csv,
+            shard,
+            threads,
+            quiet,
+            json,
+        } => cmd_region(RegionArgs {
+            case,
+            n_min,
+            n_max,
+            points,
+            png,
+            csv,
+            on_time_map,
+            map_points,
+            map_csv,
+            shard,
+            threads,
+            quiet,
+            json,
+        }),
+        Command::Analytic {
+            png,
+            rp_re,
+            ra_re,
+            n,
+            r_star_re,
+            json,
+        } => cmd_analytic(png, rp_re, ra_re, n, r_star_re, json),
+        Command::Design {
+            n,
+            a_pmin_mm_s2,
+            rp_re,
+            ra_re_range,
+            r_star_re,
+            case,
+            json,
+        } => cmd_design(n, a_pmin_mm_s2, rp_re, ra_re_range, r_star_re, case, json),
+        Command::Plot { case, out, samples } => cmd_plot(case, out, samples),
+        Command::Merge { out, inputs } => cmd_merge(out, inputs),
         Command::Solve {
             case,
             integrator,
@@ -422,4 +580,455 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         sol.stats.events_located,
         sol.stats.wall_ms
     );
+}
+
+struct RegionArgs {
+    case: PathBuf,
+    n_min: f64,
+    n_max: f64,
+    points: usize,
+    png: Option<PathBuf>,
+    csv: Option<PathBuf>,
+    on_time_map: bool,
+    map_points: usize,
+    map_csv: Option<PathBuf>,
+    shard: Option<String>,
+    threads: Option<usize>,
+    quiet: bool,
+    json: bool,
+}
+
+fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
+    use smartdust::region::{self, RegionSetup};
+    use smartdust::sweep::{self, Shard, SweepOptions};
+    let case = Case::from_path(&a.case)?;
+    let ns = region::n_grid(a.n_min, a.n_max, a.points)?;
+    let cells = if a.on_time_map {
+        region::on_time_grid(a.n_min, a.n_max, a.map_points)?
+    } else {
+        Vec::new()
+    };
+    let shard: Option<Shard> = match &a.shard {
+        Some(s) => Some(s.parse().map_err(|e: smartdust::sweep::SweepError| Failure {
+            code: 2,
+            message: e.to_string(),
+        })?),
+        None => None,
+    };
+    if let Some(0) = a.threads {
+        return Err(CaseError::bounds("--threads", 0.0, ">= 1").into());
+    }
+    let start = Instant::now();
+    let setup = RegionSetup::new(&case)?;
+    let opts = |csv: &Option<PathBuf>| SweepOptions {
+        shard,
+        out_csv: csv.clone(),
+        progress: !a.quiet,
+        threads: a.threads,
+    };
+    let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
+        setup.boundary_row(n).unwrap_or_else(|_| region::RegionRow::failed(n))
+    })?;
+    let map = if a.on_time_map {
+        sweep::run(&cells, &opts(&a.map_csv), |_, &(n, f)| {
+            setup
+                .on_time_cell(n, f)
+                .unwrap_or_else(|_| region::OnTimeRow::failed(n, f))
+        })?
+    } else {
+        Vec::new()
+    };
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let units = Scaled::from_case(&case).units;
+    let a_star_mm = units.accel_to_mm_s2(setup.a_star);
+    let all_converged = rows.iter().all(|(_, r)| r.min_converged && r.max_converged)
+        && map.iter().all(|(_, c)| c.converged);
+    if let Some(png) = &a.png {
+        if shard.is_some() {
+            eprintln!("note: --png skipped for a shard (plot the merged CSV's sweep unsharded)");
+        } else {
+            let curves = smartdust::plot::RegionCurves {
+                n: rows.iter().map(|(_, r)| r.n).collect(),
+                a_min_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_min_mm_s2).collect(),
+                a_max_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_max_mm_s2).collect(),
+                a_min_eq41_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_min_eq41_mm_s2).collect(),
+                a_max_eq39_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_max_eq39_mm_s2).collect(),
+                case_point: case
+                    .thrust
+                    .a_pmin_mm_s2
+                    .map(|ap| (case.thrust.n, ap, case.name.clone())),
+                title: format!(
+                    "Admissible region S — {} (a0 = {:.3} R⊕, e0 = {:.4}, {} dynamics)",
+                    case.name,
+                    case.orbit.a0_km / case.constants.r_earth_km,
+                    case.orbit.e0,
+                    case.dynamics.name()
+                ),
+            };
+            let cells_plot: Vec<smartdust::plot::OnTimeCell> = map
+                .iter()
+                .map(|(_, c)| smartdust::plot::OnTimeCell {
+                    n: c.n,
+                    a_pmin_mm_s2: c.a_pmin_mm_s2,
+                    on_fraction: c.converged.then_some(c.on_fraction),
+                    n_arcs: c.n_arcs,
+                })
+                .collect();
+            let written = place_figures(png, "region.png", |dir| {
+                smartdust::plot::region_figures(
+                    &curves,
+                    a.on_time_map.then_some(cells_plot.as_slice()),
+                    dir,
+                )
+            })?;
+            for w in written {
+                eprintln!("wrote {}", w.display());
+            }
+        }
+    }
+    if a.json {
+        let v = json!({
+            "status": if all_converged { "converged" } else { "not converged: see rows" },
+            "command": "region",
+            "case": case.name,
+            "dynamics": case.dynamics.name(),
+            "rtol": case.solver.rtol,
+            "atol": case.solver.atol,
+            "a_star_mm_s2": a_star_mm,
+            "shard": a.shard,
+            "rows": rows.iter().map(|(i, r)| {
+                let mut v = serde_json::to_value(r).unwrap_or_default();
+                v["index"] = json!(i);
+                v
+            }).collect::<Vec<_>>(),
+            "on_time_map": map.iter().map(|(i, r)| {
+                let mut v = serde_json::to_value(r).unwrap_or_default();
+                v["index"] = json!(i);
+                v
+            }).collect::<Vec<_>>(),
+            "stats": {
+                "solves": 2 * rows.len() + map.len() + 2,
+                "rhs_evals": rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
+                    + map.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
+                "wall_ms": wall_ms,
+            },
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "smartdust region — {} ({} dynamics, rtol {:e}); a* = {:.9} mm/s² (n-independent)",
+            case.name,
+            case.dynamics.name(),
+            case.solver.rtol,
+            a_star_mm
+        );
+        println!(
+            "{:>8} {:>16} {:>16} {:>16} {:>16} {:>10}",
+            "n", "a_min [mm/s²]", "eq41 [mm/s²]", "a_max [mm/s²]", "eq39 [mm/s²]", "converged"
+        );
+        for (_, r) in &rows {
+            println!(
+                "{:>8.4} {:>16.9} {:>16.9} {:>16.9} {:>16.9} {:>10}",
+                r.n,
+                r.a_pmin_min_mm_s2,
+                r.a_pmin_min_eq41_mm_s2,
+                r.a_pmin_max_mm_s2,
+                r.a_pmin_max_eq39_mm_s2,
+                r.min_converged && r.max_converged
+            );
+        }
+        if a.on_time_map {
+            let ok = map.iter().filter(|(_, c)| c.converged).count();
+            let arcs: std::collections::BTreeMap<usize, usize> =
+                map.iter().fold(Default::default(), |mut m, (_, c)| {
+                    *m.entry(c.n_arcs).or_insert(0) += 1;
+                    m
+                });
+            println!(
+                "on-time map: {} cells, {} converged; cells by number of on-arcs: {:?}",
+                map.len(),
+                ok,
+                arcs
+            );
+        }
+        println!("wall time {:.1} ms", wall_ms);
+    }
+    if all_converged {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 3,
+            message: "some region points did not converge (see converged = false rows)".into(),
+        })
+    }
+}
+
+/// Writes the figures of `draw` into `target`'s directory: the one named `main` becomes
+/// `target`, the others get `target`'s stem as a prefix.
+fn place_figures(
+    target: &std::path::Path,
+    main: &str,
+    draw: impl FnOnce(&std::path::Path) -> Result<Vec<PathBuf>, smartdust::plot::PlotError>,
+) -> Result<Vec<PathBuf>, Failure> {
+    let dir = target
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map(|p| p.to_path_buf())
+        .unwrap_or_else(|| PathBuf::from("."));
+    std::fs::create_dir_all(&dir).map_err(|e| Failure {
+        code: 5,
+        message: format!("cannot create {}: {e}", dir.display()),
+    })?;
+    let stem = target
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "figure".into());
+    let tmp = dir.join(format!(".{stem}.figures.tmp"));
+    std::fs::create_dir_all(&tmp).map_err(|e| Failure {
+        code: 5,
+        message: format!("cannot create {}: {e}", tmp.display()),
+    })?;
+    let written = draw(&tmp)?;
+    let mut out = Vec::new();
+    for w in written {
+        let name = w.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let dest = if name == main {
+            target.to_path_buf()
+        } else {
+            dir.join(format!("{stem}_{name}"))
+        };
+        std::fs::rename(&w, &dest).map_err(|e| Failure {
+            code: 5,
+            message: format!("cannot write {}: {e}", dest.display()),
+        })?;
+        out.push(dest);
+    }
+    let _ = std::fs::remove_dir(&tmp);
+    Ok(out)
+}
+
+fn cmd_analytic(
+    png: Option<PathBuf>,
+    rp_re: f64,
+    ra_re: f64,
+    n: f64,
+    r_star_re: f64,
+    json_out: bool,
+) -> Result<(), Failure> {
+    use smartdust::analytic::{self, AnalyticCase, PhysicalConstants};
+    for (f, v) in [("--rp-re", rp_re), ("--ra-re", ra_re), ("--r-star-re", r_star_re)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CaseError::bounds(f, v, "> 0 and finite").into());
+        }
+    }
+    if rp_re <= 1.0 {
+        return Err(CaseError::bounds("--rp-re", rp_re, "> 1 (above the Earth's surface)").into());
+    }
+    if ra_re <= rp_re {
+        return Err(CaseError::bounds("--ra-re", ra_re, format!("> --rp-re = {rp_re}")).into());
+    }
+    if !(n.is_finite() && (1.0..=2.0).contains(&n)) {
+        return Err(CaseError::bounds("--n", n, "in [1, 2]").into());
+    }
+    let case = AnalyticCase {
+        rp_re,
+        ra_re,
+        n,
+        r_star_re,
+        ..AnalyticCase::default()
+    };
+    let rep = analytic::report(&PhysicalConstants::default(), &case).map_err(|e| Failure {
+        code: 2,
+        message: e.to_string(),
+    })?;
+    if let Some(p) = &png {
+        let written = place_figures(p, "g_e0.png", |dir| smartdust::plot::analytic_figures(&rep, dir))?;
+        for w in written {
+            eprintln!("wrote {}", w.display());
+        }
+    }
+    if json_out {
+        let mut v = serde_json::to_value(&rep).unwrap_or_default();
+        v["status"] = json!("computed");
+        v["command"] = json!("analytic");
+        println!("{v}");
+    } else {
+        println!("smartdust analytic — seed 002 Section 3 (a = a0, e = e0, ω = δ)");
+        println!("  orbit        : r_p = {rp_re} R⊕, r_a = {ra_re} R⊕ (a0 = {:.4} R⊕, e0 = {:.6})", rep.a0_re, rep.e0);
+        println!("  G(e0)        : closed form {} = {:.15}", rep.g_closed_form, rep.g_exact);
+        println!("                 quadrature {:.15} ({} evaluations), fit (36) {:.6}", rep.g_quadrature, rep.g_quadrature_evals, rep.g_fit);
+        println!(
+            "  fit (36)     : max |error| {:.5} at e0 = {:.5} on [0, 0.9]; paper's claim (< 0.1) {}",
+            rep.g_fit_max_abs_error,
+            rep.g_fit_max_abs_error_at_e0,
+            if rep.g_fit_paper_claim_holds { "holds" } else { "does NOT hold" }
+        );
+        if let Some(e) = rep.g_fit_error_reaches_0_1_at_e0 {
+            println!("                 |error| reaches 0.1 at e0 = {e:.5}");
+        }
+        println!("  eq (39)      : a_pmin^(max) = {:.9} mm/s² (with fit: {:.9}; paper ≈ 0.096)", rep.a_pmin_max_eq39_mm_s2, rep.a_pmin_max_eq39_fit_mm_s2);
+        println!("  eq (41)      : a_pmin^(min) = {:.9} mm/s² for n = {n}", rep.a_pmin_min_eq41_mm_s2);
+        println!("  Δt_sp (43)   : {:.6} days with r* = {r_star_re} R⊕ (ν* = {:.3} deg)", rep.delta_t_sp_days, rep.nu_star_deg);
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cmd_design(
+    n: f64,
+    a_pmin_mm_s2: f64,
+    rp_re: f64,
+    ra_re_range: Option<Vec<f64>>,
+    r_star_re: f64,
+    case: Option<PathBuf>,
+    json_out: bool,
+) -> Result<(), Failure> {
+    use smartdust::design::{self, DesignQuery, LUNAR_DISTANCE_RE};
+    let range = match ra_re_range.as_deref() {
+        None => [rp_re * 1.05, LUNAR_DISTANCE_RE],
+        Some([lo, hi]) => [*lo, *hi],
+        Some(other) => {
+            return Err(CaseError::invalid(
+                "--ra-re-range",
+                format!("needs exactly two values LO,HI, got {}", other.len()),
+            )
+            .into())
+        }
+    };
+    let base = match &case {
+        Some(p) => Case::from_path(p)?,
+        None => Case::from_toml_str(
+            "[orbit]\nrp_re = 11.0\nra_re = 23.0\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n",
+            "built-in defaults",
+        )?,
+    };
+    let q = DesignQuery {
+        n,
+        a_pmin_mm_s2,
+        rp_re,
+        ra_re_range: range,
+        r_star_re,
+    };
+    design::validate(&q)?;
+    let start = Instant::now();
+    let d = design::design(&base, &q)?;
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if json_out {
+        let v = json!({
+            "status": "computed",
+            "command": "design",
+            "dynamics": base.dynamics.name(),
+            "n": d.n,
+            "a_pmin_mm_s2": d.a_pmin_mm_s2,
+            "rp_re": d.rp_re,
+            "ra_re_range": d.ra_re_range,
+            "r_star_re": d.r_star_re,
+            "ra_re_min": d.lower.ra_re,
+            "ra_re_min_reason": d.lower.reason,
+            "ra_re_max": d.upper.ra_re,
+            "ra_re_max_reason": d.upper.reason,
+            "delta_t_sp_days_at_min": d.lower.delta_t_sp_days,
+            "delta_t_sp_days_at_max": d.upper.delta_t_sp_days,
+            "a_star_mm_s2_at_min": d.lower.a_star_mm_s2,
+            "a_star_mm_s2_at_max": d.upper.a_star_mm_s2,
+            "scan_ra_re_a_star_mm_s2": d.scan,
+            "stats": {"solves": d.lower.solves + d.upper.solves - d.scan.len(), "wall_ms": wall_ms},
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "smartdust design — n = {n}, a_pmin = {a_pmin_mm_s2} mm/s², r_p = {rp_re} R⊕, r_a searched in [{:.3}, {:.3}] R⊕ ({} dynamics)",
+            range[0], range[1], base.dynamics.name()
+        );
+        println!("  admissible when a*(r_a)/n ≤ a_pmin ≤ a*(r_a) (eq 23)");
+        for (label, e) in [("r_a,min (a* = a_pmin)  ", &d.lower), ("r_a,max (a* = n a_pmin)", &d.upper)] {
+            match e.ra_re {
+                Some(ra) => println!(
+                    "  {label}: {ra:.6} R⊕, Δt_sp = {:.4} days",
+                    e.delta_t_sp_days.unwrap_or(f64::NAN)
+                ),
+                None => println!("  {label}: none — {}", e.reason.clone().unwrap_or_default()),
+            }
+        }
+        println!("  wall time {wall_ms:.1} ms");
+    }
+    Ok(())
+}
+
+fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> {
+    let case = Case::from_path(&path)?;
+    if samples < 2 {
+        return Err(CaseError::bounds("--samples", samples as f64, ">= 2").into());
+    }
+    let opts = SolveOptions::from_settings(&case.solver);
+    let sol = shoot::solve_with(&case, &opts)?;
+    if let Status::NotConverged(why) = &sol.status {
+        return Err(Failure {
+            code: 3,
+            message: format!("solve did not converge, nothing plotted: {why}"),
+        });
+    }
+    let pts = shoot::sample(&case, &sol, samples)?;
+    let law = sol.law.law();
+    let rule = match sol.problem {
+        smartdust::case::ProblemKind::MinOnTime => "τ = 1 where S_W > 1 (eq 26)",
+        smartdust::case::ProblemKind::MinAPmin => "τ = 1 where S_W > 0 (eq 19)",
+        smartdust::case::ProblemKind::MaxAPmin => "τ = 1 where S_W < 0 (eq 22)",
+    };
+    let t = smartdust::plot::TrajectoryPlot {
+        title: format!(
+            "{} — {} ({} dynamics), n = {}, a_pmin = {:.6} mm/s²",
+            case.name,
+            sol.problem.name(),
+            sol.dynamics.name(),
+            sol.n,
+            sol.a_pmin_mm_s2
+        ),
+        samples: pts
+            .iter()
+            .map(|p| smartdust::plot::TrajectorySample {
+                nu_deg: p.nu_deg,
+                tau: p.tau,
+                a_over_a0: p.a_over_a0,
+                e_over_e0: p.e_over_e0,
+                omega_deg: p.omega_deg,
+                delta_deg: p.delta_deg,
+                omega_minus_delta_deg: p.omega_minus_delta_deg,
+                s_w: p.s_w,
+                threshold: p.threshold,
+            })
+            .collect(),
+        on_arcs_deg: arcs_deg(&law),
+        switch_rule: rule.into(),
+    };
+    std::fs::create_dir_all(&out).map_err(|e| Failure {
+        code: 5,
+        message: format!("cannot create {}: {e}", out.display()),
+    })?;
+    for w in smartdust::plot::trajectory_figures(&t, &out)? {
+        println!("wrote {}", w.display());
+    }
+    Ok(())
+}
+
+fn cmd_merge(out: PathBuf, inputs: Vec<PathBuf>) -> Result<(), Failure> {
+    if inputs.is_empty() {
+        return Err(CaseError::invalid("merge inputs", "give at least one shard CSV").into());
+    }
+    let r = smartdust::sweep::merge(&inputs, &out)?;
+    println!(
+        "merged {} files ({} empty) into {}: {} rows, {} duplicates, {} missing indices{}",
+        r.files,
+        r.empty_files,
+        out.display(),
+        r.rows,
+        r.duplicates,
+        r.missing.len(),
+        if r.missing.is_empty() {
+            String::new()
+        } else {
+            format!(" (first: {:?})", &r.missing[..r.missing.len().min(10)])
+        }
+    );
+    Ok(())
 }
