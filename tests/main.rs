@@ -6,4 +6,5 @@ mod case;
 mod cli;
 mod costates;
 mod dynamics;
+mod plots;
 mod solve;
