@@ -7,5 +7,6 @@ mod cli;
 mod costates;
 mod dynamics;
 mod ode;
+mod plots;
 mod solve;
 mod sweep;
