@@ -609,10 +609,13 @@ fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
         Vec::new()
     };
     let shard: Option<Shard> = match &a.shard {
-        Some(s) => Some(s.parse().map_err(|e: smartdust::sweep::SweepError| Failure {
-            code: 2,
-            message: e.to_string(),
-        })?),
+        Some(s) => Some(
+            s.parse()
+                .map_err(|e: smartdust::sweep::SweepError| Failure {
+                    code: 2,
+                    message: e.to_string(),
+                })?,
+        ),
         None => None,
     };
     if let Some(0) = a.threads {
@@ -627,7 +630,9 @@ fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
         threads: a.threads,
     };
     let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
-        setup.boundary_row(n).unwrap_or_else(|_| region::RegionRow::failed(n))
+        setup
+            .boundary_row(n)
+            .unwrap_or_else(|_| region::RegionRow::failed(n))
     })?;
     let map = if a.on_time_map {
         sweep::run(&cells, &opts(&a.map_csv), |_, &(n, f)| {
@@ -658,7 +663,7 @@ fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
                     .a_pmin_mm_s2
                     .map(|ap| (case.thrust.n, ap, case.name.clone())),
                 title: format!(
-                    "Admissible region S — {} (a0 = {:.3} R⊕, e0 = {:.4}, {} dynamics)",
+                    "{} (a0 = {:.2} R⊕, e0 = {:.4}, {})",
                     case.name,
                     case.orbit.a0_km / case.constants.r_earth_km,
                     case.orbit.e0,
@@ -791,7 +796,10 @@ fn place_figures(
     let written = draw(&tmp)?;
     let mut out = Vec::new();
     for w in written {
-        let name = w.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = w
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let dest = if name == main {
             target.to_path_buf()
         } else {
@@ -816,7 +824,11 @@ fn cmd_analytic(
     json_out: bool,
 ) -> Result<(), Failure> {
     use smartdust::analytic::{self, AnalyticCase, PhysicalConstants};
-    for (f, v) in [("--rp-re", rp_re), ("--ra-re", ra_re), ("--r-star-re", r_star_re)] {
+    for (f, v) in [
+        ("--rp-re", rp_re),
+        ("--ra-re", ra_re),
+        ("--r-star-re", r_star_re),
+    ] {
         if !(v.is_finite() && v > 0.0) {
             return Err(CaseError::bounds(f, v, "> 0 and finite").into());
         }
@@ -842,7 +854,9 @@ fn cmd_analytic(
         message: e.to_string(),
     })?;
     if let Some(p) = &png {
-        let written = place_figures(p, "g_e0.png", |dir| smartdust::plot::analytic_figures(&rep, dir))?;
+        let written = place_figures(p, "g_e0.png", |dir| {
+            smartdust::plot::analytic_figures(&rep, dir)
+        })?;
         for w in written {
             eprintln!("wrote {}", w.display());
         }
@@ -854,9 +868,18 @@ fn cmd_analytic(
         println!("{v}");
     } else {
         println!("smartdust analytic — seed 002 Section 3 (a = a0, e = e0, ω = δ)");
-        println!("  orbit        : r_p = {rp_re} R⊕, r_a = {ra_re} R⊕ (a0 = {:.4} R⊕, e0 = {:.6})", rep.a0_re, rep.e0);
-        println!("  G(e0)        : closed form {} = {:.15}", rep.g_closed_form, rep.g_exact);
-        println!("                 quadrature {:.15} ({} evaluations), fit (36) {:.6}", rep.g_quadrature, rep.g_quadrature_evals, rep.g_fit);
+        println!(
+            "  orbit        : r_p = {rp_re} R⊕, r_a = {ra_re} R⊕ (a0 = {:.4} R⊕, e0 = {:.6})",
+            rep.a0_re, rep.e0
+        );
+        println!(
+            "  G(e0)        : closed form {} = {:.15}",
+            rep.g_closed_form, rep.g_exact
+        );
+        println!(
+            "                 quadrature {:.15} ({} evaluations), fit (36) {:.6}",
+            rep.g_quadrature, rep.g_quadrature_evals, rep.g_fit
+        );
         println!(
             "  fit (36)     : max |error| {:.5} at e0 = {:.5} on [0, 0.9]; paper's claim (< 0.1) {}",
             rep.g_fit_max_abs_error,
@@ -866,9 +889,18 @@ fn cmd_analytic(
         if let Some(e) = rep.g_fit_error_reaches_0_1_at_e0 {
             println!("                 |error| reaches 0.1 at e0 = {e:.5}");
         }
-        println!("  eq (39)      : a_pmin^(max) = {:.9} mm/s² (with fit: {:.9}; paper ≈ 0.096)", rep.a_pmin_max_eq39_mm_s2, rep.a_pmin_max_eq39_fit_mm_s2);
-        println!("  eq (41)      : a_pmin^(min) = {:.9} mm/s² for n = {n}", rep.a_pmin_min_eq41_mm_s2);
-        println!("  Δt_sp (43)   : {:.6} days with r* = {r_star_re} R⊕ (ν* = {:.3} deg)", rep.delta_t_sp_days, rep.nu_star_deg);
+        println!(
+            "  eq (39)      : a_pmin^(max) = {:.9} mm/s² (with fit: {:.9}; paper ≈ 0.096)",
+            rep.a_pmin_max_eq39_mm_s2, rep.a_pmin_max_eq39_fit_mm_s2
+        );
+        println!(
+            "  eq (41)      : a_pmin^(min) = {:.9} mm/s² for n = {n}",
+            rep.a_pmin_min_eq41_mm_s2
+        );
+        println!(
+            "  Δt_sp (43)   : {:.6} days with r* = {r_star_re} R⊕ (ν* = {:.3} deg)",
+            rep.delta_t_sp_days, rep.nu_star_deg
+        );
     }
     Ok(())
 }
@@ -941,7 +973,10 @@ fn cmd_design(
             range[0], range[1], base.dynamics.name()
         );
         println!("  admissible when a*(r_a)/n ≤ a_pmin ≤ a*(r_a) (eq 23)");
-        for (label, e) in [("r_a,min (a* = a_pmin)  ", &d.lower), ("r_a,max (a* = n a_pmin)", &d.upper)] {
+        for (label, e) in [
+            ("r_a,min (a* = a_pmin)  ", &d.lower),
+            ("r_a,max (a* = n a_pmin)", &d.upper),
+        ] {
             match e.ra_re {
                 Some(ra) => println!(
                     "  {label}: {ra:.6} R⊕, Δt_sp = {:.4} days",

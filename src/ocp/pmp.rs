@@ -159,6 +159,19 @@ impl OdeSystem for PmpSystem {
         self.switch_indicator(nu, y)
     }
 
+    /// `d/dν` of the switch indicator along the solution, by a central difference along
+    /// `(1, f)`: lets the integrator see a short off-gap (or on-arc) between two close
+    /// switches inside one step.
+    fn event_rate(&self, _i: usize, nu: f64, y: &[f64], dy: &[f64]) -> Option<f64> {
+        let d = 1e-5;
+        let (mut yp, mut ym) = ([0.0; DIM], [0.0; DIM]);
+        for k in 0..DIM {
+            yp[k] = y[k] + d * dy[k];
+            ym[k] = y[k] - d * dy[k];
+        }
+        Some((self.switch_indicator(nu + d, &yp) - self.switch_indicator(nu - d, &ym)) / (2.0 * d))
+    }
+
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {
             direction: Direction::Either,

@@ -147,6 +147,10 @@ pub struct Adams {
     /// Event values at `t_base` (or at the restart point).
     g_prev: Vec<f64>,
     g_next: Vec<f64>,
+    /// Event rates `dg/dt` at `t_base` (NaN when the system supplies none).
+    gr_prev: Vec<f64>,
+    /// Sample times inside the current step (sub-interval ends plus flagged extrema).
+    sample_t: Vec<f64>,
     /// Roots found in one sub-interval: `(t, index)`.
     hits: Vec<(f64, usize)>,
     /// Restart point whose roots are masked during the first step after a restart.
@@ -227,6 +231,8 @@ impl Adams {
             attempts: 0,
             g_prev: Vec::new(),
             g_next: Vec::new(),
+            gr_prev: Vec::new(),
+            sample_t: Vec::new(),
             hits: Vec::new(),
             mask_t: None,
             log: Vec::new(),
@@ -292,6 +298,9 @@ impl Adams {
         self.stats.max_order_used = self.stats.max_order_used.max(1);
         for i in 0..self.g_prev.len() {
             self.g_prev[i] = sys.event(i, t, &self.y_base);
+            self.gr_prev[i] = sys
+                .event_rate(i, t, &self.y_base, &self.phi[..dim])
+                .unwrap_or(f64::NAN);
         }
         self.mask_t = Some(t);
         self.needs_restart = false;
@@ -653,15 +662,15 @@ impl Adams {
         let mut y_root = std::mem::take(&mut self.y_root);
         let mut ta = t0;
         let mut found = None;
-        'sub: for s in 1..=EVENT_SUBINTERVALS {
-            let tb = if s == EVENT_SUBINTERVALS {
+        self.flag_extrema(sys, &mut sample);
+        let n_samples = self.sample_t.len();
+        'sub: for s in 0..n_samples {
+            let tb = self.sample_t[s];
+            if s + 1 == n_samples {
                 sample.copy_from_slice(&self.y_base);
-                t1
             } else {
-                let tb = t0 + hstep * (s as f64 / EVENT_SUBINTERVALS as f64);
                 self.intrp(tb, &mut sample);
-                tb
-            };
+            }
             for i in 0..n_ev {
                 self.g_next[i] = sys.event(i, tb, &sample);
             }
@@ -720,6 +729,78 @@ impl Adams {
         self.y_scratch = sample;
         self.y_root = y_root;
         found
+    }
+
+    /// Fills `sample_t` with the sub-interval ends of the last step, plus the interior
+    /// extrema of event functions whose cubic Hermite model (values and rates at both step
+    /// ends) says they may touch or cross zero between two samples of equal sign. Also
+    /// advances `gr_prev` to the step end.
+    fn flag_extrema<S: OdeSystem>(&mut self, sys: &S, buf: &mut [f64]) {
+        let (t0, t1) = (self.t_prev, self.t_base);
+        let h = t1 - t0;
+        self.sample_t.clear();
+        for s in 1..=EVENT_SUBINTERVALS {
+            self.sample_t.push(if s == EVENT_SUBINTERVALS {
+                t1
+            } else {
+                t0 + h * (s as f64 / EVENT_SUBINTERVALS as f64)
+            });
+        }
+        for i in 0..self.g_prev.len() {
+            let gr1 = sys
+                .event_rate(i, t1, &self.y_base, &self.yp)
+                .unwrap_or(f64::NAN);
+            let (g0, m0) = (self.g_prev[i], self.gr_prev[i] * h);
+            self.gr_prev[i] = gr1;
+            if !(m0.is_finite() && gr1.is_finite()) {
+                continue;
+            }
+            let g1 = sys.event(i, t1, &self.y_base);
+            let m1 = gr1 * h;
+            // p(s) = Hermite cubic; p'(s) = a s² + b s + c.
+            let a = 6.0 * g0 + 3.0 * m0 - 6.0 * g1 + 3.0 * m1;
+            let b = -6.0 * g0 - 4.0 * m0 + 6.0 * g1 - 2.0 * m1;
+            let c = m0;
+            let mut roots = [f64::NAN; 2];
+            if a.abs() > 1e-300 {
+                let disc = b * b - 4.0 * a * c;
+                if disc >= 0.0 {
+                    let q = -0.5 * (b + b.signum() * disc.sqrt());
+                    roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
+                }
+            } else if b.abs() > 1e-300 {
+                roots[0] = -c / b;
+            }
+            let scale = g0.abs().min(g1.abs());
+            for sx in roots {
+                if !(sx > 0.0 && sx < 1.0) {
+                    continue;
+                }
+                let (s2, s3) = (sx * sx, sx * sx * sx);
+                let p = (2.0 * s3 - 3.0 * s2 + 1.0) * g0
+                    + (s3 - 2.0 * s2 + sx) * m0
+                    + (-2.0 * s3 + 3.0 * s2) * g1
+                    + (s3 - s2) * m1;
+                // The model extremum heads toward zero: check it on the interpolant.
+                if p * g0 <= 0.0 || p.abs() < 0.25 * scale {
+                    let te = t0 + sx * h;
+                    self.intrp(te, buf);
+                    let ge = sys.event(i, te, buf);
+                    if ge * g0 <= 0.0 || ge * g1 <= 0.0 {
+                        self.sample_t.push(te);
+                    }
+                }
+            }
+        }
+        let forward = h >= 0.0;
+        self.sample_t.sort_by(|x, y| {
+            if forward {
+                x.total_cmp(y)
+            } else {
+                y.total_cmp(x)
+            }
+        });
+        self.sample_t.dedup();
     }
 
     /// One accepted step toward `t_end` (with as many rejected attempts as needed).
@@ -829,6 +910,7 @@ impl Stepper for Adams {
         if self.g_prev.len() != n_ev {
             self.g_prev = vec![0.0; n_ev];
             self.g_next = vec![0.0; n_ev];
+            self.gr_prev = vec![f64::NAN; n_ev];
             self.hits = Vec::with_capacity(n_ev);
         }
         self.started = true;

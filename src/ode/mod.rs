@@ -62,6 +62,14 @@ pub trait OdeSystem {
     fn event(&self, _i: usize, _t: f64, _y: &[f64]) -> f64 {
         0.0
     }
+    /// Rate `dg_i/dt` along the solution at `(t, y)` with `dy = f(t, y)`, if the system
+    /// can supply it. With it, [`Adams`] also finds two roots of `g_i` that lie closer
+    /// together than its sampling inside a step: a cubic Hermite model of `g_i` over the
+    /// step flags an interior extremum whose value may have crossed zero, and that extremum
+    /// is checked on the interpolant. `None` (the default) disables this check.
+    fn event_rate(&self, _i: usize, _t: f64, _y: &[f64], _dy: &[f64]) -> Option<f64> {
+        None
+    }
     /// Direction and terminal flag of event function `i`.
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {

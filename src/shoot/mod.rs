@@ -396,8 +396,22 @@ struct ShootOp<'a> {
     lambda_scale: f64,
     stats: RefCell<SolveStats>,
     last_rank_size: Cell<usize>,
-    /// The last `(u, r(u))` evaluated, so the Jacobian does not fly its base point again.
-    last: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
+    /// The last `(u, r(u), switch count)` evaluated, so the Jacobian does not fly its base
+    /// point again.
+    last: RefCell<Option<(DVector<f64>, DVector<f64>, usize)>>,
+    /// Switch count of the most recent flight.
+    last_switches: Cell<usize>,
+    /// Central instead of forward differences (after a stalled line search).
+    central: Cell<bool>,
+}
+
+impl newton::Structured for ShootOp<'_> {
+    fn last_structure(&self) -> usize {
+        self.last_switches.get()
+    }
+    fn refine_jacobian(&self) -> bool {
+        !self.central.replace(true)
+    }
 }
 
 impl ShootOp<'_> {
@@ -446,15 +460,17 @@ impl Operator for ShootOp<'_> {
     type Param = DVector<f64>;
     type Output = DVector<f64>;
     fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
-        if let Some((lu, lr)) = self.last.borrow().as_ref() {
+        if let Some((lu, lr, ls)) = self.last.borrow().as_ref() {
             if lu == u {
+                self.last_switches.set(*ls);
                 return Ok(lr.clone());
             }
         }
         let (lam0, a) = self.unpack(u);
         let f = self.fly(lam0, a)?;
         let r = self.residual_of(&f);
-        *self.last.borrow_mut() = Some((u.clone(), r.clone()));
+        self.last_switches.set(f.switches.len());
+        *self.last.borrow_mut() = Some((u.clone(), r.clone(), f.switches.len()));
         Ok(r)
     }
 }
@@ -473,7 +489,14 @@ impl Jacobian for ShootOp<'_> {
             let mut up = u.clone();
             up[j] += h;
             let rp = self.apply(&up)?;
-            jac.set_column(j, &((rp - &r0) / h));
+            if self.central.get() {
+                let mut um = u.clone();
+                um[j] -= h;
+                let rm = self.apply(&um)?;
+                jac.set_column(j, &((rp - rm) / (2.0 * h)));
+            } else {
+                jac.set_column(j, &((rp - &r0) / h));
+            }
         }
         *self.last.borrow_mut() = base;
         self.last_rank_size.set(n);
@@ -580,6 +603,8 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         stats: RefCell::new(SolveStats::default()),
         last_rank_size: Cell::new(0),
         last: RefCell::new(None),
+        last_switches: Cell::new(0),
+        central: Cell::new(false),
     };
     let mut u0: Vec<f64> = guess.lambda0.iter().map(|l| l / lambda_scale).collect();
     if with_a {

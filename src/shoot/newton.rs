@@ -16,6 +16,17 @@ use nalgebra::{DMatrix, DVector};
 
 pub type GnState = IterState<DVector<f64>, (), DMatrix<f64>, (), DVector<f64>, f64>;
 
+/// An operator whose evaluations have a discrete structure (here: the number of control
+/// switches). The line search first looks for a decrease that keeps the structure of the
+/// current iterate, because a full Gauss–Newton step from a rough guess can delete a thin
+/// on-arc, after which the arc cannot come back (the residual no longer depends on it).
+pub trait Structured {
+    /// Structure of the most recent evaluation.
+    fn last_structure(&self) -> usize;
+    /// Switches to a more accurate (costlier) Jacobian; false if there is none.
+    fn refine_jacobian(&self) -> bool;
+}
+
 /// Minimum-norm Gauss–Newton with backtracking on `‖r‖`.
 #[derive(Debug, Clone)]
 pub struct MinNormGaussNewton {
@@ -45,7 +56,8 @@ impl MinNormGaussNewton {
 impl<O> Solver<O, GnState> for MinNormGaussNewton
 where
     O: Operator<Param = DVector<f64>, Output = DVector<f64>>
-        + Jacobian<Param = DVector<f64>, Jacobian = DMatrix<f64>>,
+        + Jacobian<Param = DVector<f64>, Jacobian = DMatrix<f64>>
+        + Structured,
 {
     fn name(&self) -> &str {
         "minimum-norm Gauss-Newton"
@@ -78,24 +90,60 @@ where
             .ok_or_else(|| ArgminError::msg("residuals not set"))?
             .clone();
         let r_norm = r.norm();
-        let jac = problem.jacobian(&p)?;
-        let svd = jac.svd(true, true);
-        let smax = svd.singular_values.max();
-        let cut = self.rank_rtol * smax;
-        self.rank = svd.singular_values.iter().filter(|&&s| s > cut).count();
-        self.singular_values = svd.singular_values.iter().copied().collect();
-        let step = svd.solve(&(-&r), cut).map_err(ArgminError::msg)?;
-        let mut t = 1.0;
-        for _ in 0..12 {
-            let trial = &p + &step * t;
-            // A failed flight (e.g. chattering) counts as a rejected trial.
-            if let Ok(rt) = problem.apply(&trial) {
-                let c = rt.norm();
-                if c.is_finite() && c < (1.0 - 1e-4 * t) * r_norm {
-                    return Ok((state.param(trial).residuals(rt).cost(c), None));
+        // Structure of the current iterate (apply is cached for the base point).
+        problem.apply(&p)?;
+        let structure = |problem: &Problem<O>| problem.problem.as_ref().map(|o| o.last_structure());
+        let s0 = structure(problem);
+        let mut jac = problem.jacobian(&p)?;
+        for attempt in 0..2 {
+            let svd = jac.clone().svd(true, true);
+            let smax = svd.singular_values.max();
+            self.rank = svd
+                .singular_values
+                .iter()
+                .filter(|&&s| s > self.rank_rtol * smax)
+                .count();
+            self.singular_values = svd.singular_values.iter().copied().collect();
+            // Steps from the numerical rank first; if none decreases ‖r‖, admit smaller
+            // singular values (an ill-conditioned but full-rank Jacobian near a change of
+            // the switching structure needs them).
+            let mut last_rank = usize::MAX;
+            for cut_rel in [self.rank_rtol, self.rank_rtol * 1e-3, self.rank_rtol * 1e-6] {
+                let cut = cut_rel * smax;
+                let rank = svd.singular_values.iter().filter(|&&s| s > cut).count();
+                if rank == last_rank {
+                    continue;
+                }
+                last_rank = rank;
+                let step = svd.solve(&(-&r), cut).map_err(ArgminError::msg)?;
+                // Pass 0 keeps the switching structure; pass 1 accepts any decrease.
+                for pass in 0..2 {
+                    let mut t = 1.0;
+                    for _ in 0..12 {
+                        let trial = &p + &step * t;
+                        // A failed flight (e.g. chattering) counts as a rejected trial.
+                        if let Ok(rt) = problem.apply(&trial) {
+                            let c = rt.norm();
+                            let same = pass == 1 || structure(problem) == s0;
+                            if same && c.is_finite() && c < (1.0 - 1e-4 * t) * r_norm {
+                                return Ok((state.param(trial).residuals(rt).cost(c), None));
+                            }
+                        }
+                        t *= 0.5;
+                    }
                 }
             }
-            t *= 0.5;
+            // No decrease: near a tangency of the switching function the forward-difference
+            // Jacobian can be too coarse; retry once with the refined one.
+            let refined = attempt == 0
+                && problem
+                    .problem
+                    .as_ref()
+                    .is_some_and(|o| o.refine_jacobian());
+            if !refined {
+                break;
+            }
+            jac = problem.jacobian(&p)?;
         }
         self.stalled = Some(format!(
             "line search failed: no decrease of the residual norm {r_norm:.3e} along the Gauss-Newton direction"
