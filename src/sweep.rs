@@ -132,7 +132,7 @@ const JOURNAL_FORMAT: &str = "smartdust-sweep-journal/1";
 /// assert_eq!((0..8).filter(|&k| s.owns(k)).collect::<Vec<_>>(), [1, 4, 7]);
 /// assert_eq!(s.to_string(), "1/3");
 /// let e = "3/3".parse::<Shard>().unwrap_err().to_string();
-/// assert!(e.contains("--shard") && e.contains("< 3"));
+/// assert!(e.contains("--shard") && e.contains("< N = 3"));
 /// # Ok::<(), smartdust::sweep::SweepError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
