@@ -150,3 +150,208 @@ fn paper_solve_spsd1_json() {
         assert!((a - b).abs() <= 0.05 + 1e-9, "switch {a} vs printed {b}");
     }
 }
+
+fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("smartdust-cli-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn regress_region_boundaries_are_a_star_over_n_and_a_star() {
+    let (code, out, err) = smartdust(&[
+        "region",
+        "cases/spsd1.toml",
+        "--points",
+        "6",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let a_star = v["a_star_mm_s2"].as_f64().unwrap();
+    assert!((a_star - 0.0974).abs() < 5e-5, "{a_star}");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    for r in rows {
+        let n = r["n"].as_f64().unwrap();
+        let (lo, hi) = (
+            r["a_pmin_min_mm_s2"].as_f64().unwrap(),
+            r["a_pmin_max_mm_s2"].as_f64().unwrap(),
+        );
+        assert!((lo * n - a_star).abs() < 1e-9 * a_star, "n {n}: {lo}");
+        assert!((hi - a_star).abs() < 1e-9 * a_star, "n {n}: {hi}");
+        // The analytic eqs (39)/(41) are within 2 % (they assume a = a0, e = e0, ω = δ).
+        let e41 = r["a_pmin_min_eq41_mm_s2"].as_f64().unwrap();
+        assert!(((e41 - lo) / lo).abs() < 0.02, "{e41} vs {lo}");
+        assert_eq!(r["min_converged"], true);
+        assert_eq!(r["max_converged"], true);
+    }
+}
+
+#[test]
+fn regress_region_shards_merge_to_the_unsharded_csv() {
+    let d = tmpdir("shard");
+    let full = d.join("full.csv");
+    let args = |csv: &std::path::Path, shard: Option<&str>| {
+        let mut a = vec![
+            "region".to_string(),
+            "cases/spsd1.toml".into(),
+            "--points".into(),
+            "5".into(),
+            "--quiet".into(),
+            "--json".into(),
+            "--csv".into(),
+            csv.display().to_string(),
+        ];
+        if let Some(s) = shard {
+            a.push("--shard".into());
+            a.push(s.into());
+        }
+        a
+    };
+    let run = |a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+        let (code, _, err) = smartdust(&refs);
+        assert_eq!(code, 0, "{err}");
+    };
+    run(args(&full, None));
+    let (p0, p1) = (d.join("p0.csv"), d.join("p1.csv"));
+    run(args(&p0, Some("0/2")));
+    run(args(&p1, Some("1/2")));
+    let merged = d.join("merged.csv");
+    let (code, _, err) = smartdust(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        p1.to_str().unwrap(),
+        p0.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a = std::fs::read_to_string(&full).unwrap();
+    let b = std::fs::read_to_string(&merged).unwrap();
+    assert_eq!(a, b);
+    assert!(a.starts_with("index,n,a_pmin_min_mm_s2,"), "{}", &a[..60]);
+    // A rerun with the finished CSV in place recomputes nothing and changes nothing.
+    run(args(&full, None));
+    assert_eq!(std::fs::read_to_string(&full).unwrap(), a);
+    let (code, _, err) = smartdust(&["region", "cases/spsd1.toml", "--shard", "2/2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--shard"), "{err}");
+}
+
+#[test]
+fn regress_design_ends_satisfy_their_equations() {
+    let (code, out, err) = smartdust(&[
+        "design",
+        "--n",
+        "1.8",
+        "--a-pmin-mm-s2",
+        "0.0794",
+        "--rp-re",
+        "11",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let (lo, hi) = (
+        v["ra_re_min"].as_f64().unwrap(),
+        v["ra_re_max"].as_f64().unwrap(),
+    );
+    assert!(
+        lo < 23.0 && 23.0 < hi,
+        "SPSD1 is admissible on the nominal orbit: {lo} {hi}"
+    );
+    // a*(r_a,min) = a_pmin and a*(r_a,max) = n a_pmin, by TPBVPs re-solved here.
+    let a_star_at = |ra: f64| {
+        let toml = format!(
+            "[orbit]\nrp_re = 11.0\nra_re = {ra}\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n"
+        );
+        let c = smartdust::case::Case::from_toml_str(&toml, "t").unwrap();
+        smartdust::shoot::solve(&c).unwrap().a_pmin_mm_s2
+    };
+    assert!((a_star_at(lo) - 0.0794).abs() < 1e-9, "{}", a_star_at(lo));
+    assert!(
+        (a_star_at(hi) - 1.8 * 0.0794).abs() < 1e-9,
+        "{}",
+        a_star_at(hi)
+    );
+    assert!(v["delta_t_sp_days_at_min"].as_f64().unwrap() > 0.0);
+    // SPSD2 needs a longer orbit; its upper end lies beyond lunar distance.
+    let (code, out, _) = smartdust(&[
+        "design",
+        "--n",
+        "1.8",
+        "--a-pmin-mm-s2",
+        "0.1487",
+        "--rp-re",
+        "11",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v = json(&out);
+    assert!(v["ra_re_min"].as_f64().unwrap() > 30.0);
+    assert!(v["ra_re_max"].is_null());
+    assert!(v["ra_re_max_reason"].as_str().unwrap().contains("lunar"));
+    let (code, _, err) = smartdust(&[
+        "design",
+        "--n",
+        "2.5",
+        "--a-pmin-mm-s2",
+        "0.1",
+        "--rp-re",
+        "11",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--n") && err.contains("[1, 2]"), "{err}");
+}
+
+#[test]
+fn regress_analytic_json_and_pngs() {
+    let d = tmpdir("analytic");
+    let png = d.join("g.png");
+    let (code, out, err) = smartdust(&["analytic", "--json", "--png", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert!((v["a_pmin_max_eq39_mm_s2"].as_f64().unwrap() - 0.096).abs() < 5e-4);
+    assert!(
+        v["g_fit_max_abs_error"].as_f64().unwrap() > 0.1,
+        "the paper's < 0.1 claim fails on [0, 0.9]"
+    );
+    assert!(!v["g_fit_max_abs_error_at_e0"].is_null());
+    for f in [
+        "g.png",
+        "g_requirements_vs_ra.png",
+        "g_dtsp_vs_ra.png",
+        "g_requirements_vs_dtsp.png",
+    ] {
+        let bytes = std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert_eq!(&bytes[1..4], b"PNG", "{f}");
+    }
+}
+
+#[test]
+fn regress_plot_writes_the_five_figures() {
+    let d = tmpdir("plot");
+    let (code, out, err) = smartdust(&[
+        "plot",
+        "cases/spsd1.toml",
+        "--out",
+        d.to_str().unwrap(),
+        "--samples",
+        "361",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for f in [
+        "tau.png",
+        "elements.png",
+        "omega_delta.png",
+        "omega_minus_delta.png",
+        "switching.png",
+    ] {
+        assert!(out.contains(f), "{out}");
+        let bytes = std::fs::read(d.join(f)).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+    }
+}
