@@ -6,3 +6,4 @@
 
 pub mod generated;
 pub mod pmp;
+pub mod steered_generated;
