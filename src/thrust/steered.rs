@@ -179,6 +179,10 @@ pub struct OptimalAlpha {
 
 /// Newton iterations allowed for `Dynamics::Exact` (it converges in 2–4).
 const MAX_NEWTON: u32 = 20;
+/// Newton steps at most this long (rad) where `∂²H/∂α² < 0` are taken without checking `H`.
+const NEWTON_TRUSTED_STEP: f64 = 1e-6;
+/// Newton stops after an accepted step at most this long (rad) where `∂²H/∂α² < 0`.
+const NEWTON_DONE_STEP: f64 = 1e-10;
 
 /// The cone angle that maximises `H(α)` (Pontryagin), `α ∈ [−π/2, π/2]`.
 ///
@@ -191,9 +195,11 @@ const MAX_NEWTON: u32 = 20;
 ///   sweep (the law with the primer at that thrust), then polish with safeguarded Newton
 ///   iterations on `∂H/∂α = 0` using the generated `dh_dalpha` and `d2h_dalpha2` (the
 ///   fixed point of the law applied to the primer at the current thrust is exactly a
-///   stationary point of `H`). A step is taken only if `∂²H/∂α² < 0`, it stays in
-///   `[−π/2, π/2]` and it does not decrease `H` beyond rounding; otherwise it is halved,
-///   and a non-concave point takes the fixed-point step instead.
+///   stationary point of `H`). Steps are clamped to `[−π/2, π/2]`; a non-concave point
+///   (`∂²H/∂α² ≥ 0`) takes the fixed-point step instead of Newton's; a step longer than
+///   `1e-6` rad is halved until it does not decrease `H` beyond the rounding of its
+///   terms `|λ_k f_k|`. Newton stops after a concave step shorter than `1e-10` rad
+///   (error then `~1e-20`) or after 20 iterations.
 ///
 /// If the primer vanishes the thrust does not enter `H` to first order and `α = 0` is
 /// returned for `Paper`. See [`optimal_alpha_counted`] for the iteration count.
@@ -261,24 +267,33 @@ fn newton_exact(
     law_at: impl Fn(f64, f64) -> f64,
 ) -> OptimalAlpha {
     let ham = |al: f64| exact::hamiltonian(nu, x, lam, ac, al, mu, om);
+    // Rounding allowance for comparing H values: H = Σ λ_k f_k is evaluated to some tens
+    // of ulps of its largest terms |λ_k f_k|, which may be much larger than |H|.
+    let noise = |al: f64| {
+        let f = exact::state_rhs(nu, x, ac, al, mu, om);
+        64.0 * f64::EPSILON * (0..4).map(|k| (lam[k] * f[k]).abs()).sum::<f64>()
+    };
     let mut h = ham(alpha);
     let mut iterations = 0;
     while iterations < MAX_NEWTON {
         iterations += 1;
         let g = exact::dh_dalpha(nu, x, lam, ac, alpha, mu, om);
         let curv = exact::d2h_dalpha2(nu, x, lam, ac, alpha, mu, om);
-        let full = if curv < 0.0 {
+        let concave = curv < 0.0;
+        let mut step = if concave {
             -g / curv
         } else {
             law_at(ac, alpha) - alpha
         };
-        let mut step = full;
+        // A short Newton step where H is concave is taken as it is: there H changes by
+        // less than its rounding and value comparisons would only stall the iteration.
+        let trust = concave && step.abs() <= NEWTON_TRUSTED_STEP;
+        let allowance = noise(alpha);
         let mut accepted = None;
         for _ in 0..40 {
             let trial = (alpha + step).clamp(-FRAC_PI_2, FRAC_PI_2);
             let h_trial = ham(trial);
-            // Rounding allowance: H is evaluated to a few ulps of its largest term.
-            if h_trial >= h - 8.0 * f64::EPSILON * h.abs() {
+            if trust || h_trial >= h - allowance {
                 accepted = Some((trial, h_trial));
                 break;
             }
@@ -290,7 +305,8 @@ fn newton_exact(
         let moved = (trial - alpha).abs();
         alpha = trial;
         h = h_trial;
-        if moved <= 4.0 * f64::EPSILON || g == 0.0 {
+        // Quadratic convergence: after a step of 1e-10 the error is ~1e-20.
+        if (concave && moved <= NEWTON_DONE_STEP) || moved == 0.0 {
             break;
         }
     }
