@@ -8,3 +8,4 @@ mod costates;
 mod dynamics;
 mod ode;
 mod solve;
+mod steered;
