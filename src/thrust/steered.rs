@@ -177,7 +177,7 @@ pub struct OptimalAlpha {
     pub newton_iterations: u32,
 }
 
-/// Newton iterations allowed for `Dynamics::Exact` (it converges in 2–4).
+/// Newton iterations allowed for `Dynamics::Exact` (the tests see at most 3).
 const MAX_NEWTON: u32 = 20;
 /// Newton steps at most this long (rad) where `∂²H/∂α² < 0` are taken without checking `H`.
 const NEWTON_TRUSTED_STEP: f64 = 1e-6;
@@ -199,7 +199,7 @@ const NEWTON_DONE_STEP: f64 = 1e-10;
 ///   (`∂²H/∂α² ≥ 0`) takes the fixed-point step instead of Newton's; a step longer than
 ///   `1e-6` rad is halved until it does not decrease `H` beyond the rounding of its
 ///   terms `|λ_k f_k|`. Newton stops after a concave step shorter than `1e-10` rad
-///   (error then `~1e-20`) or after 20 iterations.
+///   (the error is then at rounding level) or after 20 iterations.
 ///
 /// If the primer vanishes the thrust does not enter `H` to first order and `α = 0` is
 /// returned for `Paper`. See [`optimal_alpha_counted`] for the iteration count.
