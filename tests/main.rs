@@ -9,4 +9,5 @@ mod dynamics;
 mod ode;
 mod plots;
 mod solve;
+mod steered;
 mod sweep;
