@@ -61,6 +61,11 @@ struct RawThrust {
     model: String,
     n: Option<f64>,
     a_pmin_mm_s2: Option<f64>,
+    a_c_mm_s2: Option<f64>,
+    panel_fraction: Option<f64>,
+    rho_sail: Option<f64>,
+    rho_panel_on: Option<f64>,
+    rho_panel_off: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -102,6 +107,8 @@ pub enum ProblemKind {
     MaxAPmin,
     /// Eqs (24)–(26): `a_pmin` fixed, least ECS on-time.
     MinOnTime,
+    /// Sails: the least characteristic acceleration `a_c` that achieves the precession.
+    MinAC,
 }
 
 impl ProblemKind {
@@ -110,6 +117,7 @@ impl ProblemKind {
             ProblemKind::MinAPmin => "min_a_pmin",
             ProblemKind::MaxAPmin => "max_a_pmin",
             ProblemKind::MinOnTime => "min_on_time",
+            ProblemKind::MinAC => "min_a_c",
         }
     }
     fn parse(s: &str) -> Result<Self, CaseError> {
@@ -117,10 +125,11 @@ impl ProblemKind {
             "min_a_pmin" => Ok(ProblemKind::MinAPmin),
             "max_a_pmin" => Ok(ProblemKind::MaxAPmin),
             "min_on_time" => Ok(ProblemKind::MinOnTime),
+            "min_a_c" => Ok(ProblemKind::MinAC),
             other => Err(CaseError::invalid(
                 "problem.kind",
                 format!(
-                    "unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time"
+                    "unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time, min_a_c"
                 ),
             )),
         }
@@ -191,7 +200,40 @@ pub struct Orbit {
     pub e0: f64,
 }
 
-/// The electrochromic Sun-pointing smart dust, eq (9).
+/// Which thrust model a case flies ([`crate::thrust`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThrustKind {
+    /// Electrochromic Sun-pointing smart dust (seed 002).
+    Spsd,
+    /// Ideal Sun-pointing sail: the SPSD with `n = 1`.
+    SunPointingSail,
+    /// Sun-pointing sail with electrochromic panels (Fig. 14): the SPSD with `n` from optics.
+    PanelSail(crate::thrust::PanelSail),
+    /// Attitude-steered ideal sail, continuous cone angle.
+    SteeredSail,
+}
+
+impl ThrustKind {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ThrustKind::Spsd => "spsd",
+            ThrustKind::SunPointingSail => "sun_pointing_sail",
+            ThrustKind::PanelSail(_) => "panel_sail",
+            ThrustKind::SteeredSail => "steered_sail",
+        }
+    }
+    /// `a_pmin / a_c` of the equivalent smart dust (1 for the ideal sails).
+    pub fn a_pmin_per_a_c(&self) -> f64 {
+        match self {
+            ThrustKind::PanelSail(p) => p.factor_off(),
+            _ => 1.0,
+        }
+    }
+}
+
+/// The electrochromic Sun-pointing smart dust, eq (9) — for the sail models, their
+/// equivalent smart dust.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SpsdThrust {
     /// `n = a_pmax / a_pmin ∈ [1, 2]`.
@@ -223,6 +265,9 @@ impl Default for SolverSettings {
 pub struct Case {
     pub name: String,
     pub orbit: Orbit,
+    /// The thrust model named in the case.
+    pub model: ThrustKind,
+    /// The (equivalent) smart dust the solver flies.
     pub thrust: SpsdThrust,
     pub problem: ProblemKind,
     pub dynamics: Dynamics,
@@ -266,11 +311,13 @@ impl Case {
         let _ = raw.description;
         let constants = validate_constants(raw.constants)?;
         let orbit = validate_orbit(&raw.orbit, &constants)?;
-        let thrust = validate_thrust(&raw.thrust)?;
+        let (model, thrust) = validate_thrust(&raw.thrust)?;
         let problem = match raw.problem {
             Some(p) => ProblemKind::parse(&p.kind)?,
-            None => ProblemKind::MinOnTime,
+            None if matches!(model, ThrustKind::Spsd) => ProblemKind::MinOnTime,
+            None => ProblemKind::MinAC,
         };
+        check_problem_for_model(&model, problem)?;
         let dynamics = match raw.model.as_ref().map(|m| m.dynamics.as_str()) {
             None | Some("paper") => Dynamics::Paper,
             Some("exact") => Dynamics::Exact,
@@ -291,6 +338,7 @@ impl Case {
         Ok(Case {
             name: raw.name.unwrap_or_else(|| label.to_string()),
             orbit,
+            model,
             thrust,
             problem,
             dynamics,
@@ -439,25 +487,137 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
     Ok(orbit)
 }
 
-fn validate_thrust(t: &RawThrust) -> Result<SpsdThrust, CaseError> {
-    if t.model != "spsd" {
-        return Err(CaseError::invalid(
+fn not_allowed(field: &str, v: Option<f64>, model: &str) -> Result<(), CaseError> {
+    match v {
+        Some(_) => Err(CaseError::invalid(
+            field,
+            format!("not used by thrust.model = {model}: remove it"),
+        )),
+        None => Ok(()),
+    }
+}
+
+fn optional_positive(field: &str, v: Option<f64>) -> Result<Option<f64>, CaseError> {
+    v.map(|a| positive(field, a)).transpose()
+}
+
+fn validate_thrust(t: &RawThrust) -> Result<(ThrustKind, SpsdThrust), CaseError> {
+    let optics = [
+        ("thrust.panel_fraction", t.panel_fraction),
+        ("thrust.rho_sail", t.rho_sail),
+        ("thrust.rho_panel_on", t.rho_panel_on),
+        ("thrust.rho_panel_off", t.rho_panel_off),
+    ];
+    match t.model.as_str() {
+        "spsd" => {
+            not_allowed("thrust.a_c_mm_s2", t.a_c_mm_s2, "spsd")?;
+            for (f, v) in optics {
+                not_allowed(f, v, "spsd")?;
+            }
+            let n = finite(
+                "thrust.n",
+                t.n.ok_or_else(|| CaseError::invalid("thrust.n", "missing: required for model spsd"))?,
+            )?;
+            if !(1.0..=2.0).contains(&n) {
+                return Err(CaseError::bounds("thrust.n", n, "in [1, 2]"));
+            }
+            let a_pmin_mm_s2 = optional_positive("thrust.a_pmin_mm_s2", t.a_pmin_mm_s2)?;
+            Ok((ThrustKind::Spsd, SpsdThrust { n, a_pmin_mm_s2 }))
+        }
+        "sun_pointing_sail" | "steered_sail" => {
+            let m = t.model.as_str();
+            not_allowed("thrust.n", t.n, m)?;
+            not_allowed("thrust.a_pmin_mm_s2", t.a_pmin_mm_s2, m)?;
+            for (f, v) in optics {
+                not_allowed(f, v, m)?;
+            }
+            let a_c = optional_positive("thrust.a_c_mm_s2", t.a_c_mm_s2)?;
+            let kind = if m == "steered_sail" {
+                ThrustKind::SteeredSail
+            } else {
+                ThrustKind::SunPointingSail
+            };
+            Ok((
+                kind,
+                SpsdThrust {
+                    n: 1.0,
+                    a_pmin_mm_s2: a_c,
+                },
+            ))
+        }
+        "panel_sail" => {
+            not_allowed("thrust.n", t.n, "panel_sail")?;
+            not_allowed("thrust.a_pmin_mm_s2", t.a_pmin_mm_s2, "panel_sail")?;
+            let need = |f: &str, v: Option<f64>| {
+                v.ok_or_else(|| CaseError::invalid(f, "missing: required for model panel_sail"))
+            };
+            let a_c = optional_positive("thrust.a_c_mm_s2", t.a_c_mm_s2)?;
+            let p = crate::thrust::PanelSail {
+                a_c: a_c.unwrap_or(f64::NAN),
+                panel_fraction: need("thrust.panel_fraction", t.panel_fraction)?,
+                rho_sail: need("thrust.rho_sail", t.rho_sail)?,
+                rho_panel_on: need("thrust.rho_panel_on", t.rho_panel_on)?,
+                rho_panel_off: need("thrust.rho_panel_off", t.rho_panel_off)?,
+            };
+            p.validate()?;
+            Ok((
+                ThrustKind::PanelSail(p),
+                SpsdThrust {
+                    n: p.n(),
+                    a_pmin_mm_s2: a_c.map(|a| a * p.factor_off()),
+                },
+            ))
+        }
+        other => Err(CaseError::invalid(
             "thrust.model",
-            format!("unknown value {:?}: must be spsd", t.model),
-        ));
+            format!("unknown value {other:?}: must be spsd, sun_pointing_sail, panel_sail or steered_sail"),
+        )),
     }
-    let n = finite(
-        "thrust.n",
-        t.n.ok_or_else(|| CaseError::invalid("thrust.n", "missing: required for model spsd"))?,
-    )?;
-    if !(1.0..=2.0).contains(&n) {
-        return Err(CaseError::bounds("thrust.n", n, "in [1, 2]"));
-    }
-    let a_pmin_mm_s2 = match t.a_pmin_mm_s2 {
-        Some(a) => Some(positive("thrust.a_pmin_mm_s2", a)?),
-        None => None,
+}
+
+fn check_problem_for_model(model: &ThrustKind, problem: ProblemKind) -> Result<(), CaseError> {
+    let ok = match model {
+        ThrustKind::Spsd => problem != ProblemKind::MinAC,
+        ThrustKind::SunPointingSail | ThrustKind::SteeredSail => problem == ProblemKind::MinAC,
+        ThrustKind::PanelSail(_) => matches!(problem, ProblemKind::MinAC | ProblemKind::MinOnTime),
     };
-    Ok(SpsdThrust { n, a_pmin_mm_s2 })
+    if ok {
+        Ok(())
+    } else {
+        let allowed = match model {
+            ThrustKind::Spsd => "min_a_pmin, max_a_pmin or min_on_time",
+            ThrustKind::SunPointingSail | ThrustKind::SteeredSail => "min_a_c",
+            ThrustKind::PanelSail(_) => "min_a_c or min_on_time",
+        };
+        Err(CaseError::invalid(
+            "problem.kind",
+            format!(
+                "{} is not defined for thrust.model = {}: must be {allowed}",
+                problem.name(),
+                model.name()
+            ),
+        ))
+    }
+}
+
+impl Case {
+    /// The smart-dust problem that answers this case (seed 002 Section 3.3): a
+    /// Sun-pointing sail's `min_a_c` is the SPSD `max_a_pmin` with `n = 1` (τ irrelevant);
+    /// a panel sail's `min_a_c` is the SPSD `min_a_pmin` with its `n` (all panels on),
+    /// scaled by `a_c = a_pmin / factor_off`; its `min_on_time` is the SPSD one. `None` for
+    /// the steered sail, which has its own solver.
+    pub fn spsd_equivalent(&self) -> Option<Case> {
+        let mut c = self.clone();
+        c.problem = match (&self.model, self.problem) {
+            (ThrustKind::Spsd, p) => p,
+            (ThrustKind::SunPointingSail, _) => ProblemKind::MaxAPmin,
+            (ThrustKind::PanelSail(_), ProblemKind::MinAC) => ProblemKind::MinAPmin,
+            (ThrustKind::PanelSail(_), p) => p,
+            (ThrustKind::SteeredSail, _) => return None,
+        };
+        c.model = ThrustKind::Spsd;
+        Some(c)
+    }
 }
 
 fn validate_solver(raw: Option<RawSolver>) -> Result<SolverSettings, CaseError> {

@@ -2396,3 +2396,58 @@ pub fn trajectory_figures(t: &TrajectoryPlot, out_dir: &Path) -> Result<Vec<Path
         })
         .collect()
 }
+
+/// One sample of a steered-sail law for [`steered_figures`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteeredPlotSample {
+    pub nu_deg: f64,
+    pub alpha_deg: f64,
+    pub omega_minus_delta_deg: f64,
+}
+
+/// The steered sail's cone-angle law `α(ν)` (`alpha.png`) and `ω − δ`
+/// (`omega_minus_delta.png`).
+pub fn steered_figures(
+    title: &str,
+    samples: &[SteeredPlotSample],
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    use palette::*;
+    let mut out = Vec::new();
+    let mut a = LineChart::new(
+        format!("Cone angle of the steered sail α(ν) — {title}"),
+        "true anomaly ν [deg]",
+        "cone angle α [deg] (from the Sun→sail line)",
+    );
+    a.series = vec![Series::line(
+        "α(ν), locally optimal law on the costate primer vector",
+        samples.iter().map(|s| (s.nu_deg, s.alpha_deg)).collect(),
+        BLUE,
+    )];
+    a.x_range = Some((0.0, 360.0));
+    a.x_tick_step = Some(60.0);
+    a.legend = LegendPos::UpperRight;
+    let p = out_dir.join("alpha.png");
+    a.render_png(&p, FIGURE_SIZE_PX.0, FIGURE_SIZE_PX.1)?;
+    out.push(p);
+    let mut w = LineChart::new(
+        format!("Apse line vs Earth–Sun direction ω − δ — {title}"),
+        "true anomaly ν [deg]",
+        "ω − δ [deg]",
+    );
+    w.series = vec![Series::line(
+        "ω − δ",
+        samples
+            .iter()
+            .map(|s| (s.nu_deg, s.omega_minus_delta_deg))
+            .collect(),
+        RED,
+    )];
+    w.x_range = Some((0.0, 360.0));
+    w.x_tick_step = Some(60.0);
+    w.legend = LegendPos::UpperRight;
+    let p = out_dir.join("omega_minus_delta.png");
+    w.render_png(&p, FIGURE_SIZE_PX.0, FIGURE_SIZE_PX.1)?;
+    out.push(p);
+    Ok(out)
+}

@@ -8,6 +8,7 @@ mod costates;
 mod dynamics;
 mod ode;
 mod plots;
+mod sails;
 mod solve;
 mod steered;
 mod sweep;

@@ -10,7 +10,7 @@ use std::time::Instant;
 use clap::{Parser, Subcommand};
 use serde_json::json;
 
-use smartdust::case::{Case, IntegratorKind};
+use smartdust::case::{Case, IntegratorKind, ThrustKind};
 use smartdust::error::{CaseError, Error};
 use smartdust::propagate::{self, Flight, Scaled, SwitchingLaw};
 use smartdust::shoot::{self, Solution, SolveOptions, Status};
@@ -294,6 +294,13 @@ fn cmd_propagate(
     json_out: bool,
 ) -> Result<(), Failure> {
     let case = Case::from_path(&path)?;
+    if case.model == ThrustKind::SteeredSail {
+        return Err(CaseError::invalid(
+            "thrust.model",
+            "propagate flies switching laws; a steered_sail has a cone-angle law (use solve or plot)",
+        )
+        .into());
+    }
     let switches_deg = switches
         .iter()
         .filter(|s| !s.trim().is_empty())
@@ -455,6 +462,9 @@ fn cmd_solve(path: PathBuf, integrator: Option<String>, json_out: bool) -> Resul
         case.solver.integrator = IntegratorKind::parse(&s, "--integrator")?;
     }
     let opts = SolveOptions::from_settings(&case.solver);
+    if case.model == ThrustKind::SteeredSail {
+        return solve_steered(&case, &opts, json_out);
+    }
     let sol = shoot::solve_with(&case, &opts)?;
     if json_out {
         println!("{}", solution_json(&case, &opts, &sol));
@@ -470,8 +480,33 @@ fn cmd_solve(path: PathBuf, integrator: Option<String>, json_out: bool) -> Resul
     }
 }
 
+/// `a_c` of a sail case from its equivalent smart dust's `a_pmin`.
+fn a_c_mm_s2(case: &Case, sol: &Solution) -> Option<f64> {
+    match case.model {
+        ThrustKind::Spsd => None,
+        m => Some(sol.a_pmin_mm_s2 / m.a_pmin_per_a_c()),
+    }
+}
+
 fn solution_json(case: &Case, opts: &SolveOptions, sol: &Solution) -> serde_json::Value {
     let law = sol.law.law();
+    let mut v = solution_json_spsd(case, opts, sol, &law);
+    v["thrust_model"] = json!(case.model.name());
+    v["problem"] = json!(case.problem.name());
+    if let Some(ac) = a_c_mm_s2(case, sol) {
+        v["a_c_mm_s2"] = json!(ac);
+        v["equivalent_spsd"] =
+            json!({"n": sol.n, "a_pmin_mm_s2": sol.a_pmin_mm_s2, "problem": sol.problem.name()});
+    }
+    v
+}
+
+fn solution_json_spsd(
+    case: &Case,
+    opts: &SolveOptions,
+    sol: &Solution,
+    law: &SwitchingLaw,
+) -> serde_json::Value {
     json!({
         "status": sol.status.label(),
         "command": "solve",
@@ -487,7 +522,7 @@ fn solution_json(case: &Case, opts: &SolveOptions, sol: &Solution) -> serde_json
         "admissible_interval_mm_s2": sol.admissible_mm_s2,
         "tau0": law.tau0,
         "switches_deg": law.switches_rad.iter().map(|s| s.to_degrees()).collect::<Vec<_>>(),
-        "on_arcs_deg": arcs_deg(&law),
+        "on_arcs_deg": arcs_deg(law),
         "on_fraction": law.on_fraction(),
         "J": sol.j,
         "residual": sol.residual,
@@ -519,7 +554,7 @@ fn solution_json(case: &Case, opts: &SolveOptions, sol: &Solution) -> serde_json
 
 fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
     let law = sol.law.law();
-    println!("smartdust solve — {} ({})", case.name, sol.problem.name());
+    println!("smartdust solve — {} ({})", case.name, case.problem.name());
     println!("  status       : {}", sol.status.label());
     println!(
         "  model        : {} dynamics, integrator {}, rtol {:e}, atol {:e}, residual tolerance {:e}",
@@ -536,6 +571,14 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         );
     }
     println!("  a_pmin       : {:.9} mm/s²", sol.a_pmin_mm_s2);
+    if let Some(ac) = a_c_mm_s2(case, sol) {
+        println!(
+            "  a_c          : {ac:.9} mm/s² ({} as the smart dust n = {:.6}, problem {})",
+            case.model.name(),
+            sol.n,
+            sol.problem.name()
+        );
+    }
     let arcs: Vec<String> = arcs_deg(&law)
         .iter()
         .map(|[a, b]| format!("[{a:.6}, {b:.6})"))
@@ -996,6 +1039,38 @@ fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> 
         return Err(CaseError::bounds("--samples", samples as f64, ">= 2").into());
     }
     let opts = SolveOptions::from_settings(&case.solver);
+    if case.model == ThrustKind::SteeredSail {
+        let s = shoot::steered::solve_min_ac(&Scaled::from_case(&case), &opts, samples)?;
+        if let Status::NotConverged(why) = &s.status {
+            return Err(Failure {
+                code: 3,
+                message: format!("solve did not converge, nothing plotted: {why}"),
+            });
+        }
+        std::fs::create_dir_all(&out).map_err(|e| Failure {
+            code: 5,
+            message: format!("cannot create {}: {e}", out.display()),
+        })?;
+        let pts: Vec<smartdust::plot::SteeredPlotSample> = s
+            .samples
+            .iter()
+            .map(|p| smartdust::plot::SteeredPlotSample {
+                nu_deg: p.nu_deg,
+                alpha_deg: p.alpha_deg,
+                omega_minus_delta_deg: p.omega_minus_delta_deg,
+            })
+            .collect();
+        let title = format!(
+            "{} — min a_c = {:.6} mm/s² ({} dynamics)",
+            case.name,
+            s.a_c_mm_s2,
+            s.dynamics.name()
+        );
+        for w in smartdust::plot::steered_figures(&title, &pts, &out)? {
+            println!("wrote {}", w.display());
+        }
+        return Ok(());
+    }
     let sol = shoot::solve_with(&case, &opts)?;
     if let Status::NotConverged(why) = &sol.status {
         return Err(Failure {
@@ -1007,7 +1082,9 @@ fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> 
     let law = sol.law.law();
     let rule = match sol.problem {
         smartdust::case::ProblemKind::MinOnTime => "τ = 1 where S_W > 1 (eq 26)",
-        smartdust::case::ProblemKind::MinAPmin => "τ = 1 where S_W > 0 (eq 19)",
+        smartdust::case::ProblemKind::MinAPmin | smartdust::case::ProblemKind::MinAC => {
+            "τ = 1 where S_W > 0 (eq 19)"
+        }
         smartdust::case::ProblemKind::MaxAPmin => "τ = 1 where S_W < 0 (eq 22)",
     };
     let t = smartdust::plot::TrajectoryPlot {
@@ -1066,4 +1143,94 @@ fn cmd_merge(out: PathBuf, inputs: Vec<PathBuf>) -> Result<(), Failure> {
         }
     );
     Ok(())
+}
+
+fn solve_steered(case: &Case, opts: &SolveOptions, json_out: bool) -> Result<(), Failure> {
+    let scaled = Scaled::from_case(case);
+    let s = shoot::steered::solve_min_ac(&scaled, opts, 73)?;
+    if json_out {
+        let v = json!({
+            "status": s.status.label(),
+            "command": "solve",
+            "case": case.name,
+            "thrust_model": case.model.name(),
+            "problem": case.problem.name(),
+            "dynamics": s.dynamics.name(),
+            "integrator": opts.integrator.name(),
+            "rtol": opts.ode.rtol,
+            "atol": opts.ode.atol,
+            "tol_residual": opts.tol_residual,
+            "a_c_mm_s2": s.a_c_mm_s2,
+            "a_c_sun_pointing_mm_s2": s.a_c_sun_pointing_mm_s2,
+            "a_c_ratio_to_sun_pointing": s.a_c_mm_s2 / s.a_c_sun_pointing_mm_s2,
+            "alpha_deg": s.samples.iter().map(|p| [p.nu_deg, p.alpha_deg]).collect::<Vec<_>>(),
+            "residual": s.residual,
+            "residual_norm": s.residual_norm,
+            "max_abs_omega_minus_delta_deg": s.max_abs_omega_minus_delta_deg,
+            "t_f_days": s.t_f_days,
+            "lambda0": s.lambda0,
+            "jacobian_rank": s.jacobian_rank,
+            "singular_values": s.singular_values,
+            "stats": {
+                "rhs_evals": s.stats.rhs_evals,
+                "integrations": s.stats.integrations,
+                "iterations": s.stats.iterations,
+                "linear_newton_iterations": s.stats.linear_newton_iterations,
+                "wall_ms": s.stats.wall_ms,
+            },
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "smartdust solve — {} (min_a_c, attitude-steered ideal sail)",
+            case.name
+        );
+        println!("  status       : {}", s.status.label());
+        println!(
+            "  model        : {} dynamics, integrator {}, rtol {:e}, atol {:e}, residual tolerance {:e}",
+            s.dynamics.name(),
+            opts.integrator.name(),
+            opts.ode.rtol,
+            opts.ode.atol,
+            opts.tol_residual
+        );
+        println!(
+            "  a_c          : {:.9} mm/s² (Sun-pointing sail: {:.9} mm/s², ratio {:.6})",
+            s.a_c_mm_s2,
+            s.a_c_sun_pointing_mm_s2,
+            s.a_c_mm_s2 / s.a_c_sun_pointing_mm_s2
+        );
+        println!("  α(ν) (deg)   :");
+        for row in s.samples.chunks(12) {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|p| format!("{:>5.0}:{:>+6.2}", p.nu_deg, p.alpha_deg))
+                .collect();
+            println!("    {}", cells.join(" "));
+        }
+        println!(
+            "  residuals    : shooting norm {:.3e}; max |ω − δ| {:.6} deg; t_f {:.9} days",
+            s.residual_norm, s.max_abs_omega_minus_delta_deg, s.t_f_days
+        );
+        println!(
+            "  Jacobian     : rank {} of 5 (singular values {})",
+            s.jacobian_rank,
+            s.singular_values
+                .iter()
+                .map(|v| format!("{v:.2e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        println!(
+            "  work         : {} Gauss-Newton iterations, {} integrations, {} rhs evaluations, {:.2} ms",
+            s.stats.iterations, s.stats.integrations, s.stats.rhs_evals, s.stats.wall_ms
+        );
+    }
+    match &s.status {
+        Status::Converged => Ok(()),
+        Status::NotConverged(why) => Err(Failure {
+            code: 3,
+            message: format!("solve did not converge: {why}"),
+        }),
+    }
 }

@@ -113,7 +113,9 @@ impl PmpSystem {
     pub fn switch_indicator(&self, nu: f64, y: &[f64]) -> f64 {
         let s = self.switching_function(nu, y);
         match self.problem {
-            ProblemKind::MinAPmin => s,
+            // `min_a_c` of a Sun-pointing sail is solved as its smart-dust equivalent
+            // (`Case::spsd_equivalent`); as a PMP system it is min a_pmin.
+            ProblemKind::MinAPmin | ProblemKind::MinAC => s,
             ProblemKind::MaxAPmin => -s,
             ProblemKind::MinOnTime => s - 1.0,
         }

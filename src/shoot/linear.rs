@@ -61,6 +61,10 @@ pub struct Sensitivity {
     pub nu: Vec<f64>,
     /// `v_i(ν_j) = p_i·∂f/∂A`, row per grid point.
     pub v: Vec<[f64; 3]>,
+    /// Reference state `x(ν_j)`.
+    pub x: Vec<[f64; 4]>,
+    /// Adjoints `p_i(ν_j)`, `i = 0..3`.
+    pub p: Vec<[[f64; 4]; 3]>,
     /// `ψ` of the reference flight: `[a − 1, e − e0, ω − Ω⊕ t]` at `2π`.
     pub psi_ref: [f64; 3],
     /// Reference thrust magnitude.
@@ -110,13 +114,17 @@ pub fn sensitivity<S: Stepper>(
         .map(|j| TAU * j as f64 / (n_grid - 1) as f64)
         .collect();
     let mut v = vec![[0.0; 3]; n_grid];
+    let mut xs = vec![[0.0; 4]; n_grid];
+    let mut ps = vec![[[0.0; 4]; 3]; n_grid];
     let mut buf = [0.0; 16];
     let mut sample = |j: usize, y: &[f64]| {
         let x = [y[0], y[1], y[2], y[3]];
         let d = df_damag(dynamics, nu[j], &x, a_ref, om);
+        xs[j] = x;
         for i in 0..3 {
             let o = 4 + 4 * i;
             v[j][i] = (0..4).map(|k| y[o + k] * d[k]).sum();
+            ps[j][i] = [y[o], y[o + 1], y[o + 2], y[o + 3]];
         }
     };
     sample(n_grid - 1, &yf);
@@ -150,6 +158,8 @@ pub fn sensitivity<S: Stepper>(
     Ok(Sensitivity {
         nu,
         v,
+        x: xs,
+        p: ps,
         psi_ref,
         a_ref,
         p0,

@@ -13,6 +13,7 @@
 
 pub mod linear;
 pub mod newton;
+pub mod steered;
 
 use std::cell::{Cell, RefCell};
 use std::time::Instant;
@@ -385,6 +386,9 @@ pub fn sample(case: &Case, sol: &Solution, n_points: usize) -> Result<Vec<Sample
     Ok(out)
 }
 
+/// `(u, r(u), switch count)` of one evaluation.
+type CachedEval = (DVector<f64>, DVector<f64>, usize);
+
 /// The shooting operator: unknowns (scaled) → residuals (scaled).
 struct ShootOp<'a> {
     base: PmpSystem,
@@ -398,7 +402,7 @@ struct ShootOp<'a> {
     last_rank_size: Cell<usize>,
     /// The last `(u, r(u), switch count)` evaluated, so the Jacobian does not fly its base
     /// point again.
-    last: RefCell<Option<(DVector<f64>, DVector<f64>, usize)>>,
+    last: RefCell<Option<CachedEval>>,
     /// Switch count of the most recent flight.
     last_switches: Cell<usize>,
     /// Central instead of forward differences (after a stalled line search).
@@ -512,6 +516,12 @@ pub fn solve(case: &Case) -> Result<Solution, Error> {
 /// [`solve`] with explicit options.
 pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let start = Instant::now();
+    let case = &case.spsd_equivalent().ok_or_else(|| {
+        CaseError::invalid(
+            "thrust.model",
+            "steered_sail is solved by shoot::steered::solve_min_ac, not the bang-bang solver",
+        )
+    })?;
     let scaled = Scaled::from_case(case);
     let units = scaled.units;
     let n = case.thrust.n;
@@ -545,7 +555,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
             }
             (a, a_star_v)
         }
-        ProblemKind::MinAPmin => (a_star_v / n, a_star_v),
+        ProblemKind::MinAPmin | ProblemKind::MinAC => (a_star_v / n, a_star_v),
         ProblemKind::MaxAPmin => (a_star_v, a_star_v),
     };
     let guess = match opts.warm_start {

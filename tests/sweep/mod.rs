@@ -50,7 +50,7 @@ fn solve(k: usize, &(n, a): &(f64, f64)) -> Row {
         } else {
             format!("p{k}")
         },
-        margin_km: (k % 3 != 0).then(|| 1e-3 * k as f64 + 0.1),
+        margin_km: (k % 3 != 0).then_some(1e-3 * k as f64 + 0.1),
     }
 }
 

@@ -1,0 +1,500 @@
+//! Minimum characteristic acceleration of the attitude-steered ideal sail (the classical
+//! GeoSail): the same terminal constraints (14) as the smart dust, with the cone angle `α`
+//! a continuous control chosen by maximising `H` — McInnes' locally optimal law applied to
+//! the primer vector `(∂H/∂a_r, ∂H/∂a_t)` of the costates ([`crate::thrust::steered`]).
+//!
+//! Unknowns `[λ_a, λ_e, λ_ω, λ_t](0)` and `a_c`; residuals eq (14), `λ_t(2π) = −Ω⊕ λ_ω(2π)`
+//! and `λ_ac(2π) = −1` with `λ_ac(0) = 1` (as eq 20 for `a_pmin`). The costate equations
+//! are `−∂H/∂x` at fixed `α` (valid at the optimal `α` because `∂H/∂α = 0` there).
+//!
+//! Cold start: the linearised problem about the Sun-pointing sail at `a*` (the same adjoint
+//! sweep as [`super::linear`]): with `λ = Σ μ_i p_i`, the primer is `Σ μ_i P_i(ν)`, the
+//! optimal `α(ν)` follows from it, and four equations (three linearised constraints and the
+//! `λ_ac` normalisation) fix `μ` and `a_c`; Newton's method with a finite-difference
+//! Jacobian on grid quadrature solves them.
+
+use std::cell::{Cell, RefCell};
+use std::time::Instant;
+
+use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State, TerminationReason};
+use nalgebra::{DMatrix, DVector};
+
+use super::newton::{MinNormGaussNewton, Structured};
+use super::{linear, SolveOptions, SolveStats, Status};
+use crate::error::Error;
+use crate::model::Dynamics;
+use crate::ocp::steered_generated::{exact, paper};
+use crate::ode::{AnyStepper, OdeSystem, Stepper, Stop};
+use crate::propagate::Scaled;
+use crate::thrust::steered::{
+    locally_optimal_cone_angle, optimal_alpha, primer_angle_from_sun_line, sun_line_angle,
+};
+
+/// State–costate system of the steered sail: `y = [x(4), λ(4), λ_ac]`.
+#[derive(Debug, Clone, Copy)]
+pub struct SteeredSystem {
+    pub dynamics: Dynamics,
+    pub om: f64,
+    /// Characteristic acceleration, L/T².
+    pub ac: f64,
+}
+
+impl SteeredSystem {
+    /// The optimal cone angle at `(ν, y)`.
+    pub fn alpha(&self, nu: f64, y: &[f64]) -> f64 {
+        let x = [y[0], y[1], y[2], y[3]];
+        let lam = [y[4], y[5], y[6], y[7]];
+        optimal_alpha(self.dynamics, nu, &x, &lam, self.ac, 1.0, self.om)
+    }
+}
+
+impl OdeSystem for SteeredSystem {
+    fn dim(&self) -> usize {
+        9
+    }
+    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+        let x = [y[0], y[1], y[2], y[3]];
+        let lam = [y[4], y[5], y[6], y[7]];
+        let al = optimal_alpha(self.dynamics, nu, &x, &lam, self.ac, 1.0, self.om);
+        let (f, g, h) = match self.dynamics {
+            Dynamics::Paper => (
+                paper::state_rhs(nu, &x, self.ac, al, 1.0, self.om),
+                paper::costate_rhs(nu, &x, &lam, self.ac, al, 1.0, self.om),
+                paper::h1(nu, &x, &lam, self.ac, al, 1.0, self.om),
+            ),
+            Dynamics::Exact => (
+                exact::state_rhs(nu, &x, self.ac, al, 1.0, self.om),
+                exact::costate_rhs(nu, &x, &lam, self.ac, al, 1.0, self.om),
+                exact::h1(nu, &x, &lam, self.ac, al, 1.0, self.om),
+            ),
+        };
+        dy[..4].copy_from_slice(&f);
+        dy[4..8].copy_from_slice(&g);
+        dy[8] = -h;
+    }
+}
+
+/// One sample of a steered-sail solution.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SteeredSample {
+    pub nu_deg: f64,
+    pub alpha_deg: f64,
+    pub a_over_a0: f64,
+    pub e_over_e0: f64,
+    pub omega_minus_delta_deg: f64,
+}
+
+/// Result of the steered-sail `min_a_c` solve.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SteeredSolution {
+    pub status: Status,
+    pub dynamics: Dynamics,
+    /// Minimum characteristic acceleration, L/T² and mm/s².
+    pub a_c: f64,
+    pub a_c_mm_s2: f64,
+    /// The Sun-pointing value `a*` (mm/s²) of the same orbit, for comparison.
+    pub a_c_sun_pointing_mm_s2: f64,
+    pub lambda0: [f64; 4],
+    pub residual: Vec<f64>,
+    pub residual_norm: f64,
+    pub jacobian_rank: usize,
+    pub singular_values: Vec<f64>,
+    /// `α(ν)` and the elements on a uniform grid.
+    pub samples: Vec<SteeredSample>,
+    pub max_abs_omega_minus_delta_deg: f64,
+    pub t_f_days: f64,
+    pub stats: SolveStats,
+}
+
+/// Samples `(ν, y, α)` collected during a flight.
+type Samples = Vec<(f64, [f64; 9], f64)>;
+
+struct SteeredOp<'a> {
+    scaled: &'a Scaled,
+    opts: &'a SolveOptions,
+    scale: [f64; 5],
+    lambda_scale: f64,
+    stats: RefCell<SolveStats>,
+    central: Cell<bool>,
+    last: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
+}
+
+impl SteeredOp<'_> {
+    fn unpack(&self, u: &DVector<f64>) -> ([f64; 4], f64) {
+        let z: Vec<f64> = u.iter().zip(&self.scale).map(|(a, b)| a * b).collect();
+        ([z[0], z[1], z[2], z[3]], z[4])
+    }
+
+    /// Flies one revolution; with `grid`, samples `(ν, y, α)` at its points.
+    fn fly(
+        &self,
+        lam0: [f64; 4],
+        ac: f64,
+        mut grid: Option<(&[f64], &mut Samples)>,
+    ) -> Result<[f64; 9], Error> {
+        if ac.is_nan() || ac <= 0.0 || !lam0.iter().all(|l| l.is_finite()) {
+            return Err(Error::Other(format!("unphysical iterate a_c = {ac:e}")));
+        }
+        let sys = SteeredSystem {
+            dynamics: self.scaled.dynamics,
+            om: self.scaled.om,
+            ac,
+        };
+        let mut y0 = [0.0; 9];
+        y0[..4].copy_from_slice(&self.scaled.x0());
+        y0[4..8].copy_from_slice(&lam0);
+        y0[8] = 1.0;
+        let mut st: AnyStepper = self.opts.stepper()?;
+        st.restart(&sys, 0.0, &y0)?;
+        let mut next = 0;
+        let mut buf = [0.0; 9];
+        let result = loop {
+            match st.step(&sys, std::f64::consts::TAU) {
+                Ok(stop) => {
+                    if let Some((g, out)) = grid.as_mut() {
+                        let upto = if stop == Stop::Reached {
+                            f64::INFINITY
+                        } else {
+                            st.t()
+                        };
+                        while next < g.len() && g[next] <= upto {
+                            st.interpolate(g[next], &mut buf);
+                            out.push((g[next], buf, sys.alpha(g[next], &buf)));
+                            next += 1;
+                        }
+                    }
+                    match stop {
+                        Stop::Reached => break Ok(()),
+                        Stop::Step => continue,
+                        Stop::Event(_) => break Err(Error::Other("unexpected event".into())),
+                    }
+                }
+                Err(e) => break Err(e.into()),
+            }
+        };
+        self.stats.borrow_mut().add(st.stats());
+        result?;
+        let mut y = [0.0; 9];
+        y.copy_from_slice(st.y());
+        Ok(y)
+    }
+
+    fn residual_of(&self, y: &[f64; 9]) -> DVector<f64> {
+        let psi = self.scaled.terminal_residual(y);
+        DVector::from_vec(vec![
+            psi[0],
+            psi[1],
+            psi[2],
+            (y[7] + self.scaled.om * y[6]) / self.lambda_scale,
+            y[8] + 1.0,
+        ])
+    }
+}
+
+impl Operator for SteeredOp<'_> {
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
+        if let Some((lu, lr)) = self.last.borrow().as_ref() {
+            if lu == u {
+                return Ok(lr.clone());
+            }
+        }
+        let (lam0, ac) = self.unpack(u);
+        let r = self.residual_of(&self.fly(lam0, ac, None)?);
+        *self.last.borrow_mut() = Some((u.clone(), r.clone()));
+        Ok(r)
+    }
+}
+
+impl Jacobian for SteeredOp<'_> {
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
+        let r0 = self.apply(u)?;
+        let base = self.last.borrow().clone();
+        let mut jac = DMatrix::zeros(r0.len(), u.len());
+        for j in 0..u.len() {
+            let h = self.opts.fd_step * u[j].abs().max(1.0);
+            let mut up = u.clone();
+            up[j] += h;
+            let rp = self.apply(&up)?;
+            if self.central.get() {
+                let mut um = u.clone();
+                um[j] -= h;
+                let rm = self.apply(&um)?;
+                jac.set_column(j, &((rp - rm) / (2.0 * h)));
+            } else {
+                jac.set_column(j, &((rp - &r0) / h));
+            }
+        }
+        *self.last.borrow_mut() = base;
+        Ok(jac)
+    }
+}
+
+impl Structured for SteeredOp<'_> {
+    fn last_structure(&self) -> usize {
+        0
+    }
+    fn refine_jacobian(&self) -> bool {
+        !self.central.replace(true)
+    }
+}
+
+/// The linearised steered problem: `F(μ, a_c) = [ψ_lin; ∫ ∂H/∂a_c − 2]`.
+#[allow(clippy::needless_range_loop)] // quadrature over parallel arrays
+fn linear_residual(
+    sens: &linear::Sensitivity,
+    prim: &[[[f64; 2]; 3]],
+    om: f64,
+    u: &[f64; 4],
+) -> [f64; 4] {
+    let m = sens.nu.len();
+    let h = sens.nu[1] - sens.nu[0];
+    let mut f = [sens.psi_ref[0], sens.psi_ref[1], sens.psi_ref[2], -2.0];
+    for j in 0..m {
+        let w = if j == 0 || j == m - 1 { 0.5 * h } else { h };
+        let nu = sens.nu[j];
+        let x = sens.x[j];
+        let p = [
+            u[0] * prim[j][0][0] + u[1] * prim[j][1][0] + u[2] * prim[j][2][0],
+            u[0] * prim[j][0][1] + u[1] * prim[j][1][1] + u[2] * prim[j][2][1],
+        ];
+        let al = primer_angle_from_sun_line(nu, &x, p, om).map_or(0.0, locally_optimal_cone_angle);
+        let phi = sun_line_angle(nu, x[2], x[3], om);
+        let k = al.cos().powi(2);
+        let dir = [k * (phi + al).cos(), k * (phi + al).sin()];
+        let sun = [phi.cos(), phi.sin()];
+        for i in 0..3 {
+            let pi = prim[j][i];
+            f[i] += w
+                * (pi[0] * (u[3] * dir[0] - sens.a_ref * sun[0])
+                    + pi[1] * (u[3] * dir[1] - sens.a_ref * sun[1]));
+        }
+        f[3] += w * (p[0] * dir[0] + p[1] * dir[1]);
+    }
+    f
+}
+
+fn solve_linear_steered(
+    sens: &linear::Sensitivity,
+    dynamics: Dynamics,
+    om: f64,
+) -> Result<([f64; 3], f64, usize), Error> {
+    let prim: Vec<[[f64; 2]; 3]> = (0..sens.nu.len())
+        .map(|j| {
+            let mut out = [[0.0; 2]; 3];
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = match dynamics {
+                    Dynamics::Paper => paper::primer(
+                        sens.nu[j],
+                        &sens.x[j],
+                        &sens.p[j][i],
+                        sens.a_ref,
+                        0.0,
+                        1.0,
+                        om,
+                    ),
+                    Dynamics::Exact => exact::primer(
+                        sens.nu[j],
+                        &sens.x[j],
+                        &sens.p[j][i],
+                        sens.a_ref,
+                        0.0,
+                        1.0,
+                        om,
+                    ),
+                };
+            }
+            out
+        })
+        .collect();
+    // Start: the Sun-pointing sail's minimum-norm multipliers (normalisation only).
+    let mut vbar = [0.0; 3];
+    let h = sens.nu[1] - sens.nu[0];
+    for v in &sens.v {
+        for i in 0..3 {
+            vbar[i] += h * v[i];
+        }
+    }
+    let vv: f64 = vbar.iter().map(|x| x * x).sum();
+    let mut u = [
+        2.0 * vbar[0] / vv,
+        2.0 * vbar[1] / vv,
+        2.0 * vbar[2] / vv,
+        sens.a_ref,
+    ];
+    let scale = [
+        u[0].abs().max(u[1].abs()).max(u[2].abs()),
+        0.0,
+        0.0,
+        sens.a_ref,
+    ];
+    let us = [scale[0], scale[0], scale[0], scale[3]];
+    let mut iters = 0;
+    let mut f = linear_residual(sens, &prim, om, &u);
+    for _ in 0..60 {
+        let fnorm = f.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if fnorm < 1e-14 {
+            break;
+        }
+        let mut jac = DMatrix::zeros(4, 4);
+        for c in 0..4 {
+            let mut up = u;
+            let d = 1e-7 * us[c];
+            up[c] += d;
+            let fp = linear_residual(sens, &prim, om, &up);
+            for r in 0..4 {
+                jac[(r, c)] = (fp[r] - f[r]) / d;
+            }
+        }
+        let svd = jac.svd(true, true);
+        let step = svd
+            .solve(
+                &DVector::from_iterator(4, f.iter().map(|x| -x)),
+                1e-12 * svd.singular_values.max(),
+            )
+            .map_err(|e| Error::Other(format!("linearised steered Newton: {e}")))?;
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let mut trial = u;
+            for c in 0..4 {
+                trial[c] += t * step[c];
+            }
+            let ft = linear_residual(sens, &prim, om, &trial);
+            let n = ft.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n < (1.0 - 1e-4 * t) * fnorm && trial[3] > 0.0 {
+                u = trial;
+                f = ft;
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        iters += 1;
+        if !accepted {
+            break;
+        }
+    }
+    Ok(([u[0], u[1], u[2]], u[3], iters))
+}
+
+/// Solves `min_a_c` for the steered sail on `scaled`'s orbit.
+pub fn solve_min_ac(
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    n_samples: usize,
+) -> Result<SteeredSolution, Error> {
+    let start = Instant::now();
+    let mut stats = SolveStats::default();
+    let a_star = super::a_star(scaled, opts, &mut stats)?.a_star;
+    let mut st = opts.stepper()?;
+    let sens = linear::sensitivity(
+        &mut st,
+        scaled.dynamics,
+        scaled.e0,
+        scaled.om,
+        a_star,
+        opts.n_grid,
+    )?;
+    stats.add(sens.stats);
+    let (mu, ac0, lin_iters) = solve_linear_steered(&sens, scaled.dynamics, scaled.om)?;
+    stats.linear_newton_iterations = lin_iters;
+    let mut lam0 = [0.0; 4];
+    for (i, p) in sens.p0.iter().enumerate() {
+        for k in 0..4 {
+            lam0[k] += mu[i] * p[k];
+        }
+    }
+    let lambda_scale = lam0.iter().fold(0.0_f64, |m, l| m.max(l.abs())).max(1.0);
+    let op = SteeredOp {
+        scaled,
+        opts,
+        scale: [lambda_scale, lambda_scale, lambda_scale, lambda_scale, ac0],
+        lambda_scale,
+        stats: RefCell::new(SolveStats::default()),
+        central: Cell::new(false),
+        last: RefCell::new(None),
+    };
+    let mut u0: Vec<f64> = lam0.iter().map(|l| l / lambda_scale).collect();
+    u0.push(1.0);
+    let solver = MinNormGaussNewton::new(opts.tol_residual, opts.rank_rtol);
+    let res = Executor::new(op, solver)
+        .configure(|s| {
+            s.param(DVector::from_vec(u0))
+                .max_iters(opts.max_iterations)
+        })
+        .run()
+        .map_err(|e| Error::Other(format!("steered shooting failed: {e}")))?;
+    let op = res
+        .problem
+        .problem
+        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
+    let term = res.state.get_termination_reason().cloned();
+    let iterations = res.state.get_iter();
+    let u = res
+        .state
+        .get_best_param()
+        .or(res.state.get_param())
+        .cloned()
+        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
+    let (lam0, ac) = op.unpack(&u);
+    let m = n_samples.max(2);
+    let grid: Vec<f64> = (0..m)
+        .map(|j| std::f64::consts::TAU * j as f64 / (m - 1) as f64)
+        .collect();
+    let mut pts = Vec::with_capacity(m);
+    let y_f = op.fly(lam0, ac, Some((&grid, &mut pts)))?;
+    let residual = op.residual_of(&y_f);
+    let residual_norm = residual.norm();
+    let s = op.stats.borrow();
+    stats.rhs_evals += s.rhs_evals;
+    stats.integrations += s.integrations;
+    stats.accepted_steps += s.accepted_steps;
+    stats.rejected_steps += s.rejected_steps;
+    stats.restarts += s.restarts;
+    stats.iterations = iterations;
+    let status = if residual_norm <= opts.tol_residual {
+        Status::Converged
+    } else {
+        Status::NotConverged(match term {
+            Some(TerminationReason::SolverExit(why)) => {
+                format!("{why} (residual norm {residual_norm:.3e})")
+            }
+            other => format!("{other:?} (residual norm {residual_norm:.3e})"),
+        })
+    };
+    let samples: Vec<SteeredSample> = pts
+        .iter()
+        .map(|(nu, y, al)| SteeredSample {
+            nu_deg: nu.to_degrees(),
+            alpha_deg: al.to_degrees(),
+            a_over_a0: y[0],
+            e_over_e0: y[1] / scaled.e0,
+            omega_minus_delta_deg: (y[2] - scaled.om * y[3]).to_degrees(),
+        })
+        .collect();
+    let max_wd = samples
+        .iter()
+        .fold(0.0_f64, |m, s| m.max(s.omega_minus_delta_deg.abs()));
+    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let solver = res.solver;
+    Ok(SteeredSolution {
+        status,
+        dynamics: scaled.dynamics,
+        a_c: ac,
+        a_c_mm_s2: scaled.units.accel_to_mm_s2(ac),
+        a_c_sun_pointing_mm_s2: scaled.units.accel_to_mm_s2(a_star),
+        lambda0: lam0,
+        residual: residual.iter().copied().collect(),
+        residual_norm,
+        jacobian_rank: solver.rank,
+        singular_values: solver.singular_values.clone(),
+        samples,
+        max_abs_omega_minus_delta_deg: max_wd,
+        t_f_days: scaled.units.time_to_days(y_f[3], scaled.day_s),
+        stats,
+    })
+}
