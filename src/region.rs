@@ -66,6 +66,8 @@ pub struct RegionSetup {
     pub pilot_n: f64,
     /// Analytic eq (39) for this orbit, mm/s².
     pub eq39_mm_s2: f64,
+    /// Solve every boundary point from the cold start instead of the pilot's costates.
+    pub cold: bool,
 }
 
 fn with_problem(case: &Case, kind: ProblemKind, n: f64) -> Case {
@@ -108,6 +110,7 @@ impl RegionSetup {
             pilot_n: n,
             opts,
             eq39_mm_s2: eq39,
+            cold: false,
         })
     }
 
@@ -130,12 +133,12 @@ impl RegionSetup {
         let mut o = self.opts.clone();
         o.a_star_hint = Some(self.a_star);
         let scale = self.pilot_n / n;
-        o.warm_start = Some(WarmStart {
+        o.warm_start = (!self.cold).then_some(WarmStart {
             lambda0: self.pilot_min.lambda0.map(|l| l * scale),
             a_pmin: self.a_star / n,
         });
         let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o)?;
-        o.warm_start = Some(self.pilot_max);
+        o.warm_start = (!self.cold).then_some(self.pilot_max);
         let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o)?;
         Ok(RegionRow {
             n,

@@ -1,0 +1,68 @@
+//! Sweep benchmark (issue: region, analytic, design, plots): the 51-point admissible
+//! region and the 21 × 21 on-time map of SPSD₁'s orbit, parallel over both cores, as
+//! `smartdust region` runs them (pilot solves included). Medians over repeated runs.
+//!
+//! Run: `cargo bench --bench region`
+
+use std::time::Instant;
+
+use smartdust::case::Case;
+use smartdust::region::{self, RegionSetup};
+use smartdust::sweep::{self, SweepOptions};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn main() {
+    let case = Case::from_path(std::path::Path::new("cases/spsd1.toml")).expect("case");
+    let opts = SweepOptions::default();
+    let threads = rayon::current_num_threads();
+    for cold in [false, true] {
+        let mut t_region = Vec::new();
+        let mut rhs = 0;
+        for _ in 0..7 {
+            let t0 = Instant::now();
+            let mut setup = RegionSetup::new(&case).expect("pilot");
+            setup.cold = cold;
+            let ns = region::n_grid(1.0, 2.0, 51).expect("grid");
+            let rows =
+                sweep::run(&ns, &opts, |_, &n| setup.boundary_row(n).expect("row")).expect("sweep");
+            t_region.push(t0.elapsed().as_secs_f64());
+            assert!(rows.iter().all(|(_, r)| r.min_converged && r.max_converged));
+            rhs = rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>();
+        }
+        println!(
+        "region, 51 n values (102 TPBVPs + 2 pilots, {}), {threads} threads: median {:.3} s over {} runs (min {:.3} s), {rhs} rhs evals",
+        if cold { "every point from the cold start" } else { "warm-started from the pilot" },
+        median(t_region.clone()),
+        t_region.len(),
+        t_region.iter().cloned().fold(f64::INFINITY, f64::min)
+    );
+    }
+    let mut t_map = Vec::new();
+    let mut summary = String::new();
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        let setup = RegionSetup::new(&case).expect("pilot");
+        let cells = region::on_time_grid(1.0, 2.0, 21).expect("grid");
+        let rows = sweep::run(&cells, &opts, |_, &(n, f)| {
+            setup.on_time_cell(n, f).expect("cell")
+        })
+        .expect("sweep");
+        t_map.push(t0.elapsed().as_secs_f64());
+        let ok = rows.iter().filter(|(_, r)| r.converged).count();
+        let one = rows.iter().filter(|(_, r)| r.n_arcs == 1).count();
+        let two = rows.iter().filter(|(_, r)| r.n_arcs == 2).count();
+        summary = format!(
+            "{ok}/{} converged, {one} one-arc and {two} two-arc cells",
+            rows.len()
+        );
+    }
+    println!(
+        "on-time map, 21 x 21 cold-started min_on_time solves, {threads} threads: median {:.3} s over {} runs ({summary})",
+        median(t_map.clone()),
+        t_map.len()
+    );
+}
