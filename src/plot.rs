@@ -2415,7 +2415,7 @@ pub fn steered_figures(
     use palette::*;
     let mut out = Vec::new();
     let mut a = LineChart::new(
-        format!("Cone angle of the steered sail α(ν) — {title}"),
+        format!("Cone angle α(ν) — {title}"),
         "true anomaly ν [deg]",
         "cone angle α [deg] (from the Sun→sail line)",
     );
@@ -2431,7 +2431,7 @@ pub fn steered_figures(
     a.render_png(&p, FIGURE_SIZE_PX.0, FIGURE_SIZE_PX.1)?;
     out.push(p);
     let mut w = LineChart::new(
-        format!("Apse line vs Earth–Sun direction ω − δ — {title}"),
+        format!("ω − δ — {title}"),
         "true anomaly ν [deg]",
         "ω − δ [deg]",
     );

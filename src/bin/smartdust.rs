@@ -1061,7 +1061,7 @@ fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> 
             })
             .collect();
         let title = format!(
-            "{} — min a_c = {:.6} mm/s² ({} dynamics)",
+            "{}: min a_c = {:.6} mm/s², {} dynamics",
             case.name,
             s.a_c_mm_s2,
             s.dynamics.name()
