@@ -629,3 +629,49 @@ fn regress_adams_order_cap_and_h_max() {
     assert!(s.stats().accepted_steps >= 100);
     assert!((s.y()[0] - 1f64.exp()).abs() < 1e-6);
 }
+
+/// `y' = 1` with the event `g = (t − c)² − d²`: two roots `c ± d` far closer together than
+/// any sampling of one (huge) step. With its rate `dg/dt = 2 (t − c)` supplied, the Hermite
+/// model of `g` over the step flags the interior minimum and both roots are found.
+struct CloseRoots {
+    with_rate: bool,
+}
+
+impl OdeSystem for CloseRoots {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, _y: &[f64], dy: &mut [f64]) {
+        dy[0] = 1.0;
+    }
+    fn n_events(&self) -> usize {
+        1
+    }
+    fn event(&self, _i: usize, _t: f64, y: &[f64]) -> f64 {
+        (y[0] - 0.3).powi(2) - 1e-6
+    }
+    fn event_rate(&self, _i: usize, _t: f64, y: &[f64], dy: &[f64]) -> Option<f64> {
+        self.with_rate.then(|| 2.0 * (y[0] - 0.3) * dy[0])
+    }
+    fn event_spec(&self, _i: usize) -> EventSpec {
+        EventSpec {
+            direction: Direction::Either,
+            terminal: false,
+        }
+    }
+}
+
+#[test]
+fn analytic_adams_event_rate_finds_roots_closer_than_the_sampling() {
+    let run = |with_rate: bool| {
+        let sys = CloseRoots { with_rate };
+        let mut a = Adams::new(Options::with_tol(1e-10)).unwrap();
+        a.restart(&sys, 0.0, &[0.0]).unwrap();
+        assert_eq!(a.advance(&sys, 1.0).unwrap(), Stop::Reached);
+        log_times(&a)
+    };
+    // Without the rate the pair (0.299, 0.301) hides inside one sample interval.
+    assert!(run(false).is_empty(), "{:?}", run(false));
+    let found = run(true);
+    assert_roots(&found, &[0.3 - 1e-3, 0.3 + 1e-3]);
+}
