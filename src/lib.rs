@@ -4,6 +4,7 @@ pub mod analytic;
 pub mod case;
 pub mod constants;
 pub mod design;
+pub mod direct;
 pub mod error;
 pub mod model;
 pub mod ocp;

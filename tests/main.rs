@@ -5,6 +5,7 @@ mod analytic;
 mod case;
 mod cli;
 mod costates;
+mod direct;
 mod dynamics;
 mod ode;
 mod plots;
