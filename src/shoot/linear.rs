@@ -311,22 +311,6 @@ pub fn solve_linear(
                 break;
             }
         }
-        if std::env::var_os("SMARTDUST_DEBUG").is_some() {
-            let mv: Vec<f64> = sens
-                .v
-                .iter()
-                .map(|v| {
-                    gcoef(if with_a { u[3] } else { a_pmin })
-                        * (u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
-                        - thresh
-                })
-                .collect();
-            let on: Vec<String> = (1..m)
-                .filter(|&j| (mv[j] > 0.0) != (mv[j - 1] > 0.0))
-                .map(|j| format!("{:.2}", sens.nu[j].to_degrees()))
-                .collect();
-            eprintln!("linear: eps {eps:.2e} residual {res:.3e} iters {iters} switches {on:?}");
-        }
         if eps <= eps_min {
             break;
         }

@@ -141,9 +141,16 @@ fn regress_on_time_map_structures() {
     let probe = solve(&c);
     let [lo, hi] = probe.admissible_mm_s2.unwrap();
     let mut last = 2.0;
-    for frac in [0.05, 0.3, 0.6, 0.9] {
+    for (frac, arcs) in [(0.05, 1), (0.3, 2), (0.6, 2), (0.9, 2)] {
         c.thrust.a_pmin_mm_s2 = Some(lo + frac * (hi - lo));
         let s = solve(&c);
+        // Near a*/n one wide arc centred on apogee, higher up two symmetric arcs.
+        assert_eq!(
+            s.law.law().on_arcs().len(),
+            arcs,
+            "frac {frac}: {:?}",
+            s.law
+        );
         let f = s.law.law().on_fraction();
         assert!(
             f < last,
