@@ -1,6 +1,8 @@
 //! The sweep engine against itself: ordering under scheduling, sharding + merge against the
 //! unsharded sweep (byte for byte), resume against a fresh run, and its error messages.
 
+#![allow(clippy::err_expect)] // the row types are not Debug, so expect_err is not available
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -50,7 +52,7 @@ fn solve(k: usize, &(n, a): &(f64, f64)) -> Row {
         } else {
             format!("p{k}")
         },
-        margin_km: (k % 3 != 0).then_some(1e-3 * k as f64 + 0.1),
+        margin_km: (!k.is_multiple_of(3)).then_some(1e-3 * k as f64 + 0.1),
     }
 }
 
@@ -396,7 +398,7 @@ fn regress_merge_rejects_mismatched_headers() {
     assert!(!dir.path("m.csv").exists());
 
     std::fs::write(&b, "n,cost_m_s\n1.1,2.2\n").expect("write");
-    let err = merge(&[b.clone()], &dir.path("m.csv")).expect_err("no index column");
+    let err = merge(std::slice::from_ref(&b), &dir.path("m.csv")).expect_err("no index column");
     assert!(err.to_string().contains("b.csv"), "{err}");
 
     std::fs::write(&b, "index,n,cost_m_s\nseven,1.1,2.2\n").expect("write");
