@@ -18,7 +18,7 @@ pub mod steered;
 use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
-use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State, TerminationReason};
+use argmin::core::{Error as ArgminError, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector};
 
 use crate::case::{Case, IntegratorKind, ProblemKind, SolverSettings};
@@ -97,6 +97,16 @@ pub struct SolveStats {
 }
 
 impl SolveStats {
+    /// Adds the counts of another solve phase (not its iterations or wall time).
+    fn absorb(&mut self, o: &SolveStats) {
+        self.rhs_evals += o.rhs_evals;
+        self.integrations += o.integrations;
+        self.accepted_steps += o.accepted_steps;
+        self.rejected_steps += o.rejected_steps;
+        self.events_located += o.events_located;
+        self.restarts += o.restarts;
+    }
+
     fn add(&mut self, s: Stats) {
         self.rhs_evals += s.rhs_evals;
         self.accepted_steps += s.accepted_steps;
@@ -620,52 +630,26 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     if with_a {
         u0.push(1.0);
     }
-    let solver = newton::MinNormGaussNewton::new(opts.tol_residual, opts.rank_rtol);
-    let res = Executor::new(op, solver)
-        .configure(|s| {
-            s.param(DVector::from_vec(u0))
-                .max_iters(opts.max_iterations)
-        })
-        .run()
-        .map_err(|e| Error::Other(format!("shooting failed: {e}")))?;
-    let op = res
-        .problem
-        .problem
-        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
-    let term = res.state.get_termination_reason().cloned();
-    let iterations = res.state.get_iter();
-    let u = res
-        .state
-        .get_best_param()
-        .or(res.state.get_param())
-        .cloned()
-        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
-    let (lam0, a_pmin) = op.unpack(&u);
+    let run = newton::run(
+        op,
+        DVector::from_vec(u0),
+        opts.tol_residual,
+        opts.rank_rtol,
+        opts.max_iterations,
+    )?;
+    let op = run.op;
+    let (lam0, a_pmin) = op.unpack(&run.best);
     let bang = op.fly(lam0, a_pmin)?;
     let residual = op.residual_of(&bang);
     let residual_norm = residual.norm();
-    let s = op.stats.borrow();
-    stats.rhs_evals += s.rhs_evals;
-    stats.integrations += s.integrations;
-    stats.accepted_steps += s.accepted_steps;
-    stats.rejected_steps += s.rejected_steps;
-    stats.events_located += s.events_located;
-    stats.restarts += s.restarts;
-    stats.iterations = iterations;
-    let status = if residual_norm <= opts.tol_residual {
-        Status::Converged
-    } else {
-        Status::NotConverged(match term {
-            Some(TerminationReason::SolverExit(why)) => {
-                format!("{why} (residual norm {residual_norm:.3e})")
-            }
-            Some(TerminationReason::MaxItersReached) => format!(
-                "{iterations} iterations without reaching residual norm {:.1e} (residual norm {residual_norm:.3e})",
-                opts.tol_residual
-            ),
-            other => format!("{other:?} (residual norm {residual_norm:.3e})"),
-        })
-    };
+    stats.absorb(&op.stats.borrow());
+    stats.iterations = run.iterations;
+    let status = newton::status(
+        residual_norm,
+        opts.tol_residual,
+        run.termination.as_ref(),
+        run.iterations,
+    );
     // Fly the law again with the state alone for max|ω − δ| and t_f.
     let law = SwitchingLaw {
         tau0: bang.tau0,
@@ -680,7 +664,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         _ => -a_mm,
     };
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let solver_state = res.solver;
+    let solver_state = run.solver;
     Ok(Solution {
         status,
         problem: kind,

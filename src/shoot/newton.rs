@@ -9,8 +9,8 @@
 //! cost-change stop.
 
 use argmin::core::{
-    Error as ArgminError, IterState, Jacobian, Operator, Problem, Solver, State, TerminationReason,
-    TerminationStatus, KV,
+    Error as ArgminError, Executor, IterState, Jacobian, Operator, Problem, Solver, State,
+    TerminationReason, TerminationStatus, KV,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -161,4 +161,75 @@ where
         }
         TerminationStatus::NotTerminated
     }
+}
+
+/// What a Gauss–Newton run leaves: the operator (with its counters), the best iterate,
+/// the solver (rank, singular values), iterations and why it stopped.
+pub struct Run<O> {
+    pub op: O,
+    pub best: DVector<f64>,
+    pub solver: MinNormGaussNewton,
+    pub iterations: u64,
+    pub termination: Option<TerminationReason>,
+}
+
+/// Runs [`MinNormGaussNewton`] on `op` from `u0` through argmin's executor.
+pub fn run<O>(
+    op: O,
+    u0: DVector<f64>,
+    tol: f64,
+    rank_rtol: f64,
+    max_iterations: u64,
+) -> Result<Run<O>, crate::error::Error>
+where
+    O: Operator<Param = DVector<f64>, Output = DVector<f64>>
+        + Jacobian<Param = DVector<f64>, Jacobian = DMatrix<f64>>
+        + Structured,
+{
+    use crate::error::Error;
+    let res = Executor::new(op, MinNormGaussNewton::new(tol, rank_rtol))
+        .configure(|s| s.param(u0).max_iters(max_iterations))
+        .run()
+        .map_err(|e| Error::Other(format!("shooting failed: {e}")))?;
+    let termination = res.state.get_termination_reason().cloned();
+    let iterations = res.state.get_iter();
+    let best = res
+        .state
+        .get_best_param()
+        .or(res.state.get_param())
+        .cloned()
+        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
+    let op = res
+        .problem
+        .problem
+        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
+    Ok(Run {
+        op,
+        best,
+        solver: res.solver,
+        iterations,
+        termination,
+    })
+}
+
+/// Converged when `residual_norm ≤ tol` — our test, whatever argmin's stop was; otherwise
+/// why not, with the residual norm.
+pub fn status(
+    residual_norm: f64,
+    tol: f64,
+    termination: Option<&TerminationReason>,
+    iterations: u64,
+) -> super::Status {
+    if residual_norm <= tol {
+        return super::Status::Converged;
+    }
+    super::Status::NotConverged(match termination {
+        Some(TerminationReason::SolverExit(why)) => {
+            format!("{why} (residual norm {residual_norm:.3e})")
+        }
+        Some(TerminationReason::MaxItersReached) => format!(
+            "{iterations} iterations without reaching residual norm {tol:.1e} (residual norm {residual_norm:.3e})"
+        ),
+        other => format!("{other:?} (residual norm {residual_norm:.3e})"),
+    })
 }

@@ -16,10 +16,10 @@
 use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
-use argmin::core::{Error as ArgminError, Executor, Jacobian, Operator, State, TerminationReason};
+use argmin::core::{Error as ArgminError, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector};
 
-use super::newton::{MinNormGaussNewton, Structured};
+use super::newton::{self, Structured};
 use super::{linear, SolveOptions, SolveStats, Status};
 use crate::error::Error;
 use crate::model::Dynamics;
@@ -420,27 +420,15 @@ pub fn solve_min_ac(
     };
     let mut u0: Vec<f64> = lam0.iter().map(|l| l / lambda_scale).collect();
     u0.push(1.0);
-    let solver = MinNormGaussNewton::new(opts.tol_residual, opts.rank_rtol);
-    let res = Executor::new(op, solver)
-        .configure(|s| {
-            s.param(DVector::from_vec(u0))
-                .max_iters(opts.max_iterations)
-        })
-        .run()
-        .map_err(|e| Error::Other(format!("steered shooting failed: {e}")))?;
-    let op = res
-        .problem
-        .problem
-        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
-    let term = res.state.get_termination_reason().cloned();
-    let iterations = res.state.get_iter();
-    let u = res
-        .state
-        .get_best_param()
-        .or(res.state.get_param())
-        .cloned()
-        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
-    let (lam0, ac) = op.unpack(&u);
+    let run = newton::run(
+        op,
+        DVector::from_vec(u0),
+        opts.tol_residual,
+        opts.rank_rtol,
+        opts.max_iterations,
+    )?;
+    let op = run.op;
+    let (lam0, ac) = op.unpack(&run.best);
     let m = n_samples.max(2);
     let grid: Vec<f64> = (0..m)
         .map(|j| std::f64::consts::TAU * j as f64 / (m - 1) as f64)
@@ -449,23 +437,14 @@ pub fn solve_min_ac(
     let y_f = op.fly(lam0, ac, Some((&grid, &mut pts)))?;
     let residual = op.residual_of(&y_f);
     let residual_norm = residual.norm();
-    let s = op.stats.borrow();
-    stats.rhs_evals += s.rhs_evals;
-    stats.integrations += s.integrations;
-    stats.accepted_steps += s.accepted_steps;
-    stats.rejected_steps += s.rejected_steps;
-    stats.restarts += s.restarts;
-    stats.iterations = iterations;
-    let status = if residual_norm <= opts.tol_residual {
-        Status::Converged
-    } else {
-        Status::NotConverged(match term {
-            Some(TerminationReason::SolverExit(why)) => {
-                format!("{why} (residual norm {residual_norm:.3e})")
-            }
-            other => format!("{other:?} (residual norm {residual_norm:.3e})"),
-        })
-    };
+    stats.absorb(&op.stats.borrow());
+    stats.iterations = run.iterations;
+    let status = newton::status(
+        residual_norm,
+        opts.tol_residual,
+        run.termination.as_ref(),
+        run.iterations,
+    );
     let samples: Vec<SteeredSample> = pts
         .iter()
         .map(|(nu, y, al)| SteeredSample {
@@ -480,7 +459,7 @@ pub fn solve_min_ac(
         .iter()
         .fold(0.0_f64, |m, s| m.max(s.omega_minus_delta_deg.abs()));
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let solver = res.solver;
+    let solver = run.solver;
     Ok(SteeredSolution {
         status,
         dynamics: scaled.dynamics,
