@@ -497,21 +497,13 @@ impl Jacobian for ShootOp<'_> {
         let n = u.len();
         // Perturbed flights must not replace the cached base point.
         let base = self.last.borrow().clone();
-        let mut jac = DMatrix::zeros(r0.len(), n);
-        for j in 0..n {
-            let h = self.opts.fd_step * u[j].abs().max(1.0);
-            let mut up = u.clone();
-            up[j] += h;
-            let rp = self.apply(&up)?;
-            if self.central.get() {
-                let mut um = u.clone();
-                um[j] -= h;
-                let rm = self.apply(&um)?;
-                jac.set_column(j, &((rp - rm) / (2.0 * h)));
-            } else {
-                jac.set_column(j, &((rp - &r0) / h));
-            }
-        }
+        let jac = newton::fd_jacobian(
+            |v| self.apply(v),
+            u,
+            &r0,
+            self.opts.fd_step,
+            self.central.get(),
+        )?;
         *self.last.borrow_mut() = base;
         self.last_rank_size.set(n);
         Ok(jac)

@@ -233,3 +233,32 @@ pub fn status(
         other => format!("{other:?} (residual norm {residual_norm:.3e})"),
     })
 }
+
+/// Finite-difference Jacobian of `apply` at `u` with relative step `step` (floor 1 on
+/// `|u_j|`), forward or central, given `r0 = apply(u)`. Each column costs one flight
+/// (two when central); the switches inside the flights are located exactly, so the
+/// differences are of smooth functions.
+pub fn fd_jacobian(
+    apply: impl Fn(&DVector<f64>) -> Result<DVector<f64>, ArgminError>,
+    u: &DVector<f64>,
+    r0: &DVector<f64>,
+    step: f64,
+    central: bool,
+) -> Result<DMatrix<f64>, ArgminError> {
+    let mut jac = DMatrix::zeros(r0.len(), u.len());
+    for j in 0..u.len() {
+        let h = step * u[j].abs().max(1.0);
+        let mut up = u.clone();
+        up[j] += h;
+        let rp = apply(&up)?;
+        if central {
+            let mut um = u.clone();
+            um[j] -= h;
+            let rm = apply(&um)?;
+            jac.set_column(j, &((rp - rm) / (2.0 * h)));
+        } else {
+            jac.set_column(j, &((rp - r0) / h));
+        }
+    }
+    Ok(jac)
+}
