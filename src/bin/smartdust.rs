@@ -30,6 +30,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// The admissible (n, a_pmin) region from solved TPBVPs, beside eqs (39)/(41).
+    #[command(allow_negative_numbers = true)]
     Region {
         /// Case file (TOML): orbit, constants, dynamics, tolerances; its SPSD is marked.
         case: PathBuf,
@@ -68,6 +69,7 @@ enum Command {
         json: bool,
     },
     /// G(e0) exact vs quadrature vs fit (36), eqs (39), (41) and Δt_sp (43)-(45).
+    #[command(allow_negative_numbers = true)]
     Analytic {
         /// Fig 10 counterpart (G and the fit error); Figs 11-13 are written beside it.
         #[arg(long)]
@@ -84,6 +86,7 @@ enum Command {
         json: bool,
     },
     /// Apogee radii on which a given smart dust is admissible (eq 23), by root finding on TPBVPs.
+    #[command(allow_negative_numbers = true)]
     Design {
         #[arg(long)]
         n: f64,
@@ -200,10 +203,21 @@ impl From<Error> for Failure {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
+        Err(e) if e.use_stderr() => {
+            // One line, like every other input error; `--help` has the rest.
+            let text = e.render().to_string();
+            let head: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!("{} (see smartdust --help)", head.join(" "));
+            return ExitCode::from(2);
+        }
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
         }
     };
     match run(cli) {
