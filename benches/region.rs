@@ -1,5 +1,6 @@
 //! Sweep benchmark (issue: region, analytic, design, plots): the 51-point admissible
-//! region and the 21 × 21 on-time map of SPSD₁'s orbit, parallel over both cores, as
+//! region and the 21 × 21 on-time map of SPSD₁'s orbit (cold-first and warm-first
+//! continuation), parallel over both cores, as
 //! `smartdust region` runs them (pilot solves included). Medians over repeated runs.
 //!
 //! Run: `cargo bench --bench region`
@@ -41,28 +42,39 @@ fn main() {
         t_region.iter().cloned().fold(f64::INFINITY, f64::min)
     );
     }
-    let mut t_map = Vec::new();
-    let mut summary = String::new();
-    for _ in 0..3 {
-        let t0 = Instant::now();
-        let setup = RegionSetup::new(&case).expect("pilot");
-        let cells = region::on_time_grid(1.0, 2.0, 21).expect("grid");
-        let rows = sweep::run(&cells, &opts, |_, &(n, f)| {
-            setup.on_time_cell(n, f).expect("cell")
-        })
-        .expect("sweep");
-        t_map.push(t0.elapsed().as_secs_f64());
-        let ok = rows.iter().filter(|(_, r)| r.converged).count();
-        let one = rows.iter().filter(|(_, r)| r.n_arcs == 1).count();
-        let two = rows.iter().filter(|(_, r)| r.n_arcs == 2).count();
-        summary = format!(
-            "{ok}/{} converged, {one} one-arc and {two} two-arc cells",
-            rows.len()
+    // The on-time map as `region --on-time-map` sweeps it (one continuation chain per n,
+    // cold start first), against the same chains with the warm start tried first.
+    for warm_first in [false, true] {
+        let mut t_map = Vec::new();
+        let mut summary = String::new();
+        for _ in 0..3 {
+            let t0 = Instant::now();
+            let mut setup = RegionSetup::new(&case).expect("pilot");
+            setup.warm_first = warm_first;
+            let cells = region::on_time_grid(1.0, 2.0, 21).expect("grid");
+            let rows = sweep::run_chains(&cells, 21, &opts, |_, &(n, f), prev| {
+                setup.on_time_cell(n, f, prev).expect("cell")
+            })
+            .expect("sweep");
+            t_map.push(t0.elapsed().as_secs_f64());
+            let ok = rows.iter().filter(|(_, r)| r.converged).count();
+            let one = rows.iter().filter(|(_, r)| r.n_arcs == 1).count();
+            let two = rows.iter().filter(|(_, r)| r.n_arcs == 2).count();
+            let rhs: usize = rows.iter().map(|(_, r)| r.rhs_evals).sum();
+            let mut starts = std::collections::BTreeMap::new();
+            for (_, r) in &rows {
+                *starts.entry(r.start.clone()).or_insert(0) += 1;
+            }
+            summary = format!(
+                "{ok}/{} converged, {one} one-arc and {two} two-arc cells, {rhs} rhs evals, starts {starts:?}",
+                rows.len()
+            );
+        }
+        println!(
+            "on-time map, 21 x 21 min_on_time solves, {} first, {threads} threads: median {:.3} s over {} runs ({summary})",
+            if warm_first { "continuation warm start" } else { "cold start" },
+            median(t_map.clone()),
+            t_map.len()
         );
     }
-    println!(
-        "on-time map, 21 x 21 cold-started min_on_time solves, {threads} threads: median {:.3} s over {} runs ({summary})",
-        median(t_map.clone()),
-        t_map.len()
-    );
 }

@@ -6,8 +6,17 @@
 //! independent solve, so sweeps run in parallel, shard and resume (see [`crate::sweep`]).
 //! Boundary points are warm-started from one pilot solve at the case's `n`: for
 //! `τ ≡ const` the costates scale exactly as `1/n` (min a_pmin) or not at all (max a_pmin),
-//! which makes the pilot an excellent start for every `n`. On-time-map cells start cold:
-//! each finds its own switching structure.
+//! which makes the pilot an excellent start for every `n`.
+//!
+//! The on-time map is swept by continuation: one chain per `n`, from the top of
+//! `[a*/n, a*]` downward. Each cell is solved from the cold start, and, when that fails,
+//! from the costates of the previous converged cell of its chain. Downward is the
+//! well-posed direction: as `a_pmin` falls the off-gap at apogee between the two on-arcs
+//! closes and vanishes, which shooting can follow, whereas going up a gap would have to be
+//! born inside an arc, where the residual does not yet depend on it. Cold first because
+//! the linearised cold start is already inside Newton's basin almost everywhere and costs
+//! less than a warm start from a neighbour (see `benches/region.rs`). Each cell records
+//! which start it converged from.
 
 use crate::analytic;
 use crate::case::{Case, ProblemKind};
@@ -49,7 +58,21 @@ pub struct OnTimeRow {
     pub n_arcs: usize,
     /// Switch angles in deg, `;`-separated.
     pub switches_deg: String,
+    /// `max_i |s_i + s_(k−1−i) − 360°|`: how far the law is from symmetric about apogee
+    /// (the optimum is symmetric in this model; the solver does not assume it).
+    pub asymmetry_deg: f64,
     pub residual_norm: f64,
+    /// Initial costates `λ_a, λ_e, λ_ω, λ_t` at `ν = 0` (canonical units): the next
+    /// cell's warm start, and a resumed sweep's.
+    pub lambda0_a: f64,
+    pub lambda0_e: f64,
+    pub lambda0_omega: f64,
+    pub lambda0_t: f64,
+    /// How the reported solve was started: `cold`, `warm` (from the costates of the
+    /// previous converged cell of its chain), or `warm_after_cold` / `cold_after_warm`
+    /// (the first attempt failed and the second was used).
+    pub start: String,
+    /// RHS evaluations of every attempt at this cell.
     pub rhs_evals: usize,
 }
 
@@ -68,6 +91,9 @@ pub struct RegionSetup {
     pub eq39_mm_s2: f64,
     /// Solve every boundary point from the cold start instead of the pilot's costates.
     pub cold: bool,
+    /// On-time map: try the continuation warm start before the cold start (default: the
+    /// cold start first, the warm start when it fails).
+    pub warm_first: bool,
 }
 
 fn with_problem(case: &Case, kind: ProblemKind, n: f64) -> Case {
@@ -111,6 +137,7 @@ impl RegionSetup {
             opts,
             eq39_mm_s2: eq39,
             cold: false,
+            warm_first: false,
         })
     }
 
@@ -156,17 +183,91 @@ impl RegionSetup {
         })
     }
 
-    /// Solves min on-time at `n` and `a_pmin = a*/n + frac·(a* − a*/n)` from a cold start.
-    pub fn on_time_cell(&self, n: f64, frac: f64) -> Result<OnTimeRow, Error> {
+    /// Solves min on-time at `n` and `a_pmin = a*/n + frac·(a* − a*/n)`. `previous` are
+    /// the cells before this one in its continuation chain (same `n`, nearest last); the
+    /// nearest converged one's costates are the warm start. By default the cold start is
+    /// tried first and the warm start only when it fails; with
+    /// [`RegionSetup::warm_first`] the other way round. When both fail, the attempt with
+    /// the smaller residual is reported (not converged).
+    pub fn on_time_cell(
+        &self,
+        n: f64,
+        frac: f64,
+        previous: &[&OnTimeRow],
+    ) -> Result<OnTimeRow, Error> {
+        let guess = previous
+            .iter()
+            .rev()
+            .find(|p| p.converged && p.n == n && p.lambda0().iter().all(|l| l.is_finite()))
+            .map(|p| p.lambda0());
+        self.on_time_cell_from(n, frac, guess)
+    }
+
+    /// [`Self::on_time_cell`] with the warm start `guess` (initial costates, canonical
+    /// units) given directly; cold start alone when `guess` is `None`.
+    pub fn on_time_cell_from(
+        &self,
+        n: f64,
+        frac: f64,
+        guess: Option<[f64; 4]>,
+    ) -> Result<OnTimeRow, Error> {
         check_n(n)?;
         let [lo, hi] = self.interval_mm_s2(n);
         let a = lo + frac * (hi - lo);
         let mut c = with_problem(&self.case, ProblemKind::MinOnTime, n);
         c.thrust.a_pmin_mm_s2 = Some(a);
-        let mut o = self.opts.clone();
-        o.a_star_hint = Some(self.a_star);
-        let s = shoot::solve_with(&c, &o)?;
+        let base = {
+            let mut o = self.opts.clone();
+            o.a_star_hint = Some(self.a_star);
+            o
+        };
+        let attempt = |warm: Option<[f64; 4]>| {
+            let mut o = base.clone();
+            o.warm_start = warm.map(|lambda0| WarmStart {
+                lambda0,
+                // Unused: min_on_time takes a_pmin from the case.
+                a_pmin: self.units().accel_from_mm_s2(a),
+            });
+            shoot::solve_with(&c, &o)
+        };
+        let converged =
+            |r: &Result<Solution, Error>| matches!(r, Ok(s) if s.status == Status::Converged);
+        let evals = |r: &Result<Solution, Error>| r.as_ref().map_or(0, |s| s.stats.rhs_evals);
+        let order: &[(Option<[f64; 4]>, &str)] = match (guess, self.warm_first) {
+            (None, _) => &[(None, "cold")],
+            (Some(g), false) => &[(None, "cold"), (Some(g), "warm_after_cold")],
+            (Some(g), true) => &[(Some(g), "warm"), (None, "cold_after_warm")],
+        };
+        let mut rhs_evals = 0;
+        let mut best: Option<(Result<Solution, Error>, &str)> = None;
+        for &(warm, label) in order {
+            let r = attempt(warm);
+            rhs_evals += evals(&r);
+            let done = converged(&r);
+            let better = match (&best, &r) {
+                (None, _) => true,
+                (Some((Err(_), _)), Ok(_)) => true,
+                (Some((Ok(b), _)), Ok(s)) => s.residual_norm < b.residual_norm,
+                _ => false,
+            };
+            if done || better {
+                best = Some((r, label));
+            }
+            if done {
+                break;
+            }
+        }
+        let (s, start) = match best {
+            Some((Ok(s), label)) => (s, label),
+            Some((Err(e), _)) => return Err(e),
+            None => return Err(Error::Other("no on-time solve attempted".into())),
+        };
         let law = s.law.law();
+        let sw = &law.switches_rad;
+        // Symmetry about apogee (ν = π), which the solver does not assume: a check.
+        let asymmetry = (0..sw.len())
+            .map(|i| (sw[i] + sw[sw.len() - 1 - i] - std::f64::consts::TAU).abs())
+            .fold(0.0_f64, f64::max);
         Ok(OnTimeRow {
             n,
             a_pmin_mm_s2: a,
@@ -174,14 +275,19 @@ impl RegionSetup {
             converged: s.status == Status::Converged,
             on_fraction: law.on_fraction(),
             n_arcs: law.on_arcs().len(),
-            switches_deg: law
-                .switches_rad
+            switches_deg: sw
                 .iter()
                 .map(|x| format!("{:.9}", x.to_degrees()))
                 .collect::<Vec<_>>()
                 .join(";"),
+            asymmetry_deg: asymmetry.to_degrees(),
             residual_norm: s.residual_norm,
-            rhs_evals: s.stats.rhs_evals,
+            lambda0_a: s.lambda0[0],
+            lambda0_e: s.lambda0[1],
+            lambda0_omega: s.lambda0[2],
+            lambda0_t: s.lambda0[3],
+            start: start.to_string(),
+            rhs_evals,
         })
     }
 }
@@ -223,7 +329,8 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
         .collect())
 }
 
-/// The on-time map grid: `(n, fraction)` cells with `n` on `[max(n_min, 1.05), n_max]`
+/// The on-time map grid: `points` chains of `points` cells (one chain per `n`, fractions
+/// descending, for [`crate::sweep::run_chains`]), `(n, fraction)` cells with `n` on `[max(n_min, 1.05), n_max]`
 /// (at `n = 1` the interval collapses) and fractions `0.025 … 0.975` of `[a*/n, a*]`.
 pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f64)>, CaseError> {
     if points < 2 {
@@ -233,7 +340,7 @@ pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f
     let mut cells = Vec::with_capacity(points * points);
     for &n in &ns {
         for j in 0..points {
-            cells.push((n, 0.025 + 0.95 * j as f64 / (points - 1) as f64));
+            cells.push((n, 0.975 - 0.95 * j as f64 / (points - 1) as f64));
         }
     }
     Ok(cells)
@@ -270,8 +377,24 @@ impl OnTimeRow {
             on_fraction: f64::NAN,
             n_arcs: 0,
             switches_deg: String::new(),
+            asymmetry_deg: f64::NAN,
             residual_norm: f64::NAN,
+            lambda0_a: f64::NAN,
+            lambda0_e: f64::NAN,
+            lambda0_omega: f64::NAN,
+            lambda0_t: f64::NAN,
+            start: String::new(),
             rhs_evals: 0,
         }
+    }
+
+    /// The initial costates `[λ_a, λ_e, λ_ω, λ_t]`.
+    pub fn lambda0(&self) -> [f64; 4] {
+        [
+            self.lambda0_a,
+            self.lambda0_e,
+            self.lambda0_omega,
+            self.lambda0_t,
+        ]
     }
 }

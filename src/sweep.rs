@@ -14,6 +14,10 @@
 //!   journal `<out_csv>.journal` at once; a rerun after an interruption loads it and
 //!   evaluates only the missing points.
 //! - **Progress**: an indicatif bar on stderr ([`SweepOptions::progress`]).
+//! - **Continuation**: [`run_chains`] evaluates the points as chains, in order within a
+//!   chain, handing each point the row of the one before it (to warm-start from); chains
+//!   run in parallel, shards own whole chains and a resumed chain continues from its last
+//!   journalled row.
 //!
 //! This is the one module besides `plot.rs`, `case.rs` and `bin/` that touches files: a
 //! resumable sweep cannot avoid it. Files are only ever written at the paths the caller
@@ -354,6 +358,9 @@ pub enum SweepError {
         #[source]
         source: rayon::ThreadPoolBuildError,
     },
+    /// [`run_chains`] was given `chain_len = 0`.
+    #[error("a sweep's chain length must be >= 1")]
+    ChainLength,
     /// [`merge`] was given no inputs.
     #[error("merge needs at least one input CSV")]
     NoInputs,
@@ -401,20 +408,73 @@ fn io_err(path: &Path) -> impl FnOnce(io::Error) -> SweepError + '_ {
 pub fn run<P, R, F>(points: &[P], opts: &SweepOptions, f: F) -> Result<Vec<(usize, R)>, SweepError>
 where
     P: Sync,
-    R: Serialize + DeserializeOwned + Send,
+    R: Serialize + DeserializeOwned + Send + Sync,
     F: Fn(usize, &P) -> R + Sync,
 {
+    run_chains(points, 1, opts, |k, p, _: &[&R]| f(k, p))
+}
+
+/// Like [`run`], for continuation: the points form consecutive chains of `chain_len`
+/// (point `k` is link `k % chain_len` of chain `k / chain_len`), the links of a chain are
+/// evaluated in order and `f(index, &point, previous)` receives the rows of the links
+/// before it in its chain, in order (empty for a chain's first link), to warm-start or
+/// extrapolate from. Chains run in parallel.
+///
+/// Sharding and resuming keep chains whole: a shard `i/N` owns chain `c` when
+/// `c % N == i` (all its links), the journal header records `chain_len`, and a resumed
+/// chain continues after its last journalled link, the journalled rows being passed in
+/// `previous`.
+/// Rows round-trip bit for bit through the journal, so a resumed chain computes exactly
+/// what an uninterrupted run would have, provided `f` is deterministic in its arguments.
+///
+/// `chain_len = 1` is [`run`]. A `points.len()` that is not a multiple of `chain_len`
+/// leaves a shorter last chain.
+///
+/// # Errors
+/// As [`run`], and [`SweepError::ChainLength`] for `chain_len = 0`.
+///
+/// # Example
+/// ```
+/// use serde::{Deserialize, Serialize};
+/// use smartdust::sweep::{run_chains, SweepOptions};
+///
+/// #[derive(Serialize, Deserialize)]
+/// struct Row { x: f64, sum: f64 }
+///
+/// // Two chains of three: each row adds its x to the previous row's sum.
+/// let xs = [1.0, 2.0, 3.0, 10.0, 20.0, 30.0];
+/// let rows = run_chains(&xs, 3, &SweepOptions::default(), |_, &x, prev: &[&Row]| Row {
+///     x,
+///     sum: prev.last().map_or(0.0, |p| p.sum) + x,
+/// })?;
+/// assert_eq!(rows.iter().map(|(_, r)| r.sum).collect::<Vec<_>>(), [1.0, 3.0, 6.0, 10.0, 30.0, 60.0]);
+/// # Ok::<(), smartdust::sweep::SweepError>(())
+/// ```
+pub fn run_chains<P, R, F>(
+    points: &[P],
+    chain_len: usize,
+    opts: &SweepOptions,
+    f: F,
+) -> Result<Vec<(usize, R)>, SweepError>
+where
+    P: Sync,
+    R: Serialize + DeserializeOwned + Send + Sync,
+    F: Fn(usize, &P, &[&R]) -> R + Sync,
+{
+    if chain_len == 0 {
+        return Err(SweepError::ChainLength);
+    }
     let shard = match opts.shard {
         Some(s) => Some(s.validated(&s.to_string())?),
         None => None,
     };
-    let owns = |k: usize| k < points.len() && shard.is_none_or(|s| s.owns(k));
+    let owns = |k: usize| k < points.len() && shard.is_none_or(|s| s.owns(k / chain_len));
     let owned: Vec<usize> = (0..points.len()).filter(|&k| owns(k)).collect();
     let fingerprint = Fingerprint {
         points: points.len(),
         shard: shard.map(|s| s.to_string()),
+        chain_len,
     };
-
     // Resume: rows of an earlier complete CSV, then of the journal.
     let mut done: BTreeMap<usize, R> = BTreeMap::new();
     let mut expected: Option<(StringRecord, PathBuf)> = None;
@@ -466,26 +526,42 @@ where
         )?));
     }
 
-    let todo: Vec<usize> = owned
-        .iter()
-        .copied()
-        .filter(|k| !done.contains_key(k))
-        .collect();
+    // The links still to evaluate, grouped by chain (each chain's in ascending order).
+    let mut chains: Vec<Vec<usize>> = Vec::new();
+    for &k in owned.iter().filter(|k| !done.contains_key(k)) {
+        match chains.last_mut() {
+            Some(c) if c[0] / chain_len == k / chain_len => c.push(k),
+            _ => chains.push(vec![k]),
+        }
+    }
     let bar = progress_bar(opts.progress, owned.len(), done.len());
 
-    let evaluate = || -> Result<Vec<(usize, R)>, SweepError> {
-        todo.par_iter()
-            .map(|&k| {
-                let r = f(k, &points[k]);
-                if let Some(j) = &journal {
-                    let (columns, values) = flatten(k, &r)?;
-                    // A poisoned lock means another row's writer panicked mid-write; the
-                    // file is still append-only and consistent up to its last newline.
-                    let mut j = j.lock().unwrap_or_else(|p| p.into_inner());
-                    j.append(k, &columns, &values)?;
+    let done_ref = &done;
+    let evaluate = || -> Result<Vec<Vec<(usize, R)>>, SweepError> {
+        chains
+            .par_iter()
+            .map(|chain| {
+                let mut out: Vec<(usize, R)> = Vec::with_capacity(chain.len());
+                for &k in chain {
+                    let first = k - k % chain_len;
+                    let prev: Vec<&R> = (first..k)
+                        .filter_map(|j| match out.iter().find(|(i, _)| *i == j) {
+                            Some((_, r)) => Some(r),
+                            None => done_ref.get(&j),
+                        })
+                        .collect();
+                    let r = f(k, &points[k], &prev);
+                    if let Some(j) = &journal {
+                        let (columns, values) = flatten(k, &r)?;
+                        // A poisoned lock means another row's writer panicked mid-write; the
+                        // file is still append-only and consistent up to its last newline.
+                        let mut j = j.lock().unwrap_or_else(|p| p.into_inner());
+                        j.append(k, &columns, &values)?;
+                    }
+                    bar.inc(1);
+                    out.push((k, r));
                 }
-                bar.inc(1);
-                Ok((k, r))
+                Ok(out)
             })
             .collect()
     };
@@ -505,7 +581,7 @@ where
         }
     };
     bar.finish();
-    done.extend(fresh);
+    done.extend(fresh.into_iter().flatten());
     let rows: Vec<(usize, R)> = done.into_iter().collect();
 
     if let Some(out) = &opts.out_csv {
@@ -619,14 +695,20 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> 
 struct Fingerprint {
     points: usize,
     shard: Option<String>,
+    /// Links per chain ([`run_chains`]); 1 for independent points.
+    chain_len: usize,
 }
 
 impl fmt::Display for Fingerprint {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.shard {
-            Some(s) => write!(f, "{} points, shard {s}", self.points),
-            None => write!(f, "{} points, unsharded", self.points),
+            Some(s) => write!(f, "{} points, shard {s}", self.points)?,
+            None => write!(f, "{} points, unsharded", self.points)?,
         }
+        if self.chain_len != 1 {
+            write!(f, ", chains of {}", self.chain_len)?;
+        }
+        Ok(())
     }
 }
 
@@ -635,7 +717,18 @@ struct JournalHeader {
     format: String,
     points: usize,
     shard: Option<String>,
+    /// Absent (and not written) for independent points, so their journals stay as before.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    chain_len: usize,
     columns: Vec<String>,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(k: &usize) -> bool {
+    *k == 1
 }
 
 #[derive(Serialize, Deserialize)]
@@ -704,6 +797,7 @@ fn load_journal(path: &Path, fingerprint: &Fingerprint) -> Result<LoadedJournal,
     let found = Fingerprint {
         points: header.points,
         shard: header.shard,
+        chain_len: header.chain_len,
     };
     if header.format != JOURNAL_FORMAT || found != *fingerprint {
         return Err(SweepError::JournalMismatch {
@@ -807,6 +901,7 @@ impl JournalWriter {
                 format: JOURNAL_FORMAT.to_string(),
                 points: self.fingerprint.points,
                 shard: self.fingerprint.shard.clone(),
+                chain_len: self.fingerprint.chain_len,
                 columns: columns.iter().map(str::to_string).collect(),
             };
             text += &serde_json::to_string(&header).map_err(row_err)?;

@@ -692,11 +692,17 @@ fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
             .unwrap_or_else(|_| region::RegionRow::failed(n))
     })?;
     let map = if a.on_time_map {
-        sweep::run(&cells, &opts(&a.map_csv), |_, &(n, f)| {
-            setup
-                .on_time_cell(n, f)
-                .unwrap_or_else(|_| region::OnTimeRow::failed(n, f))
-        })?
+        // One continuation chain per n, downward in a_pmin (see region.rs).
+        sweep::run_chains(
+            &cells,
+            a.map_points,
+            &opts(&a.map_csv),
+            |_, &(n, f), prev| {
+                setup
+                    .on_time_cell(n, f, prev)
+                    .unwrap_or_else(|_| region::OnTimeRow::failed(n, f))
+            },
+        )?
     } else {
         Vec::new()
     };
@@ -806,11 +812,17 @@ fn cmd_region(a: RegionArgs) -> Result<(), Failure> {
                     *m.entry(c.n_arcs).or_insert(0) += 1;
                     m
                 });
+            let starts: std::collections::BTreeMap<&str, usize> =
+                map.iter().fold(Default::default(), |mut m, (_, c)| {
+                    *m.entry(c.start.as_str()).or_insert(0) += 1;
+                    m
+                });
             println!(
-                "on-time map: {} cells, {} converged; cells by number of on-arcs: {:?}",
+                "on-time map: {} cells, {} converged; cells by number of on-arcs: {:?}; by start: {:?}",
                 map.len(),
                 ok,
-                arcs
+                arcs,
+                starts
             );
         }
         println!("wall time {:.1} ms", wall_ms);

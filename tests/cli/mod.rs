@@ -242,6 +242,77 @@ fn regress_region_shards_merge_to_the_unsharded_csv() {
 }
 
 #[test]
+fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() {
+    let d = tmpdir("mapshard");
+    let args = |csv: &std::path::Path, shard: Option<&str>| {
+        let mut a = vec![
+            "region".to_string(),
+            "cases/spsd1.toml".into(),
+            "--points".into(),
+            "2".into(),
+            "--on-time-map".into(),
+            "--map-points".into(),
+            "3".into(),
+            "--quiet".into(),
+            "--json".into(),
+            "--map-csv".into(),
+            csv.display().to_string(),
+        ];
+        if let Some(s) = shard {
+            a.push("--shard".into());
+            a.push(s.into());
+        }
+        a
+    };
+    let run = |a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
+        let (code, out, err) = smartdust(&refs);
+        assert_eq!(code, 0, "{err}");
+        json(&out)
+    };
+    let full = d.join("full.csv");
+    let v = run(args(&full, None));
+    let cells = v["on_time_map"].as_array().unwrap();
+    assert_eq!(cells.len(), 9);
+    // One chain per n, fractions descending, each cell recording its start.
+    for c in cells {
+        assert_eq!(c["converged"], true, "{c}");
+        assert!(["cold", "warm_after_cold"].contains(&c["start"].as_str().unwrap()));
+    }
+    let f: Vec<f64> = cells[..3]
+        .iter()
+        .map(|c| c["fraction_of_interval"].as_f64().unwrap())
+        .collect();
+    assert!(f[0] > f[1] && f[1] > f[2], "{f:?}");
+    let (p0, p1) = (d.join("p0.csv"), d.join("p1.csv"));
+    let v0 = run(args(&p0, Some("0/2")));
+    // Shard 0/2 owns chains 0 and 2: cells 0-2 and 6-8.
+    let idx: Vec<u64> = v0["on_time_map"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["index"].as_u64().unwrap())
+        .collect();
+    assert_eq!(idx, [0, 1, 2, 6, 7, 8]);
+    run(args(&p1, Some("1/2")));
+    let merged = d.join("merged.csv");
+    let (code, _, err) = smartdust(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        p0.to_str().unwrap(),
+        p1.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a = std::fs::read_to_string(&full).unwrap();
+    assert_eq!(a, std::fs::read_to_string(&merged).unwrap());
+    assert!(
+        a.contains("asymmetry_deg") && a.contains("lambda0_omega"),
+        "{a}"
+    );
+}
+
+#[test]
 fn regress_design_ends_satisfy_their_equations() {
     let (code, out, err) = smartdust(&[
         "design",

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
-use smartdust::sweep::{merge, run, Shard, SweepError, SweepOptions};
+use smartdust::sweep::{merge, run, run_chains, Shard, SweepError, SweepOptions};
 
 /// A row with every supported field kind, units in the names.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -461,4 +461,153 @@ fn regress_bad_shard_strings_give_one_line_errors_naming_shard() {
     };
     let err = run(&grid(), &bad, solve).err().expect("invalid shard");
     assert!(err.to_string().starts_with("--shard \"4/4\""), "{err}");
+}
+
+/// A continuation stand-in: each link depends on every link before it in its chain (the
+/// grid's 6 chains of 4), so a link evaluated with the wrong history gives another row.
+fn chained(k: usize, p: &(f64, f64), prev: &[&Row]) -> Row {
+    let mut r = solve(k, p);
+    let history: f64 = prev.iter().map(|q| q.a_pmin_mm_s2 * q.n).sum();
+    r.cost_m_s = prev.last().map_or(1.0, |q| q.iterations as f64) + history.sqrt();
+    r.label = format!("{}:{}", prev.len(), r.label);
+    r
+}
+
+#[test]
+fn regress_chains_see_their_own_history_in_order_whatever_the_scheduling() {
+    let points = grid();
+    // Reference: each chain evaluated by hand, sequentially.
+    let mut expected = Vec::new();
+    for c in points.chunks(4).enumerate() {
+        let mut rows: Vec<Row> = Vec::new();
+        for (j, p) in c.1.iter().enumerate() {
+            let prev: Vec<&Row> = rows.iter().collect();
+            let r = chained(4 * c.0 + j, p, &prev);
+            rows.push(r);
+        }
+        expected.extend(rows);
+    }
+    for threads in [Some(1), Some(3), None] {
+        let rows = run_chains(&points, 4, &opts(None, None, threads), chained).expect("chains");
+        assert_eq!(rows.len(), points.len());
+        for ((k, r), e) in rows.iter().zip(&expected) {
+            assert!(
+                same(r, e),
+                "point {k} with {threads:?} threads: {r:?} vs {e:?}"
+            );
+        }
+    }
+    // A chain's first link sees no history; the last sees three rows.
+    let rows = run_chains(&points, 4, &SweepOptions::default(), chained).expect("chains");
+    assert!(rows[4].1.label.starts_with("0:") && rows[7].1.label.starts_with("3:"));
+    // chain_len = 1 is the plain sweep.
+    let one = run_chains(&points, 1, &SweepOptions::default(), chained).expect("singletons");
+    let plain = run(&points, &SweepOptions::default(), |k, p| chained(k, p, &[])).expect("run");
+    assert!(one
+        .iter()
+        .zip(&plain)
+        .all(|(a, b)| a.0 == b.0 && same(&a.1, &b.1)));
+    let err = run_chains(&points, 0, &SweepOptions::default(), chained)
+        .err()
+        .expect("chain length 0");
+    assert!(matches!(err, SweepError::ChainLength), "{err}");
+}
+
+#[test]
+fn regress_chain_shards_own_whole_chains_and_merge_to_the_unsharded_csv() {
+    let dir = TempDir::new("chain-shards");
+    let points = grid();
+    let all = dir.path("all.csv");
+    run_chains(&points, 4, &opts(Some(&all), None, Some(2)), chained).expect("unsharded");
+    let mut parts = Vec::new();
+    for i in 0..4 {
+        let part = dir.path(&format!("part{i}.csv"));
+        let rows = run_chains(
+            &points,
+            4,
+            &opts(Some(&part), Some(&format!("{i}/4")), Some(2)),
+            chained,
+        )
+        .expect("shard");
+        // Shard i owns chains i and i + 4 (of 6), each whole.
+        let want: Vec<usize> = (0..points.len()).filter(|k| (k / 4) % 4 == i).collect();
+        assert_eq!(rows.iter().map(|(k, _)| *k).collect::<Vec<_>>(), want);
+        parts.push(part);
+    }
+    let merged = dir.path("merged.csv");
+    let report = merge(&parts, &merged).expect("merge");
+    assert_eq!((report.rows, report.missing.len()), (points.len(), 0));
+    assert_eq!(read(&merged), read(&all));
+}
+
+#[test]
+fn regress_interrupted_chain_resumes_from_its_journalled_links() {
+    let dir = TempDir::new("chain-resume");
+    let points = grid();
+    let fresh = dir.path("fresh.csv");
+    run_chains(&points, 4, &opts(Some(&fresh), None, Some(2)), chained).expect("fresh");
+
+    // One thread, dies at the 7th call: chain 0 done, chain 1 has links 4 and 5 journalled.
+    let out = dir.path("resumed.csv");
+    let calls = AtomicUsize::new(0);
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        run_chains(
+            &points,
+            4,
+            &opts(Some(&out), None, Some(1)),
+            |k, p, prev| {
+                if calls.fetch_add(1, Ordering::SeqCst) + 1 >= 7 {
+                    panic!("simulated interruption at point {k}");
+                }
+                chained(k, p, prev)
+            },
+        )
+    }));
+    assert!(result.is_err());
+    let journalled = read(&journal(&out)).lines().count() - 1;
+    assert_eq!(journalled, 6);
+    assert!(read(&journal(&out))
+        .lines()
+        .next()
+        .unwrap()
+        .contains("\"chain_len\":4"));
+
+    // The rerun evaluates only the missing links, with the journalled ones as history.
+    let calls = AtomicUsize::new(0);
+    run_chains(
+        &points,
+        4,
+        &opts(Some(&out), None, Some(2)),
+        |k, p, prev| {
+            calls.fetch_add(1, Ordering::SeqCst);
+            chained(k, p, prev)
+        },
+    )
+    .expect("resumed");
+    assert_eq!(calls.load(Ordering::SeqCst), points.len() - journalled);
+    assert_eq!(read(&out), read(&fresh));
+
+    // A journal of chains of another length is another sweep.
+    let out2 = dir.path("other.csv");
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        run_chains(
+            &points,
+            4,
+            &opts(Some(&out2), None, Some(1)),
+            |k, p, prev| {
+                if k == 2 {
+                    panic!("stop");
+                }
+                chained(k, p, prev)
+            },
+        )
+    }));
+    let err = run_chains(&points, 3, &opts(Some(&out2), None, None), chained)
+        .err()
+        .expect("chain length changed");
+    assert!(
+        matches!(err, SweepError::JournalMismatch { .. })
+            && err.to_string().contains("chains of 4"),
+        "{err}"
+    );
 }
