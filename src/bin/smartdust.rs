@@ -524,6 +524,7 @@ fn solution_json_spsd(
     json!({
         "status": sol.status.label(),
         "command": "solve",
+        "method": sol.method,
         "case": case.name,
         "problem": sol.problem.name(),
         "dynamics": sol.dynamics.name(),
@@ -578,9 +579,10 @@ fn print_solution_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         opts.ode.atol,
         opts.tol_residual
     );
+    println!("  method       : {}", sol.method);
     if let Some([lo, hi]) = sol.admissible_mm_s2 {
         println!(
-            "  admissible   : a_pmin ∈ [a*/n, a*] = [{lo:.6}, {hi:.6}] mm/s² (eq 23, n = {})",
+            "  admissible   : a_pmin ∈ [a*/n, a*] = [{lo:.9}, {hi:.9}] mm/s² (eq 23, n = {})",
             sol.n
         );
     }

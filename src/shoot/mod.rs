@@ -14,6 +14,7 @@
 pub mod linear;
 pub mod newton;
 pub mod steered;
+pub mod switch_time;
 
 use std::cell::{Cell, RefCell};
 use std::time::Instant;
@@ -222,6 +223,8 @@ pub struct Solution {
     pub admissible_mm_s2: Option<[f64; 2]>,
     /// `a*` in L/T² for this orbit.
     pub a_star: f64,
+    /// How the solution was obtained (formulation, start, fallbacks used).
+    pub method: String,
     pub stats: SolveStats,
 }
 
@@ -516,7 +519,27 @@ pub fn solve(case: &Case) -> Result<Solution, Error> {
 }
 
 /// [`solve`] with explicit options.
+///
+/// Costate shooting first; a `min_on_time` solve that fails within
+/// [`switch_time::END_ZONE`] of an end of `[a*/n, a*]`, where the optimal arcs (or gaps)
+/// become too thin for it, is retried by [`switch_time`] shooting. [`Solution::method`]
+/// says which answered.
 pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
+    let first = solve_costate(case, opts)?;
+    if first.status == Status::Converged || first.problem != ProblemKind::MinOnTime {
+        return Ok(first);
+    }
+    let spsd = case.spsd_equivalent().ok_or_else(|| {
+        CaseError::invalid("thrust.model", "steered_sail has no bang-bang solver")
+    })?;
+    Ok(match switch_time::solve_near_end(&spsd, opts, &first)? {
+        Some(s) if s.status == Status::Converged || s.residual_norm < first.residual_norm => s,
+        _ => first,
+    })
+}
+
+/// Costate shooting alone (see [`solve_with`]).
+fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let start = Instant::now();
     let case = &case.spsd_equivalent().ok_or_else(|| {
         CaseError::invalid(
@@ -549,7 +572,7 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
                     "thrust.a_pmin_mm_s2",
                     mm,
                     format!(
-                        "inside the admissible interval [a*/n, a*] = [{:.6}, {:.6}] mm/s² of eq (23) for n = {n} on this orbit",
+                        "inside the admissible interval [a*/n, a*] = [{:.10}, {:.10}] mm/s² of eq (23) for n = {n} on this orbit",
                         interval[0], interval[1]
                     ),
                 )
@@ -678,6 +701,14 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         flight,
         admissible_mm_s2: Some(interval),
         a_star: a_star_v,
+        method: format!(
+            "costate shooting from the {} start",
+            if opts.warm_start.is_some() {
+                "warm"
+            } else {
+                "linearised cold"
+            }
+        ),
         stats,
     })
 }

@@ -212,3 +212,83 @@ fn regress_on_time_map_continuation_solves_the_cell_where_the_arcs_merge() {
     );
     assert!(["cold", "warm_after_cold"].contains(&cell.start.as_str()));
 }
+
+/// SPSD1's min on-time at `d` (fraction of `[a*/n, a*]`) from the upper end (`top`) or the
+/// lower one.
+fn near_end(d: f64, top: bool) -> Solution {
+    let mut c = case("spsd1");
+    let [lo, hi] = solve(&c).admissible_mm_s2.unwrap();
+    c.thrust.a_pmin_mm_s2 = Some(if top {
+        hi - d * (hi - lo)
+    } else {
+        lo + d * (hi - lo)
+    });
+    solve(&c)
+}
+
+#[test]
+fn regress_min_on_time_near_a_star_has_on_time_proportional_to_the_distance() {
+    // Near a* the two on-arcs shrink to the points where S_W peaks and the on-time falls
+    // linearly with the distance d to a*. Below d ≈ 0.5 % the costate shooting cannot see
+    // arcs that thin; the switch-time fallback must answer, consistently with it.
+    let inner = near_end(1e-2, true);
+    assert!(
+        inner.method.starts_with("costate shooting"),
+        "{}",
+        inner.method
+    );
+    let slope = |s: &Solution, d: f64| s.law.law().on_fraction() / d;
+    let c0 = slope(&inner, 1e-2);
+    for d in [1e-3, 1e-4] {
+        let s = near_end(d, true);
+        assert!(s.method.starts_with("switch-time"), "{}", s.method);
+        let sw = switches_deg(&s);
+        assert_eq!(sw.len(), 4, "{sw:?}");
+        assert_eq!(s.law.tau0, 0);
+        // Symmetric about apogee, which nothing imposes, to a small part of the arc width
+        // (a thin arc's position is weakly determined: S_W' at its ends ∝ its width).
+        let w = sw[1] - sw[0];
+        assert!(w > 0.0 && w < 0.1, "{sw:?}");
+        assert!((sw[0] + sw[3] - 360.0).abs() < 1e-3 * w, "{sw:?}");
+        assert!((sw[1] + sw[2] - 360.0).abs() < 1e-3 * w, "{sw:?}");
+        let c = slope(&s, d);
+        assert!(
+            (c / c0 - 1.0).abs() < 0.01,
+            "d {d}: on-time/d {c} against {c0} at 1e-2"
+        );
+        // The law flown with the state alone meets the terminal conditions.
+        assert!(
+            s.flight.terminal_residual[2].abs() < 1e-6,
+            "{:?}",
+            s.flight.terminal_residual
+        );
+    }
+}
+
+#[test]
+fn regress_min_on_time_near_a_star_over_n_finds_the_two_gaps_born_at_perigee() {
+    // Near a*/n the law is on almost everywhere; the single off-gap around perigee splits
+    // into two (S_W has a local maximum at perigee that rises above the threshold) and the
+    // off-time falls linearly with the distance d to a*/n.
+    let off = |s: &Solution| 1.0 - s.law.law().on_fraction();
+    let at_1e3 = near_end(1e-3, false);
+    assert_eq!(at_1e3.law.tau0, 1);
+    assert_eq!(at_1e3.law.switches_rad.len(), 4);
+    let c0 = off(&at_1e3) / 1e-3;
+    for d in [1e-4, 1e-5] {
+        let s = near_end(d, false);
+        assert!(s.method.starts_with("switch-time"), "{}", s.method);
+        assert_eq!(s.law.tau0, 1);
+        let sw = switches_deg(&s);
+        assert_eq!(sw.len(), 4, "{sw:?}");
+        assert!(sw[1] < 2.0 && sw[2] > 358.0, "gaps next to perigee: {sw:?}");
+        let w = sw[1] - sw[0];
+        assert!((sw[0] + sw[3] - 360.0).abs() < 1e-2 * w, "{sw:?}");
+        assert!((sw[1] + sw[2] - 360.0).abs() < 1e-2 * w, "{sw:?}");
+        let c = off(&s) / d;
+        assert!(
+            (c / c0 - 1.0).abs() < 0.02,
+            "d {d}: off-time/d {c} against {c0} at 1e-3"
+        );
+    }
+}

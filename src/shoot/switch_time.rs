@@ -1,0 +1,678 @@
+//! Switch-time shooting for `min_on_time` near the ends of `[a*/n, a*]`.
+//!
+//! As `a_pmin → a*` the optimal on-arcs shrink to points and the switching function
+//! exceeds its threshold by only `∝ d²` (`d` the distance to the end, as a fraction of the
+//! interval): at `d = 10⁻³` by 2·10⁻⁷ of the threshold. The costates must then be right to
+//! that relative accuracy before a flight even has the arcs, and a finite-difference
+//! Jacobian in costate space sees the arcs appear and vanish; the costate shooting of
+//! [`super::solve_with`] stalls. The same happens to the off-gaps as `a_pmin → a*/n`.
+//!
+//! Here the switch angles are unknowns beside the initial costates, with the switching
+//! conditions `S_W(ν_i) = 1` as equations (eq 26 at each switch), and each flight switches
+//! at the prescribed angles. The residual is then smooth in every unknown and its
+//! sensitivity to an arc's width does not vanish with the arc. The structure (`τ(0)` and
+//! the number of switches) is taken from a costate-shooting solution further inside the
+//! interval, and the solution is continued from there to the target in geometric steps of
+//! `d`. The answer is then checked against the maximum principle on a fine grid: `τ = 1`
+//! exactly where `S_W > 1`. It is a fallback: used only when the costate shooting fails.
+
+use argmin::core::{Error as ArgminError, Jacobian, Operator};
+use nalgebra::{DMatrix, DVector};
+use std::cell::{Cell, RefCell};
+
+use super::newton;
+use super::{Solution, SolveOptions, SolveStats, Status, SwitchingLawOut};
+use crate::case::{Case, ProblemKind};
+use crate::error::Error;
+use crate::ocp::pmp::{Control, PmpSystem, DIM};
+use crate::ode::{Stepper, Stop};
+use crate::propagate::{self, Scaled, SwitchingLaw};
+use crate::thrust::Spsd;
+
+/// Distance from an end of `[a*/n, a*]` (fraction of its width) below which a failed
+/// costate solve is retried here.
+pub const END_ZONE: f64 = 0.02;
+
+/// Distances of the interior anchor solve, tried in order.
+const ANCHORS: [f64; 3] = [0.02, 0.05, 0.1];
+
+/// Probe points of `S_W − 1` inside each segment for the maximum-principle check.
+const PROBES: usize = 128;
+
+/// Most arcs (or gaps) that may be born during one continuation.
+const MAX_BIRTHS: usize = 4;
+
+/// `|S_W − 1|` of the wrong sign below this is rounding next to a switch, not a violation.
+const SIGN_TOL: f64 = 1e-9;
+
+/// Where a flight breaks the maximum principle: a run of probes inside one segment at
+/// which `S_W − 1` has the wrong sign for that segment's `τ`.
+struct Violation {
+    /// Segment index (segment `k` runs from switch `k − 1`, or 0, to switch `k`, or 2π).
+    segment: usize,
+    /// First and last `ν` of the run of wrong-sign probes around the worst one.
+    run: (f64, f64),
+    /// Whether the run contains the segment's first or last probe.
+    at_start: bool,
+    at_end: bool,
+    /// Spacing of the probes in that segment.
+    spacing: f64,
+    /// `(ν, S_W − 1)` of the worst probe.
+    worst: (f64, f64),
+}
+
+/// Every maximum-principle violation among `probe` (as recorded by a flight with
+/// prescribed `switches`): the maximal runs of probes of one segment at which `S_W − 1`
+/// has the wrong sign by more than [`SIGN_TOL`], in increasing `ν`.
+fn violations(probe: &[(f64, u8, f64)], switches: &[f64]) -> Vec<Violation> {
+    let wrong = |&(_, tau, g): &(f64, u8, f64)| (tau == 1) != (g > 0.0) && g.abs() > SIGN_TOL;
+    let segment_of = |nu: f64| switches.iter().filter(|&&s| s < nu).count();
+    let bounds = |k: usize| {
+        (
+            if k == 0 { 0.0 } else { switches[k - 1] },
+            switches.get(k).copied().unwrap_or(std::f64::consts::TAU),
+        )
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < probe.len() {
+        if !wrong(&probe[i]) {
+            i += 1;
+            continue;
+        }
+        let segment = segment_of(probe[i].0);
+        let (lo, hi) = bounds(segment);
+        let in_seg = |p: &(f64, u8, f64)| p.0 > lo && p.0 < hi;
+        let first = i;
+        let mut worst = (probe[i].0, probe[i].2);
+        while i + 1 < probe.len() && in_seg(&probe[i + 1]) && wrong(&probe[i + 1]) {
+            i += 1;
+            if probe[i].2.abs() > worst.1.abs() {
+                worst = (probe[i].0, probe[i].2);
+            }
+        }
+        let count = probe.iter().filter(|p| in_seg(p)).count().max(1);
+        out.push(Violation {
+            segment,
+            run: (probe[first].0, probe[i].0),
+            at_start: first == 0 || !in_seg(&probe[first - 1]),
+            at_end: i + 1 == probe.len() || !in_seg(&probe[i + 1]),
+            spacing: (hi - lo) / (count + 1) as f64,
+            worst,
+        });
+        i += 1;
+    }
+    out
+}
+
+/// The worst of [`violations`], if any.
+fn violation(probe: &[(f64, u8, f64)], switches: &[f64]) -> Option<Violation> {
+    violations(probe, switches)
+        .into_iter()
+        .max_by(|a, b| a.worst.1.abs().total_cmp(&b.worst.1.abs()))
+}
+
+/// The structure with an arc (or gap) born over every violating run of `vs` (see
+/// [`Violation::insert`]), applied from the last run to the first so that segment
+/// indices stay valid.
+fn insert_all(tau0: u8, switches: &[f64], vs: &[Violation]) -> (u8, Vec<f64>) {
+    let mut t = tau0;
+    let mut sw = switches.to_vec();
+    for v in vs.iter().rev() {
+        let (t1, s1) = v.insert(t, &sw);
+        t = t1;
+        sw = s1;
+    }
+    (t, sw)
+}
+
+impl Violation {
+    /// The structure with the arc (or gap) born over the violating run: two switches
+    /// around it, or one and a flipped `τ(0)` when the run reaches `ν = 0`, or one when it
+    /// reaches `2π`. A run that spans a whole interior segment removes that segment.
+    fn insert(&self, tau0: u8, switches: &[f64]) -> (u8, Vec<f64>) {
+        let k = self.segment;
+        let last_segment = k == switches.len();
+        let (p, q) = (
+            self.run.0 - 0.5 * self.spacing,
+            self.run.1 + 0.5 * self.spacing,
+        );
+        let mut sw = switches.to_vec();
+        match (self.at_start && k == 0, self.at_end && last_segment) {
+            (true, true) => (1 - tau0, sw), // τ is wrong on the whole revolution
+            (true, false) => {
+                sw.insert(0, q);
+                (1 - tau0, sw)
+            }
+            (false, true) => {
+                sw.push(p);
+                (tau0, sw)
+            }
+            (false, false) if self.at_start && self.at_end => {
+                // The whole segment is wrong: merge its neighbours.
+                sw.drain(k - 1..=k);
+                (tau0, sw)
+            }
+            (false, false) => {
+                sw.insert(k, q);
+                sw.insert(k, p);
+                (tau0, sw)
+            }
+        }
+    }
+}
+
+/// `(ν, τ, S_W − 1)` at the probe points of a flight.
+type Probe = Vec<(f64, u8, f64)>;
+
+/// A flight with prescribed switches: the final state–costate vector and the switch
+/// indicator `S_W − 1` at each switch.
+struct Prescribed {
+    y_f: [f64; DIM],
+    indicator: Vec<f64>,
+}
+
+/// What is fixed during one switch-time solve.
+struct Problem<'a> {
+    sys: PmpSystem,
+    scaled: &'a Scaled,
+    opts: &'a SolveOptions,
+    tau0: u8,
+    lambda_scale: f64,
+}
+
+impl Problem<'_> {
+    fn y0(&self, lam0: &[f64; 4]) -> [f64; DIM] {
+        let mut y0 = [0.0; DIM];
+        y0[..4].copy_from_slice(&self.scaled.x0());
+        y0[4..8].copy_from_slice(lam0);
+        y0[8] = 1.0;
+        y0
+    }
+
+    /// Flies with `τ` flipping at `switches` (strictly increasing inside `(0, 2π)`).
+    /// With `probe`, also records `(ν, τ, S_W − 1)` at `per_segment` interior points of
+    /// every segment.
+    fn fly(
+        &self,
+        lam0: &[f64; 4],
+        switches: &[f64],
+        stats: &mut SolveStats,
+        mut probe: Option<(usize, &mut Probe)>,
+    ) -> Result<Prescribed, Error> {
+        let tau_end = std::f64::consts::TAU;
+        let ordered = switches.windows(2).all(|w| w[0] < w[1]);
+        if !ordered || switches.iter().any(|&s| !(s > 0.0 && s < tau_end)) {
+            return Err(Error::Other("switch angles out of order".into()));
+        }
+        let mut sys = self.sys;
+        let mut tau = self.tau0;
+        sys.control = Control::Fixed(f64::from(tau));
+        let mut st = self.opts.stepper()?;
+        st.restart(&sys, 0.0, &self.y0(lam0))?;
+        let mut indicator = Vec::with_capacity(switches.len());
+        let mut start = 0.0;
+        let mut buf = [0.0; DIM];
+        for (i, &target) in switches.iter().chain([tau_end].iter()).enumerate() {
+            let m = probe.as_ref().map_or(0, |(m, _)| *m);
+            let mut marks = (1..=m).map(|j| start + (target - start) * j as f64 / (m + 1) as f64);
+            let mut next = marks.next();
+            loop {
+                match st.step(&sys, target)? {
+                    Stop::Reached => break,
+                    Stop::Step => {}
+                    Stop::Event(_) => return Err(Error::Other("unexpected event".into())),
+                }
+                while let Some(nu) = next.filter(|&nu| nu <= st.t()) {
+                    st.interpolate(nu, &mut buf);
+                    if let Some((_, out)) = probe.as_mut() {
+                        out.push((nu, tau, sys.switch_indicator(nu, &buf)));
+                    }
+                    next = marks.next();
+                }
+            }
+            if i < switches.len() {
+                let y = st.y().to_vec();
+                indicator.push(sys.switch_indicator(target, &y));
+                tau = 1 - tau;
+                sys.control = Control::Fixed(f64::from(tau));
+                st.restart(&sys, target, &y)?;
+                start = target;
+            }
+        }
+        stats.add(st.stats());
+        let mut y_f = [0.0; DIM];
+        y_f.copy_from_slice(st.y());
+        Ok(Prescribed { y_f, indicator })
+    }
+
+    fn residual(&self, p: &Prescribed) -> DVector<f64> {
+        let y = &p.y_f;
+        let psi = self.scaled.terminal_residual(y);
+        let mut r = vec![
+            psi[0],
+            psi[1],
+            psi[2],
+            (y[7] + self.scaled.om * y[6]) / self.lambda_scale,
+        ];
+        r.extend_from_slice(&p.indicator);
+        DVector::from_vec(r)
+    }
+
+    fn unpack(&self, u: &DVector<f64>) -> ([f64; 4], Vec<f64>) {
+        let l = self.lambda_scale;
+        (
+            [u[0] * l, u[1] * l, u[2] * l, u[3] * l],
+            u.iter().skip(4).copied().collect(),
+        )
+    }
+
+    fn pack(&self, lam0: &[f64; 4], switches: &[f64]) -> DVector<f64> {
+        let l = self.lambda_scale;
+        DVector::from_iterator(
+            4 + switches.len(),
+            lam0.iter().map(|x| x / l).chain(switches.iter().copied()),
+        )
+    }
+}
+
+/// The switch-time shooting operator for argmin.
+struct SwitchOp<'a> {
+    pb: Problem<'a>,
+    stats: RefCell<SolveStats>,
+    central: Cell<bool>,
+}
+
+impl Operator for SwitchOp<'_> {
+    type Param = DVector<f64>;
+    type Output = DVector<f64>;
+    fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
+        let (lam0, sw) = self.pb.unpack(u);
+        let p = self
+            .pb
+            .fly(&lam0, &sw, &mut self.stats.borrow_mut(), None)
+            .map_err(|e| ArgminError::msg(e.to_string()))?;
+        Ok(self.pb.residual(&p))
+    }
+}
+
+impl Jacobian for SwitchOp<'_> {
+    type Param = DVector<f64>;
+    type Jacobian = DMatrix<f64>;
+    fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
+        let r0 = self.apply(u)?;
+        newton::fd_jacobian(
+            |v| self.apply(v),
+            u,
+            &r0,
+            self.pb.opts.fd_step,
+            self.central.get(),
+        )
+    }
+}
+
+impl newton::Structured for SwitchOp<'_> {
+    fn last_structure(&self) -> usize {
+        0 // the structure is prescribed
+    }
+    fn refine_jacobian(&self) -> bool {
+        !self.central.replace(true)
+    }
+}
+
+/// One converged point of the continuation.
+#[derive(Clone)]
+struct Point {
+    d: f64,
+    tau0: u8,
+    lam0: [f64; 4],
+    switches: Vec<f64>,
+}
+
+/// `(d, side)`: the distance of `a` from the nearer end of `[lo, hi]` as a fraction of its
+/// width, and whether that end is `a*` (`true`) or `a*/n`.
+fn distance(a: f64, lo: f64, hi: f64) -> (f64, bool) {
+    let f = (a - lo) / (hi - lo);
+    if f > 0.5 {
+        (1.0 - f, true)
+    } else {
+        (f, false)
+    }
+}
+
+/// Retries a failed `min_on_time` costate solve `failed` of `case` by switch-time
+/// shooting, when `a_pmin` lies within [`END_ZONE`] of an end of the interval. `None` when
+/// it does not, or when no interior anchor converges. The returned solution's status says
+/// whether the switch-time solve converged and passed the maximum-principle check.
+pub(super) fn solve_near_end(
+    case: &Case,
+    opts: &SolveOptions,
+    failed: &Solution,
+) -> Result<Option<Solution>, Error> {
+    if case.problem != ProblemKind::MinOnTime {
+        return Ok(None);
+    }
+    let scaled = Scaled::from_case(case);
+    let units = scaled.units;
+    let n = case.thrust.n;
+    let (lo, hi) = (failed.a_star / n, failed.a_star);
+    let a = failed.a_pmin;
+    let (d_target, top) = distance(a, lo, hi);
+    if d_target.is_nan() || d_target >= END_ZONE || hi <= lo {
+        return Ok(None);
+    }
+    let start = std::time::Instant::now();
+    let mut stats = failed.stats;
+    let at = |d: f64| {
+        if top {
+            hi - d * (hi - lo)
+        } else {
+            lo + d * (hi - lo)
+        }
+    };
+    let mut base = opts.clone();
+    base.a_star_hint = Some(failed.a_star);
+    base.warm_start = None;
+
+    // An interior anchor by costate shooting: it fixes the switching structure.
+    let mut anchor = None;
+    for d in ANCHORS {
+        let mut c = case.clone();
+        c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(at(d)));
+        let s = super::solve_costate(&c, &base)?;
+        stats.absorb(&s.stats);
+        if s.status == Status::Converged && !s.law.switches_rad.is_empty() {
+            anchor = Some((d, s));
+            break;
+        }
+    }
+    let Some((d_anchor, anchor)) = anchor else {
+        return Ok(None);
+    };
+    let lambda_scale = anchor
+        .lambda0
+        .iter()
+        .fold(0.0_f64, |m, l| m.max(l.abs()))
+        .max(1.0);
+    let problem_at = |a_pmin: f64, tau0: u8| Problem {
+        sys: PmpSystem {
+            dynamics: scaled.dynamics,
+            problem: ProblemKind::MinOnTime,
+            om: scaled.om,
+            n,
+            a_pmin,
+            control: Control::Fixed(0.0),
+        },
+        scaled: &scaled,
+        opts,
+        tau0,
+        lambda_scale,
+    };
+
+    // Continuation in d toward the target, predicting by the secant through the last two
+    // points of the current structure. Every converged point is checked against the
+    // maximum principle; where S_W − 1 has the wrong sign inside a segment, an arc (or
+    // gap) is born there: its two switches are inserted and the point solved again.
+    let mut path = vec![Point {
+        d: d_anchor,
+        tau0: anchor.law.tau0,
+        lam0: anchor.lambda0,
+        switches: anchor.law.switches_rad.clone(),
+    }];
+    let mut last_solver = None;
+    let mut ratio: f64 = 0.1;
+    let mut pending: Option<Point> = None;
+    let mut births = 0;
+    let mut steps = 0;
+    let mut failure: Option<String> = None;
+    for _ in 0..80 {
+        let here = path.last().expect("a point").clone();
+        let guess = match pending.take() {
+            Some(p) => p,
+            None if here.d <= d_target => break,
+            None => {
+                let d = (here.d * ratio).max(d_target);
+                match path.len() {
+                    1 => Point { d, ..here.clone() },
+                    k => {
+                        let prev = &path[k - 2];
+                        let w = (d - here.d) / (here.d - prev.d);
+                        Point {
+                            d,
+                            tau0: here.tau0,
+                            lam0: std::array::from_fn(|i| {
+                                here.lam0[i] + w * (here.lam0[i] - prev.lam0[i])
+                            }),
+                            switches: here
+                                .switches
+                                .iter()
+                                .zip(&prev.switches)
+                                .map(|(h, p)| h + w * (h - p))
+                                .collect(),
+                        }
+                    }
+                }
+            }
+        };
+        let rebirth = guess.switches.len() != here.switches.len() || guess.tau0 != here.tau0;
+        let op = SwitchOp {
+            pb: problem_at(at(guess.d), guess.tau0),
+            stats: RefCell::new(SolveStats::default()),
+            central: Cell::new(false),
+        };
+        let u0 = op.pb.pack(&guess.lam0, &guess.switches);
+        // Past the tolerance where that is cheap: a thin arc's position is weakly determined
+        // (S_W' at its switches ∝ its width), and every digit of the residual pins it.
+        let run = newton::run(op, u0, 1e-3 * opts.tol_residual, opts.rank_rtol, 12)?;
+        let r = run.op.apply(&run.best);
+        stats.absorb(&run.op.stats.borrow());
+        stats.iterations += run.iterations;
+        steps += 1;
+        if !r.is_ok_and(|r| r.norm() <= opts.tol_residual) {
+            // A shorter step from the last good point (a failed birth too: closer to
+            // where the new arc appears it is thinner and its guess better); give up when
+            // the steps get too short to make progress.
+            ratio = ratio.sqrt();
+            if ratio > 0.95 {
+                failure = Some(if rebirth {
+                    format!(
+                        "no structure with {} switches converged near {:.3e} of the interval",
+                        guess.switches.len(),
+                        guess.d
+                    )
+                } else {
+                    format!("steps too short at {:.3e} of the interval", here.d)
+                });
+                break;
+            }
+            continue;
+        }
+        let (lam0, switches) = run.op.pb.unpack(&run.best);
+        let mut probe = Vec::new();
+        run.op
+            .pb
+            .fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)))?;
+        let found = violations(&probe, &switches);
+        if found.is_empty() {
+            let point = Point {
+                d: guess.d,
+                tau0: guess.tau0,
+                lam0,
+                switches,
+            };
+            if rebirth {
+                births += 1;
+                path = vec![point];
+            } else {
+                path.push(point);
+                ratio = (ratio * 0.5).max(0.1);
+            }
+            last_solver = Some(run.solver);
+        } else if births < MAX_BIRTHS {
+            let (tau0, switches) = insert_all(guess.tau0, &switches, &found);
+            pending = Some(Point {
+                d: guess.d,
+                tau0,
+                lam0,
+                switches,
+            });
+        } else {
+            let v = violation(&probe, &switches).expect("not empty");
+            failure = Some(format!(
+                "S_W − 1 = {:.3e} at ν = {:.6} deg has the wrong sign after {births} arc births",
+                v.worst.1,
+                v.worst.0.to_degrees()
+            ));
+            break;
+        }
+    }
+    let last = path.last().expect("a point").clone();
+    let reached = last.d <= d_target && failure.is_none();
+    let (tau0, lam0, switches) = (last.tau0, last.lam0, last.switches);
+    let pb = problem_at(a, tau0);
+    let mut probe = Vec::new();
+    let flown = pb.fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
+    let residual = match &flown {
+        Ok(p) => pb.residual(p),
+        Err(_) => DVector::from_element(4 + switches.len(), f64::NAN),
+    };
+    let residual_norm = residual.norm();
+    let status = if let Some(why) = failure.filter(|_| !reached) {
+        Status::NotConverged(format!(
+            "switch-time continuation from {d_anchor} of the interval stopped at {:.3e}, short of the target {d_target:.3e}: {why} (costate shooting had failed: {})",
+            last.d,
+            failed.status.label()
+        ))
+    } else if residual_norm.is_nan() || residual_norm > opts.tol_residual {
+        Status::NotConverged(format!(
+            "switch-time shooting: residual norm {residual_norm:.3e} above {:.1e}",
+            opts.tol_residual
+        ))
+    } else if let Some(v) = violation(&probe, &switches) {
+        Status::NotConverged(format!(
+            "switch-time solution violates the maximum principle: S_W − 1 = {:.3e} at ν = {:.6} deg against τ there",
+            v.worst.1,
+            v.worst.0.to_degrees()
+        ))
+    } else {
+        Status::Converged
+    };
+    let law = SwitchingLaw {
+        tau0,
+        switches_rad: switches.clone(),
+    };
+    let mut st = opts.stepper()?;
+    let flight = propagate::fly(&mut st, &scaled, Spsd { n, a_pmin: a }, &law)?;
+    stats.add(flight.stats);
+    stats.wall_ms = failed.stats.wall_ms + start.elapsed().as_secs_f64() * 1e3;
+    let on = law.on_fraction();
+    Ok(Some(Solution {
+        status,
+        problem: ProblemKind::MinOnTime,
+        dynamics: scaled.dynamics,
+        n,
+        a_pmin: a,
+        a_pmin_mm_s2: units.accel_to_mm_s2(a),
+        lambda0: lam0,
+        law: SwitchingLawOut {
+            tau0,
+            switches_rad: switches,
+        },
+        j: -on * std::f64::consts::TAU,
+        residual: residual.iter().copied().collect(),
+        residual_norm,
+        jacobian_rank: last_solver.as_ref().map_or(0, |s| s.rank),
+        jacobian_size: 4 + law.switches_rad.len(),
+        singular_values: last_solver.map_or_else(Vec::new, |s| s.singular_values),
+        flight,
+        admissible_mm_s2: failed.admissible_mm_s2,
+        a_star: failed.a_star,
+        method: format!(
+            "switch-time shooting with the S_W = 1 conditions, continued in {steps} solves ({births} arc births) from {d_anchor} to {d_target:.3e} of the interval from {} (the costate shooting failed: {})",
+            if top { "a*" } else { "a*/n" },
+            failed.status.label()
+        ),
+        stats,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    fn probes(switches: &[f64], tau0: u8, g: impl Fn(f64) -> f64) -> Vec<(f64, u8, f64)> {
+        // 100 probes per segment, τ alternating from tau0.
+        let mut out = Vec::new();
+        let mut lo = 0.0;
+        let mut tau = tau0;
+        for hi in switches.iter().copied().chain([TAU]) {
+            for j in 1..=100 {
+                let nu = lo + (hi - lo) * j as f64 / 101.0;
+                out.push((nu, tau, g(nu)));
+            }
+            lo = hi;
+            tau = 1 - tau;
+        }
+        out
+    }
+
+    #[test]
+    fn an_arc_is_born_inside_an_off_segment() {
+        // Off everywhere but [1, 2); S_W − 1 > 0 also on (4, 4.5): an arc must be born there.
+        let sw = [1.0, 2.0];
+        let p = probes(&sw, 0, |nu| {
+            if (1.0..2.0).contains(&nu) || (4.0..4.5).contains(&nu) {
+                0.1
+            } else {
+                -0.1
+            }
+        });
+        let vs = violations(&p, &sw);
+        assert_eq!(vs.len(), 1);
+        let (t0, new) = insert_all(0, &sw, &vs);
+        assert_eq!(t0, 0);
+        assert_eq!(new.len(), 4);
+        assert!(
+            (new[2] - 4.0).abs() < 0.05 && (new[3] - 4.5).abs() < 0.05,
+            "{new:?}"
+        );
+    }
+
+    #[test]
+    fn a_gap_born_at_perigee_flips_tau0_and_adds_one_switch_at_each_end() {
+        // Off on [0, 0.3) and [5.9, 2π), on between; S_W − 1 > 0 near ν = 0 (and 2π) too.
+        let sw = [0.3, 5.9];
+        let on = |nu: f64| !(0.1..=TAU - 0.1).contains(&nu) || (0.3..5.9).contains(&nu);
+        let p = probes(&sw, 0, |nu| if on(nu) { 0.1 } else { -0.1 });
+        let vs = violations(&p, &sw);
+        assert_eq!(vs.len(), 2);
+        assert!(vs[0].at_start && vs[1].at_end);
+        let (t0, new) = insert_all(0, &sw, &vs);
+        assert_eq!(t0, 1, "on at ν = 0 now");
+        assert_eq!(new.len(), 4);
+        assert!(
+            (new[0] - 0.1).abs() < 0.01 && (new[3] - (TAU - 0.1)).abs() < 0.01,
+            "{new:?}"
+        );
+        assert!(new.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn a_consistent_law_has_no_violation() {
+        let sw = [1.0, 2.0];
+        let p = probes(
+            &sw,
+            0,
+            |nu| if (1.0..2.0).contains(&nu) { 0.1 } else { -0.1 },
+        );
+        assert!(violations(&p, &sw).is_empty());
+        // Wrong-sign values within SIGN_TOL are rounding next to a switch.
+        let p = probes(
+            &sw,
+            0,
+            |nu| if (1.0..2.0).contains(&nu) { 0.1 } else { 1e-12 },
+        );
+        assert!(violations(&p, &sw).is_empty());
+    }
+}
