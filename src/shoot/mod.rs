@@ -538,6 +538,15 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     })
 }
 
+/// `x` with `digits` significant digits in positional notation.
+fn significant(x: f64, digits: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let after = (digits - 1 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.after$}")
+}
+
 /// Costate shooting alone (see [`solve_with`]).
 fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let start = Instant::now();
@@ -566,14 +575,16 @@ fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
             let a = a_case.ok_or_else(|| {
                 CaseError::invalid("thrust.a_pmin_mm_s2", "missing: required for min_on_time")
             })?;
-            let mm = units.accel_to_mm_s2(a);
-            if mm < interval[0] || mm > interval[1] {
+            // The value as given (not round-tripped through canonical units).
+            let mm = case.thrust.a_pmin_mm_s2.unwrap_or(f64::NAN);
+            if !(interval[0]..=interval[1]).contains(&mm) {
                 return Err(CaseError::bounds(
                     "thrust.a_pmin_mm_s2",
                     mm,
                     format!(
-                        "inside the admissible interval [a*/n, a*] = [{:.10}, {:.10}] mm/s² of eq (23) for n = {n} on this orbit",
-                        interval[0], interval[1]
+                        "inside the admissible interval [a*/n, a*] = [{}, {}] mm/s² of eq (23) for n = {n} on this orbit",
+                        significant(interval[0], 9),
+                        significant(interval[1], 9)
                     ),
                 )
                 .into());
