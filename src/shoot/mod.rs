@@ -458,14 +458,7 @@ impl ShootOp<'_> {
 
     fn residual_of(&self, f: &BangFlight) -> DVector<f64> {
         let y = &f.y_f;
-        let psi = self.scaled.terminal_residual(y);
-        let mut r = vec![
-            psi[0],
-            psi[1],
-            psi[2],
-            // λ_t(ν_f) = −Ω⊕ λ_ω(ν_f), eq (20)
-            (y[7] + self.scaled.om * y[6]) / self.lambda_scale,
-        ];
+        let mut r = terminal_conditions(self.scaled, y, self.lambda_scale);
         if self.with_a() {
             r.push(y[8] + 1.0); // λ_ap(ν_f) = −1, eq (20)
         }
@@ -536,6 +529,19 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         Some(s) if s.status == Status::Converged || s.residual_norm < first.residual_norm => s,
         _ => first,
     })
+}
+
+/// The terminal conditions every SPSD problem shares, from the final state–costate vector
+/// `y`: eq (14) (scaled `ψ`) and the transversality `λ_t(ν_f) = −Ω⊕ λ_ω(ν_f)` of eq (20),
+/// divided by the costate scale.
+fn terminal_conditions(scaled: &Scaled, y: &[f64; DIM], lambda_scale: f64) -> Vec<f64> {
+    let psi = scaled.terminal_residual(y);
+    vec![
+        psi[0],
+        psi[1],
+        psi[2],
+        (y[7] + scaled.om * y[6]) / lambda_scale,
+    ]
 }
 
 /// `x` with `digits` significant digits in positional notation.

@@ -247,14 +247,7 @@ impl Problem<'_> {
     }
 
     fn residual(&self, p: &Prescribed) -> DVector<f64> {
-        let y = &p.y_f;
-        let psi = self.scaled.terminal_residual(y);
-        let mut r = vec![
-            psi[0],
-            psi[1],
-            psi[2],
-            (y[7] + self.scaled.om * y[6]) / self.lambda_scale,
-        ];
+        let mut r = super::terminal_conditions(self.scaled, &p.y_f, self.lambda_scale);
         r.extend_from_slice(&p.indicator);
         DVector::from_vec(r)
     }

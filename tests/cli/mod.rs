@@ -158,6 +158,41 @@ fn tmpdir(tag: &str) -> std::path::PathBuf {
     d
 }
 
+/// `smartdust region cases/spsd1.toml ARGS --quiet --json CSV_FLAG CSV [--shard SHARD]`,
+/// which must exit 0; its JSON.
+fn region_sweep(
+    args: &[&str],
+    csv_flag: &str,
+    csv: &std::path::Path,
+    shard: Option<&str>,
+) -> serde_json::Value {
+    let csv = csv.display().to_string();
+    let mut a = vec!["region", "cases/spsd1.toml"];
+    a.extend_from_slice(args);
+    a.extend_from_slice(&["--quiet", "--json", csv_flag, &csv]);
+    if let Some(s) = shard {
+        a.extend_from_slice(&["--shard", s]);
+    }
+    let (code, out, err) = smartdust(&a);
+    assert_eq!(code, 0, "{err}");
+    json(&out)
+}
+
+/// `smartdust merge --out DIR/merged.csv INPUTS...`, which must exit 0; the output path.
+fn merge_ok(dir: &std::path::Path, inputs: &[&std::path::Path]) -> std::path::PathBuf {
+    let merged = dir.join("merged.csv");
+    let mut a = vec![
+        "merge".to_string(),
+        "--out".into(),
+        merged.display().to_string(),
+    ];
+    a.extend(inputs.iter().map(|p| p.display().to_string()));
+    let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+    let (code, _, err) = smartdust(&refs);
+    assert_eq!(code, 0, "{err}");
+    merged
+}
+
 #[test]
 fn regress_region_boundaries_are_a_star_over_n_and_a_star() {
     let (code, out, err) = smartdust(&[
@@ -194,47 +229,18 @@ fn regress_region_boundaries_are_a_star_over_n_and_a_star() {
 fn regress_region_shards_merge_to_the_unsharded_csv() {
     let d = tmpdir("shard");
     let full = d.join("full.csv");
-    let args = |csv: &std::path::Path, shard: Option<&str>| {
-        let mut a = vec![
-            "region".to_string(),
-            "cases/spsd1.toml".into(),
-            "--points".into(),
-            "5".into(),
-            "--quiet".into(),
-            "--json".into(),
-            "--csv".into(),
-            csv.display().to_string(),
-        ];
-        if let Some(s) = shard {
-            a.push("--shard".into());
-            a.push(s.into());
-        }
-        a
-    };
-    let run = |a: Vec<String>| {
-        let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-        let (code, _, err) = smartdust(&refs);
-        assert_eq!(code, 0, "{err}");
-    };
-    run(args(&full, None));
+    let run = |csv: &std::path::Path, shard| region_sweep(&["--points", "5"], "--csv", csv, shard);
+    run(&full, None);
     let (p0, p1) = (d.join("p0.csv"), d.join("p1.csv"));
-    run(args(&p0, Some("0/2")));
-    run(args(&p1, Some("1/2")));
-    let merged = d.join("merged.csv");
-    let (code, _, err) = smartdust(&[
-        "merge",
-        "--out",
-        merged.to_str().unwrap(),
-        p1.to_str().unwrap(),
-        p0.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    run(&p0, Some("0/2"));
+    run(&p1, Some("1/2"));
+    let merged = merge_ok(&d, &[&p1, &p0]);
     let a = std::fs::read_to_string(&full).unwrap();
     let b = std::fs::read_to_string(&merged).unwrap();
     assert_eq!(a, b);
     assert!(a.starts_with("index,n,a_pmin_min_mm_s2,"), "{}", &a[..60]);
     // A rerun with the finished CSV in place recomputes nothing and changes nothing.
-    run(args(&full, None));
+    run(&full, None);
     assert_eq!(std::fs::read_to_string(&full).unwrap(), a);
     let (code, _, err) = smartdust(&["region", "cases/spsd1.toml", "--shard", "2/2"]);
     assert_eq!(code, 2, "{err}");
@@ -244,34 +250,12 @@ fn regress_region_shards_merge_to_the_unsharded_csv() {
 #[test]
 fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() {
     let d = tmpdir("mapshard");
-    let args = |csv: &std::path::Path, shard: Option<&str>| {
-        let mut a = vec![
-            "region".to_string(),
-            "cases/spsd1.toml".into(),
-            "--points".into(),
-            "2".into(),
-            "--on-time-map".into(),
-            "--map-points".into(),
-            "3".into(),
-            "--quiet".into(),
-            "--json".into(),
-            "--map-csv".into(),
-            csv.display().to_string(),
-        ];
-        if let Some(s) = shard {
-            a.push("--shard".into());
-            a.push(s.into());
-        }
-        a
-    };
-    let run = |a: Vec<String>| {
-        let refs: Vec<&str> = a.iter().map(|s| s.as_str()).collect();
-        let (code, out, err) = smartdust(&refs);
-        assert_eq!(code, 0, "{err}");
-        json(&out)
+    let run = |csv: &std::path::Path, shard| {
+        let map = ["--points", "2", "--on-time-map", "--map-points", "3"];
+        region_sweep(&map, "--map-csv", csv, shard)
     };
     let full = d.join("full.csv");
-    let v = run(args(&full, None));
+    let v = run(&full, None);
     let cells = v["on_time_map"].as_array().unwrap();
     assert_eq!(cells.len(), 9);
     // One chain per n, fractions descending, each cell recording its start.
@@ -285,7 +269,7 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
         .collect();
     assert!(f[0] > f[1] && f[1] > f[2], "{f:?}");
     let (p0, p1) = (d.join("p0.csv"), d.join("p1.csv"));
-    let v0 = run(args(&p0, Some("0/2")));
+    let v0 = run(&p0, Some("0/2"));
     // Shard 0/2 owns chains 0 and 2: cells 0-2 and 6-8.
     let idx: Vec<u64> = v0["on_time_map"]
         .as_array()
@@ -294,16 +278,8 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
         .map(|c| c["index"].as_u64().unwrap())
         .collect();
     assert_eq!(idx, [0, 1, 2, 6, 7, 8]);
-    run(args(&p1, Some("1/2")));
-    let merged = d.join("merged.csv");
-    let (code, _, err) = smartdust(&[
-        "merge",
-        "--out",
-        merged.to_str().unwrap(),
-        p0.to_str().unwrap(),
-        p1.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
+    run(&p1, Some("1/2"));
+    let merged = merge_ok(&d, &[&p0, &p1]);
     let a = std::fs::read_to_string(&full).unwrap();
     assert_eq!(a, std::fs::read_to_string(&merged).unwrap());
     assert!(
