@@ -70,7 +70,9 @@ pub struct OnTimeRow {
     pub lambda0_t: f64,
     /// How the reported solve was started: `cold`, `warm` (from the costates of the
     /// previous converged cell of its chain), or `warm_after_cold` / `cold_after_warm`
-    /// (the first attempt failed and the second was used).
+    /// (the first attempt failed and the second was used); `+from_above` or
+    /// `+switch_time` when the solve's own fallback answered (see
+    /// [`crate::shoot::solve_with`]).
     pub start: String,
     /// RHS evaluations of every attempt at this cell.
     pub rhs_evals: usize,
@@ -258,7 +260,18 @@ impl RegionSetup {
             }
         }
         let (s, start) = match best {
-            Some((Ok(s), label)) => (s, label),
+            Some((Ok(s), label)) => {
+                // Say also which fallback inside the solve answered, if one did.
+                let how = if s.method.starts_with("switch-time") {
+                    "+switch_time"
+                } else if s.method.contains("continued in") {
+                    "+from_above"
+                } else {
+                    ""
+                };
+                let label = format!("{label}{how}");
+                (s, label)
+            }
             Some((Err(e), _)) => return Err(e),
             None => return Err(Error::Other("no on-time solve attempted".into())),
         };
@@ -286,7 +299,7 @@ impl RegionSetup {
             lambda0_e: s.lambda0[1],
             lambda0_omega: s.lambda0[2],
             lambda0_t: s.lambda0[3],
-            start: start.to_string(),
+            start,
             rhs_evals,
         })
     }

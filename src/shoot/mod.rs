@@ -525,10 +525,73 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let spsd = case.spsd_equivalent().ok_or_else(|| {
         CaseError::invalid("thrust.model", "steered_sail has no bang-bang solver")
     })?;
-    Ok(match switch_time::solve_near_end(&spsd, opts, &first)? {
+    let retry = match switch_time::solve_near_end(&spsd, opts, &first)? {
+        Some(s) => Some(s),
+        None => solve_from_above(&spsd, opts, &first)?,
+    };
+    Ok(match retry {
         Some(s) if s.status == Status::Converged || s.residual_norm < first.residual_norm => s,
         _ => first,
     })
+}
+
+/// Retries a failed `min_on_time` solve inside `[a*/n, a*]` by continuation from a larger
+/// `a_pmin`. Cold starts fail mostly where the switching structure changes, typically
+/// where the two on-arcs are about to merge at apogee; a little higher up the gap between
+/// them is wider, the cold start converges, and warm-started steps back down follow the
+/// gap as it closes (the direction in which shooting can follow a structure change: a gap
+/// that closes, not one that must be born). `None` when no start above converges.
+fn solve_from_above(
+    case: &Case,
+    opts: &SolveOptions,
+    failed: &Solution,
+) -> Result<Option<Solution>, Error> {
+    let (lo, hi) = (failed.a_star / failed.n, failed.a_star);
+    let frac = (failed.a_pmin - lo) / (hi - lo);
+    let units = Scaled::from_case(case).units;
+    let mut base = opts.clone();
+    base.a_star_hint = Some(failed.a_star);
+    base.warm_start = None;
+    let mut stats = failed.stats;
+    let at = |f: f64| {
+        let mut c = case.clone();
+        c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(lo + f * (hi - lo)));
+        c
+    };
+    for up in [0.01, 0.03, 0.1] {
+        let start = frac + up;
+        if start > 1.0 - switch_time::END_ZONE {
+            break;
+        }
+        base.warm_start = None;
+        let mut s = solve_costate(&at(start), &base)?;
+        stats.absorb(&s.stats);
+        stats.iterations += s.stats.iterations;
+        // Steps of at most 1 % of the interval back down to the target.
+        let steps = (up / 0.01).round().max(1.0) as usize;
+        for k in 1..=steps {
+            if s.status != Status::Converged {
+                break;
+            }
+            base.warm_start = Some(s.warm_start());
+            let f = start - up * k as f64 / steps as f64;
+            let c = if k == steps { case.clone() } else { at(f) };
+            s = solve_costate(&c, &base)?;
+            stats.absorb(&s.stats);
+            stats.iterations += s.stats.iterations;
+        }
+        if s.status == Status::Converged {
+            stats.wall_ms = failed.stats.wall_ms + s.stats.wall_ms;
+            s.method = format!(
+                "costate shooting continued in {steps} warm-started steps from the cold solution at {:.4} of the interval (the cold start at {frac:.4} failed: {})",
+                start,
+                failed.status.label()
+            );
+            s.stats = stats;
+            return Ok(Some(s));
+        }
+    }
+    Ok(None)
 }
 
 /// The terminal conditions every SPSD problem shares, from the final state–costate vector

@@ -261,7 +261,11 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
     // One chain per n, fractions descending, each cell recording its start.
     for c in cells {
         assert_eq!(c["converged"], true, "{c}");
-        assert!(["cold", "warm_after_cold"].contains(&c["start"].as_str().unwrap()));
+        let start = c["start"].as_str().unwrap();
+        assert!(
+            start.starts_with("cold") || start.starts_with("warm_after_cold"),
+            "{start}"
+        );
     }
     let f: Vec<f64> = cells[..3]
         .iter()
@@ -401,4 +405,20 @@ fn regress_plot_writes_the_five_figures() {
         let bytes = std::fs::read(d.join(f)).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
     }
+}
+
+#[test]
+fn regress_closed_stdout_ends_quietly_not_with_a_panic() {
+    // `smartdust solve ... | head -1`: the reader goes away before the table is printed.
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_smartdust"))
+        .args(["solve", "cases/spsd1.toml"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn smartdust");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
 }

@@ -176,41 +176,49 @@ fn regress_not_converged_is_reported() {
 }
 
 #[test]
-fn regress_on_time_map_continuation_solves_the_cell_where_the_arcs_merge() {
+fn regress_min_on_time_where_the_arcs_merge_is_solved_by_continuation_from_above() {
     // n = 1.05, 35.75 % into [a*/n, a*]: the two on-arcs are about to merge at apogee (the
-    // off-gap is a few hundredths of a degree). The map reaches it from above, continuing
-    // from the converged cell at 40.5 %; the answer must be a converged, symmetric two-arc
-    // law whose on-time lies between its neighbours'.
+    // off-gap is a few hundredths of a degree) and the cold start stalls. Both the solve's
+    // own fallback (continuation from a little higher up, where the gap is wider) and the
+    // on-time map's (warm start from the converged cell above) must give a converged,
+    // nearly symmetric two-arc law whose on-time lies between its neighbours'.
     use smartdust::region::RegionSetup;
     let setup = RegionSetup::new(&case("spsd1")).unwrap();
     let above = setup.on_time_cell(1.05, 0.405, &[]).unwrap();
     let below = setup.on_time_cell(1.05, 0.31, &[]).unwrap();
     assert!(above.converged && below.converged);
     assert_eq!((above.n_arcs, below.n_arcs), (2, 1));
-    let cell = setup.on_time_cell(1.05, 0.3575, &[&above]).unwrap();
-    assert!(cell.converged, "{cell:?}");
-    assert!(cell.residual_norm <= 1e-10);
-    assert_eq!(cell.n_arcs, 2, "{}", cell.switches_deg);
-    assert!(cell.asymmetry_deg < 0.01, "{}", cell.switches_deg);
-    assert!(
-        below.on_fraction < cell.on_fraction && cell.on_fraction < above.on_fraction
-            || above.on_fraction < cell.on_fraction && cell.on_fraction < below.on_fraction,
-        "{} {} {}",
-        below.on_fraction,
-        cell.on_fraction,
-        above.on_fraction
-    );
-    // The gap is thin: the arcs nearly touch at 180 deg.
-    let sw: Vec<f64> = cell
-        .switches_deg
-        .split(';')
-        .map(|x| x.parse().unwrap())
-        .collect();
-    assert!(
-        sw[2] - sw[1] < 0.5 && (sw[1] + sw[2] - 360.0).abs() < 0.01,
-        "{sw:?}"
-    );
-    assert!(["cold", "warm_after_cold"].contains(&cell.start.as_str()));
+    let alone = setup.on_time_cell(1.05, 0.3575, &[]).unwrap();
+    let mut warm_first = setup.clone();
+    warm_first.warm_first = true;
+    let chained = warm_first.on_time_cell(1.05, 0.3575, &[&above]).unwrap();
+    assert_eq!(chained.start, "warm");
+    assert!(alone.start.starts_with("cold"), "{}", alone.start);
+    for cell in [&alone, &chained] {
+        assert!(cell.converged, "{cell:?}");
+        assert!(cell.residual_norm <= 1e-10);
+        assert_eq!(cell.n_arcs, 2, "{}", cell.switches_deg);
+        assert!(cell.asymmetry_deg < 0.01, "{}", cell.switches_deg);
+        assert!(
+            above.on_fraction < cell.on_fraction && cell.on_fraction < below.on_fraction,
+            "{} {} {}",
+            below.on_fraction,
+            cell.on_fraction,
+            above.on_fraction
+        );
+        // The gap is thin: the arcs nearly touch at 180 deg.
+        let sw: Vec<f64> = cell
+            .switches_deg
+            .split(';')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert!(
+            sw[2] - sw[1] < 0.5 && (sw[1] + sw[2] - 360.0).abs() < 0.01,
+            "{sw:?}"
+        );
+    }
+    // The on-time is well determined even though the gap's position is not.
+    assert!((alone.on_fraction - chained.on_fraction).abs() < 1e-7);
 }
 
 /// SPSD1's min on-time at `d` (fraction of `[a*/n, a*]`) from the upper end (`top`) or the
