@@ -11,7 +11,7 @@ pub enum CaseError {
     Io { path: String, what: String },
     #[error("case file {path}: {what}")]
     Parse { path: String, what: String },
-    #[error("{field} = {value} is out of bounds: must be {bound}")]
+    #[error("{field} = {} is out of bounds: must be {bound}", Shown(*value))]
     OutOfBounds {
         field: String,
         value: f64,
@@ -19,6 +19,21 @@ pub enum CaseError {
     },
     #[error("{field}: {what}")]
     Invalid { field: String, what: String },
+}
+
+/// A value as a user would write it: positional for ordinary magnitudes, scientific for
+/// very small or very large ones (`1e-20`, not twenty zeros).
+struct Shown(f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e9).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 impl CaseError {
