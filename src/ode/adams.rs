@@ -282,7 +282,7 @@ impl Adams {
         self.stats.rhs_evals += 1;
         if !self.yp.iter().all(|v| v.is_finite()) {
             self.needs_restart = true;
-            return Err(OdeError::NonFinite { t });
+            return Err(OdeError::NonFinite { t, h: 0.0 });
         }
         self.phi.iter_mut().for_each(|v| *v = 0.0);
         self.phi[..dim].copy_from_slice(&self.yp);
@@ -521,7 +521,7 @@ impl Adams {
         sys.rhs(t_new, &self.p, &mut self.yp);
         self.stats.rhs_evals += 1;
         if !self.yp.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t: t_new });
+            return Err(OdeError::NonFinite { t: t_new, h: self.h });
         }
         let (kp1, kp2) = ((k) * dim, (k + 1) * dim);
         for l in 0..dim {
@@ -824,6 +824,7 @@ impl Adams {
             if self.attempts > self.opts.max_steps {
                 return Err(OdeError::MaxSteps {
                     t: self.t_base,
+                    h: self.h,
                     max_steps: self.opts.max_steps,
                 });
             }
@@ -842,7 +843,7 @@ impl Adams {
             sys.rhs(t_new, &self.p, &mut self.yp);
             self.stats.rhs_evals += 1;
             if !self.yp.iter().all(|v| v.is_finite()) {
-                return Err(OdeError::NonFinite { t: t_new });
+                return Err(OdeError::NonFinite { t: t_new, h: self.h });
             }
             let est = self.estimate();
             if self.opts.fixed.is_none() && (est.err.is_nan() || est.err > 1.0) {
@@ -888,7 +889,7 @@ impl Stepper for Adams {
             });
         }
         if !t.is_finite() || !y.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t });
+            return Err(OdeError::NonFinite { t, h: 0.0 });
         }
         if self.started {
             self.stats.restarts += 1;

@@ -198,7 +198,11 @@ impl Dop853 {
 
     fn backend_error(e: IntegrationError, max_steps: usize) -> OdeError {
         match e {
-            IntegrationError::MaxNumStepReached { x, .. } => OdeError::MaxSteps { t: x, max_steps },
+            IntegrationError::MaxNumStepReached { x, .. } => OdeError::MaxSteps {
+                t: x,
+                h: f64::NAN,
+                max_steps,
+            },
             IntegrationError::StepSizeUnderflow { x } => OdeError::StepTooSmall {
                 t: x,
                 h: 10.0 * f64::EPSILON * x.abs(),
@@ -275,7 +279,7 @@ impl Dop853 {
         let rec = rec.into_inner();
         self.stats.rhs_evals += rec.rhs_evals;
         if let Some(t) = rec.non_finite {
-            return Err(OdeError::NonFinite { t });
+            return Err(OdeError::NonFinite { t, h: f64::NAN });
         }
         match res {
             Ok(st) => {
@@ -524,7 +528,7 @@ impl Dop853 {
         self.stats.rhs_evals += 1;
         if !self.f_base.iter().all(|v| v.is_finite()) {
             self.needs_restart = true;
-            return Err(OdeError::NonFinite { t });
+            return Err(OdeError::NonFinite { t, h: f64::NAN });
         }
         self.f_prev.copy_from_slice(&self.f_base);
         self.buf_t.clear();
@@ -557,7 +561,7 @@ impl Stepper for Dop853 {
             });
         }
         if !t.is_finite() || !y.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t });
+            return Err(OdeError::NonFinite { t, h: f64::NAN });
         }
         if self.started {
             self.stats.restarts += 1;

@@ -210,10 +210,13 @@ pub enum Stop {
 pub enum OdeError {
     #[error("step size too small at t = {t:e}: h = {h:e}")]
     StepTooSmall { t: f64, h: f64 },
-    #[error("step cap of {max_steps} reached at t = {t:e}")]
-    MaxSteps { t: f64, max_steps: usize },
-    #[error("non-finite derivative at t = {t:e}")]
-    NonFinite { t: f64 },
+    /// `h`: the step size last tried (NaN where ode_solvers' DOP853 does not tell).
+    #[error("step cap of {max_steps} reached at t = {t:e} (h = {h:e})")]
+    MaxSteps { t: f64, h: f64, max_steps: usize },
+    /// `h`: the step size being tried (0 at a start or restart; NaN where ode_solvers'
+    /// DOP853 does not tell).
+    #[error("non-finite derivative at t = {t:e} (h = {h:e})")]
+    NonFinite { t: f64, h: f64 },
     #[error("integrator option {field} = {value:e} is out of bounds: must be {bound}")]
     BadOption {
         field: &'static str,

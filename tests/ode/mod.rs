@@ -426,8 +426,9 @@ fn regress_adams_errors() {
     let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
     s.restart(&SqrtRhs, 0.0, &[0.0]).unwrap();
     let err = s.advance(&SqrtRhs, 2.0).unwrap_err();
+    // Every step failure carries where and with which step size.
     assert!(
-        matches!(err, OdeError::NonFinite { t } if t > 1.0),
+        matches!(err, OdeError::NonFinite { t, h } if t > 1.0 && h > 0.0 && h.is_finite()),
         "{err:?}"
     );
 
@@ -439,9 +440,10 @@ fn regress_adams_errors() {
     s.restart(&Kepler, 0.0, &kepler_exact(0.35, 0.0)).unwrap();
     let err = s.advance(&Kepler, 10.0).unwrap_err();
     assert!(
-        matches!(err, OdeError::MaxSteps { max_steps: 10, .. }),
+        matches!(err, OdeError::MaxSteps { max_steps: 10, h, .. } if h > 0.0 && h.is_finite()),
         "{err:?}"
     );
+    assert!(err.to_string().contains("h = "), "{err}");
 
     let mut s = Adams::new(Options::with_tol(1e-10)).unwrap();
     s.restart(&BlowUp, 0.0, &[1.0]).unwrap();
@@ -449,7 +451,7 @@ fn regress_adams_errors() {
     println!("blow-up: {err:?}");
     assert!(
         matches!(err, OdeError::StepTooSmall { t, .. } if (t - 1.0).abs() < 1e-3)
-            || matches!(err, OdeError::NonFinite { t } if (t - 1.0).abs() < 1e-3),
+            || matches!(err, OdeError::NonFinite { t, .. } if (t - 1.0).abs() < 1e-3),
         "{err:?}"
     );
 
@@ -588,7 +590,7 @@ fn regress_dop853_errors() {
     d.restart(&SqrtRhs, 0.0, &[0.0]).unwrap();
     let err = d.advance(&SqrtRhs, 2.0).unwrap_err();
     assert!(
-        matches!(err, OdeError::NonFinite { t } if t > 1.0),
+        matches!(err, OdeError::NonFinite { t, .. } if t > 1.0),
         "{err:?}"
     );
     let opts = Options {
