@@ -20,6 +20,7 @@
 //! rtol = 1e-12
 //! atol = 1e-12
 //! integrator = "adams"   # adams | dop853
+//! max_iterations = 40    # Gauss–Newton iterations per shooting solve, in [1, 1000]
 //! ```
 //!
 //! Unknown keys are errors; every validation error names the field and the bound.
@@ -95,6 +96,7 @@ struct RawSolver {
     rtol: Option<f64>,
     atol: Option<f64>,
     integrator: Option<String>,
+    max_iterations: Option<i64>,
 }
 
 /// The optimal-control problem a case asks for (seed 002, Sections 2.2–2.3).
@@ -248,6 +250,8 @@ pub struct SolverSettings {
     pub rtol: f64,
     pub atol: f64,
     pub integrator: IntegratorKind,
+    /// Gauss–Newton iterations allowed per shooting solve.
+    pub max_iterations: u64,
 }
 
 impl Default for SolverSettings {
@@ -256,6 +260,7 @@ impl Default for SolverSettings {
             rtol: 1e-12,
             atol: 1e-12,
             integrator: IntegratorKind::Adams,
+            max_iterations: 40,
         }
     }
 }
@@ -637,6 +642,16 @@ fn validate_solver(raw: Option<RawSolver>) -> Result<SolverSettings, CaseError> 
         }
         if let Some(i) = r.integrator {
             s.integrator = IntegratorKind::parse(&i, "solver.integrator")?;
+        }
+        if let Some(k) = r.max_iterations {
+            if !(1..=1000).contains(&k) {
+                return Err(CaseError::bounds(
+                    "solver.max_iterations",
+                    k as f64,
+                    "an integer in [1, 1000]",
+                ));
+            }
+            s.max_iterations = k as u64;
         }
     }
     Ok(s)

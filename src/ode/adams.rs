@@ -521,7 +521,10 @@ impl Adams {
         sys.rhs(t_new, &self.p, &mut self.yp);
         self.stats.rhs_evals += 1;
         if !self.yp.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t: t_new, h: self.h });
+            return Err(OdeError::NonFinite {
+                t: t_new,
+                h: self.h,
+            });
         }
         let (kp1, kp2) = ((k) * dim, (k + 1) * dim);
         for l in 0..dim {
@@ -843,7 +846,10 @@ impl Adams {
             sys.rhs(t_new, &self.p, &mut self.yp);
             self.stats.rhs_evals += 1;
             if !self.yp.iter().all(|v| v.is_finite()) {
-                return Err(OdeError::NonFinite { t: t_new, h: self.h });
+                return Err(OdeError::NonFinite {
+                    t: t_new,
+                    h: self.h,
+                });
             }
             let est = self.estimate();
             if self.opts.fixed.is_none() && (est.err.is_nan() || est.err > 1.0) {

@@ -65,7 +65,7 @@ impl SolveOptions {
             integrator: s.integrator,
             ode: propagate::ode_options(s),
             tol_residual: 1e-10,
-            max_iterations: 40,
+            max_iterations: s.max_iterations,
             rank_rtol: 1e-7,
             n_grid: 721,
             fd_step: 1e-7,
@@ -525,9 +525,10 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let spsd = case.spsd_equivalent().ok_or_else(|| {
         CaseError::invalid("thrust.model", "steered_sail has no bang-bang solver")
     })?;
-    let retry = match switch_time::solve_near_end(&spsd, opts, &first)? {
-        Some(s) => Some(s),
-        None => solve_from_above(&spsd, opts, &first)?,
+    // A fallback that fails outright leaves the first answer (and its status) standing.
+    let retry = match switch_time::solve_near_end(&spsd, opts, &first) {
+        Ok(Some(s)) => Some(s),
+        _ => solve_from_above(&spsd, opts, &first).ok().flatten(),
     };
     Ok(match retry {
         Some(s) if s.status == Status::Converged || s.residual_norm < first.residual_norm => s,

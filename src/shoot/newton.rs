@@ -245,9 +245,20 @@ pub fn fd_jacobian(
     step: f64,
     central: bool,
 ) -> Result<DMatrix<f64>, ArgminError> {
+    let steps: Vec<f64> = u.iter().map(|x| step * x.abs().max(1.0)).collect();
+    fd_jacobian_steps(apply, u, r0, &steps, central)
+}
+
+/// [`fd_jacobian`] with the absolute step of each unknown given.
+pub fn fd_jacobian_steps(
+    apply: impl Fn(&DVector<f64>) -> Result<DVector<f64>, ArgminError>,
+    u: &DVector<f64>,
+    r0: &DVector<f64>,
+    steps: &[f64],
+    central: bool,
+) -> Result<DMatrix<f64>, ArgminError> {
     let mut jac = DMatrix::zeros(r0.len(), u.len());
-    for j in 0..u.len() {
-        let h = step * u[j].abs().max(1.0);
+    for (j, &h) in steps.iter().enumerate().take(u.len()) {
         let mut up = u.clone();
         up[j] += h;
         let rp = apply(&up)?;

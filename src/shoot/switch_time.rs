@@ -181,6 +181,17 @@ struct Problem<'a> {
     lambda_scale: f64,
 }
 
+/// The shortest segment between consecutive switches (0 and 2π included), at most 1 rad.
+fn shortest_segment(switches: &[f64]) -> f64 {
+    let mut prev = 0.0;
+    let mut m: f64 = 1.0;
+    for &s in switches.iter().chain([std::f64::consts::TAU].iter()) {
+        m = m.min(s - prev);
+        prev = s;
+    }
+    m.max(f64::EPSILON)
+}
+
 impl Problem<'_> {
     fn y0(&self, lam0: &[f64; 4]) -> [f64; DIM] {
         let mut y0 = [0.0; DIM];
@@ -294,13 +305,24 @@ impl Jacobian for SwitchOp<'_> {
     type Jacobian = DMatrix<f64>;
     fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
         let r0 = self.apply(u)?;
-        newton::fd_jacobian(
-            |v| self.apply(v),
-            u,
-            &r0,
-            self.pb.opts.fd_step,
-            self.central.get(),
-        )
+        // Steps on the switches stay a small part of the thinnest segment, however thin,
+        // so that a difference never makes two switches cross.
+        let (_, sw) = self.pb.unpack(u);
+        let thin = 1e-3 * shortest_segment(&sw);
+        let fd = self.pb.opts.fd_step;
+        let steps: Vec<f64> = u
+            .iter()
+            .enumerate()
+            .map(|(j, x)| {
+                let h = fd * x.abs().max(1.0);
+                if j < 4 {
+                    h
+                } else {
+                    h.min(thin)
+                }
+            })
+            .collect();
+        newton::fd_jacobian_steps(|v| self.apply(v), u, &r0, &steps, self.central.get())
     }
 }
 
@@ -372,7 +394,9 @@ pub(super) fn solve_near_end(
     for d in ANCHORS {
         let mut c = case.clone();
         c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(at(d)));
-        let s = super::solve_costate(&c, &base)?;
+        let Ok(s) = super::solve_costate(&c, &base) else {
+            continue;
+        };
         stats.absorb(&s.stats);
         if s.status == Status::Converged && !s.law.switches_rad.is_empty() {
             anchor = Some((d, s));
@@ -456,12 +480,31 @@ pub(super) fn solve_near_end(
         let u0 = op.pb.pack(&guess.lam0, &guess.switches);
         // Past the tolerance where that is cheap: a thin arc's position is weakly determined
         // (S_W' at its switches ∝ its width), and every digit of the residual pins it.
-        let run = newton::run(op, u0, 1e-3 * opts.tol_residual, opts.rank_rtol, 12)?;
-        let r = run.op.apply(&run.best);
-        stats.absorb(&run.op.stats.borrow());
-        stats.iterations += run.iterations;
+        // A guess whose switches cross (an arc predicted to vanish) cannot even be flown:
+        // that is a failed step like any other.
+        let run = newton::run(op, u0, 1e-3 * opts.tol_residual, opts.rank_rtol, 12).ok();
+        let good = run.as_ref().is_some_and(|run| {
+            stats.absorb(&run.op.stats.borrow());
+            stats.iterations += run.iterations;
+            run.op
+                .apply(&run.best)
+                .is_ok_and(|r| r.norm() <= opts.tol_residual)
+        });
         steps += 1;
-        if !r.is_ok_and(|r| r.norm() <= opts.tol_residual) {
+        let run = match run {
+            Some(run) if good => Some(run),
+            _ => None,
+        };
+        let probed = run.and_then(|run| {
+            let (lam0, switches) = run.op.pb.unpack(&run.best);
+            let mut probe = Vec::new();
+            let flown = run
+                .op
+                .pb
+                .fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
+            flown.ok().map(|_| (run.solver, lam0, switches, probe))
+        });
+        let Some((solver, lam0, switches, probe)) = probed else {
             // A shorter step from the last good point (a failed birth too: closer to
             // where the new arc appears it is thinner and its guess better); give up when
             // the steps get too short to make progress.
@@ -479,12 +522,7 @@ pub(super) fn solve_near_end(
                 break;
             }
             continue;
-        }
-        let (lam0, switches) = run.op.pb.unpack(&run.best);
-        let mut probe = Vec::new();
-        run.op
-            .pb
-            .fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)))?;
+        };
         let found = violations(&probe, &switches);
         if found.is_empty() {
             let point = Point {
@@ -500,7 +538,7 @@ pub(super) fn solve_near_end(
                 path.push(point);
                 ratio = (ratio * 0.5).max(0.1);
             }
-            last_solver = Some(run.solver);
+            last_solver = Some(solver);
         } else if births < MAX_BIRTHS {
             let (tau0, switches) = insert_all(guess.tau0, &switches, &found);
             pending = Some(Point {

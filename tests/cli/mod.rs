@@ -422,3 +422,35 @@ fn regress_closed_stdout_ends_quietly_not_with_a_panic() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn regress_solve_that_does_not_converge_prints_its_status_and_exits_3() {
+    let d = tmpdir("noconv");
+    let text = std::fs::read_to_string("cases/spsd1.toml").unwrap();
+    let one = d.join("one_iteration.toml");
+    std::fs::write(&one, format!("{text}max_iterations = 1\n")).unwrap();
+    let (code, out, err) = smartdust(&["solve", one.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 3, "{err}");
+    let v = json(&out);
+    let status = v["status"].as_str().unwrap();
+    assert!(status.starts_with("not converged"), "{status}");
+    assert!(v["residual_norm"].as_f64().unwrap() > 1e-10);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("did not converge") && err.contains("residual norm"),
+        "{err}"
+    );
+    // The table says so too.
+    let (code, out, _) = smartdust(&["solve", one.to_str().unwrap()]);
+    assert_eq!(code, 3);
+    assert!(out.contains("status       : not converged"), "{out}");
+    // And the setting is validated like every other.
+    let zero = d.join("zero.toml");
+    std::fs::write(&zero, format!("{text}max_iterations = 0\n")).unwrap();
+    let (code, _, err) = smartdust(&["solve", zero.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("solver.max_iterations") && err.contains("[1, 1000]"),
+        "{err}"
+    );
+}

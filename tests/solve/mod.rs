@@ -247,7 +247,7 @@ fn regress_min_on_time_near_a_star_has_on_time_proportional_to_the_distance() {
     );
     let slope = |s: &Solution, d: f64| s.law.law().on_fraction() / d;
     let c0 = slope(&inner, 1e-2);
-    for d in [1e-3, 1e-4] {
+    for d in [1e-3, 1e-4, 1e-7] {
         let s = near_end(d, true);
         assert!(s.method.starts_with("switch-time"), "{}", s.method);
         let sw = switches_deg(&s);
@@ -283,7 +283,7 @@ fn regress_min_on_time_near_a_star_over_n_finds_the_two_gaps_born_at_perigee() {
     assert_eq!(at_1e3.law.tau0, 1);
     assert_eq!(at_1e3.law.switches_rad.len(), 4);
     let c0 = off(&at_1e3) / 1e-3;
-    for d in [1e-4, 1e-5] {
+    for d in [1e-4, 1e-5, 1e-8] {
         let s = near_end(d, false);
         assert!(s.method.starts_with("switch-time"), "{}", s.method);
         assert_eq!(s.law.tau0, 1);
