@@ -15,6 +15,7 @@ use smartdust::model::Dynamics;
 use smartdust::ocp::steered_generated::paper;
 use smartdust::ode::{Adams, OdeSystem, Options, Stepper, Stop};
 use smartdust::propagate::Scaled;
+use smartdust::shoot::steered::solve_min_ac;
 use smartdust::shoot::{solve_with, SolveOptions, Status};
 use smartdust::thrust::steered::optimal_alpha;
 
@@ -96,6 +97,35 @@ fn regress_steered_sail_needs_less_than_sun_pointing_and_settles_in_the_basis() 
     // Regression on the value (paper dynamics, N = 48 gives 0.0959910733 mm/s²).
     let mm = s.units.accel_to_mm_s2(best);
     assert!((mm - 0.09599107).abs() < 2e-7, "{mm}");
+    // The direct optimum against the indirect one (costates + McInnes' law, no basis):
+    // the same minimum a_c to 5 digits and the same cone-angle law.
+    let c = Case::from_path(std::path::Path::new("cases/geosail_steered.toml")).unwrap();
+    let ind = solve_min_ac(
+        &Scaled::from_case(&c),
+        &SolveOptions::from_settings(&c.solver),
+        73,
+    )
+    .unwrap();
+    assert_eq!(ind.status, Status::Converged);
+    let rel = (mm - ind.a_c_mm_s2).abs() / ind.a_c_mm_s2;
+    assert!(
+        rel < 1e-5,
+        "direct {mm} vs indirect {} mm/s²: {rel:e}",
+        ind.a_c_mm_s2
+    );
+    let law = prev.as_ref().unwrap();
+    let worst = ind
+        .samples
+        .iter()
+        .map(|p| {
+            (cone_angle(&law.coefficients, p.nu_deg.to_radians()).to_degrees() - p.alpha_deg).abs()
+        })
+        .fold(0.0_f64, f64::max);
+    // N = 36 terms: 0.067 deg at worst, against |α| up to 8.6 deg.
+    assert!(
+        worst < 0.1,
+        "direct and indirect α(ν) differ by {worst} deg"
+    );
     // The optimal law is antisymmetric about apogee: even Chebyshev terms vanish.
     let r = prev.unwrap();
     let odd = r
