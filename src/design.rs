@@ -133,11 +133,33 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
     let [lo, hi] = q.ra_re_range;
     let n_scan = 9;
     let mut scan = Vec::with_capacity(n_scan);
+    // Where the scan had to stop: a TPBVP that did not converge (far out, typically).
+    let mut stopped: Option<String> = None;
     for i in 0..n_scan {
         // Geometric spacing: a* varies fastest near r_p.
         let ra = lo * (hi / lo).powf(i as f64 / (n_scan - 1) as f64);
-        scan.push([ra, a_star_mm_s2(base, q.rp_re, ra, q.n)?]);
+        match a_star_mm_s2(base, q.rp_re, ra, q.n) {
+            Ok(a) => scan.push([ra, a]),
+            Err(e) => {
+                stopped = Some(e.to_string());
+                break;
+            }
+        }
     }
+    if scan.is_empty() {
+        return Err(Error::Other(format!(
+            "no apogee of the searched range could be solved: {}",
+            stopped.unwrap_or_default()
+        )));
+    }
+    let scanned_to = scan.last().map_or(lo, |p| p[0]);
+    let null_end = |reason: String, solves: usize| DesignEnd {
+        ra_re: None,
+        reason: Some(reason),
+        a_star_mm_s2: None,
+        delta_t_sp_days: None,
+        solves,
+    };
     let re = base.constants.r_earth_km;
     let mu = base.constants.mu_km3_s2;
     let dtsp =
@@ -153,6 +175,15 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
                 format!(
                     "a* > {target:.6} mm/s² already at r_a = {lo} R⊕: the {which} end lies below the searched range"
                 )
+            } else if let Some(why) = &stopped {
+                let moon = if scanned_to >= LUNAR_DISTANCE_RE {
+                    format!(" (past lunar distance, {LUNAR_DISTANCE_RE} R⊕, the model is not credible anyway)")
+                } else {
+                    String::new()
+                };
+                format!(
+                    "a* < {target:.6} mm/s² up to r_a = {scanned_to:.3} R⊕, beyond which the search stopped{moon}: {why}"
+                )
             } else if hi >= LUNAR_DISTANCE_RE {
                 format!(
                     "a* < {target:.6} mm/s² up to r_a = {hi} R⊕, beyond lunar distance ({LUNAR_DISTANCE_RE} R⊕) where the model (no lunisolar gravity) is not credible"
@@ -162,13 +193,7 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
                     "a* < {target:.6} mm/s² up to r_a = {hi} R⊕: the {which} end lies above the searched range"
                 )
             };
-            return Ok(DesignEnd {
-                ra_re: None,
-                reason: Some(reason),
-                a_star_mm_s2: None,
-                delta_t_sp_days: None,
-                solves,
-            });
+            return Ok(null_end(reason, solves));
         };
         // Illinois on f(r_a) = a*(r_a) − target.
         let (mut x0, mut f0) = (scan[k][0], scan[k][1] - target);
@@ -179,7 +204,13 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
                 break;
             }
             let x = x1 - f1 * (x1 - x0) / (f1 - f0);
-            let f = a_star_mm_s2(base, q.rp_re, x, q.n)? - target;
+            let f = match a_star_mm_s2(base, q.rp_re, x, q.n) {
+                Ok(a) => a - target,
+                Err(e) => {
+                    let why = format!("refining the {which} end near r_a = {x:.3} R⊕: {e}");
+                    return Ok(null_end(why, solves + 1));
+                }
+            };
             solves += 1;
             if f * f1 < 0.0 {
                 (x0, f0) = (x1, f1);

@@ -454,3 +454,31 @@ fn regress_solve_that_does_not_converge_prints_its_status_and_exits_3() {
         "{err}"
     );
 }
+
+#[test]
+fn regress_design_end_past_an_unsolvable_orbit_is_null_with_the_reason() {
+    // Out to 100 R⊕ the max a_pmin TPBVP stops converging; SPSD2's upper end lies out
+    // there. The lower end must still be found and the upper one reported null, with why.
+    let (code, out, err) = smartdust(&[
+        "design",
+        "--n",
+        "1.8",
+        "--a-pmin-mm-s2",
+        "0.1487",
+        "--rp-re",
+        "11",
+        "--ra-re-range",
+        "30,100",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let lo = v["ra_re_min"].as_f64().unwrap();
+    assert!((lo - 40.03).abs() < 0.01, "{lo}");
+    assert!(v["ra_re_max"].is_null());
+    let why = v["ra_re_max_reason"].as_str().unwrap();
+    assert!(
+        why.contains("did not converge") && why.contains("lunar"),
+        "{why}"
+    );
+}
