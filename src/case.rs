@@ -358,10 +358,15 @@ impl Case {
     }
 
     /// `a_pmin` in mm/s², or an error naming the field when the case omits it.
+    /// The field is named as the case's model spells it (`a_c_mm_s2` for sails).
     pub fn a_pmin_mm_s2(&self) -> Result<f64, CaseError> {
-        self.thrust.a_pmin_mm_s2.ok_or_else(|| {
-            CaseError::invalid("thrust.a_pmin_mm_s2", "missing: required for this command")
-        })
+        let field = match self.model {
+            ThrustKind::Spsd => "thrust.a_pmin_mm_s2",
+            _ => "thrust.a_c_mm_s2",
+        };
+        self.thrust
+            .a_pmin_mm_s2
+            .ok_or_else(|| CaseError::invalid(field, "missing: required for this command"))
     }
 }
 
