@@ -577,9 +577,21 @@ impl Figure {
         let de = |e: &dyn std::fmt::Display| plot_err(path, e.to_string());
         root.fill(&WHITE).map_err(|e| de(&e))?;
         let body = match &self.title {
-            Some(t) => root
-                .titled(t, (FONT, 32).into_font().color(&BLACK))
-                .map_err(|e| de(&e))?,
+            Some(t) => {
+                // The largest size up to 32 px at which the title fits the width.
+                let mut size = 32.0;
+                while size > 12.0 {
+                    let w = root
+                        .estimate_text_size(t, &(FONT, size).into_text_style(&root))
+                        .map_or(0, |(w, _)| w);
+                    if w + 24 <= width {
+                        break;
+                    }
+                    size -= 1.0;
+                }
+                root.titled(t, (FONT, size).into_font().color(&BLACK))
+                    .map_err(|e| de(&e))?
+            }
             None => root.clone(),
         };
         let (bw, bh) = body.dim_in_pixel();
@@ -1773,7 +1785,8 @@ impl RegionCurves {
         });
         let (lo, hi) = padded(lo, hi, 0.0);
         let span = hi - lo;
-        (lo - 0.45 * span, hi + 0.08 * span)
+        // Headroom above for the case marker's label, below for the legend.
+        (lo - 0.45 * span, hi + 0.14 * span)
     }
 
     fn x_range(&self) -> (f64, f64) {
@@ -2239,12 +2252,23 @@ pub fn trajectory_charts(t: &TrajectoryPlot) -> [Figure; 5] {
     }
     step.push((360.0, 0.0));
     tau.series.push(Series::line("τ(ν)", step, BLUE).step());
+    // Arc starts labelled left of the switch, ends right; a label that would overlap the
+    // one before it (a short gap between arcs) is lifted a line.
+    let px_per_deg = 1030.0 / 360.0;
+    let label_px = 70.0;
+    let mut last: Option<(f64, i32)> = None; // right edge (px from ν = 0) and offset y
     for a in &t.on_arcs_deg {
         for (v, dx) in [(a[0], -74), (a[1], 8)] {
+            let left = v * px_per_deg + dx as f64;
+            let dy = match last {
+                Some((right, y)) if left < right + 4.0 => y - 30,
+                _ => -34,
+            };
+            last = Some((left + label_px, dy));
             tau.annotations.push(Annotation {
                 at: (v, 1.0),
                 text: format!("{v:.1}°"),
-                offset_px: (dx, -34),
+                offset_px: (dx, dy),
                 color: BLACK,
             });
         }

@@ -1124,12 +1124,15 @@ fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> 
     };
     let t = smartdust::plot::TrajectoryPlot {
         title: format!(
-            "{} — {} ({} dynamics), n = {}, a_pmin = {:.6} mm/s²",
+            "{} — {} ({} dynamics), {}",
             case.name,
-            sol.problem.name(),
+            case.problem.name(),
             sol.dynamics.name(),
-            sol.n,
-            sol.a_pmin_mm_s2
+            match a_c_mm_s2(&case, &sol) {
+                Some(ac) if sol.n == 1.0 => format!("a_c = {ac:.6} mm/s²"),
+                Some(ac) => format!("a_c = {ac:.6} mm/s² (n = {:.4})", sol.n),
+                None => format!("n = {}, a_pmin = {:.6} mm/s²", sol.n, sol.a_pmin_mm_s2),
+            }
         ),
         samples: pts
             .iter()
