@@ -689,7 +689,12 @@ fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
             stats.linear_newton_iterations = g.newton_iterations;
             WarmStart {
                 lambda0: g.lambda0,
-                a_pmin: g.a_pmin,
+                // For min/max a_pmin the case's value, if it gives one, is the first guess
+                // of the unknown (the linearised start's own is a*/n or a*).
+                a_pmin: match (kind, a_case) {
+                    (ProblemKind::MinAPmin | ProblemKind::MaxAPmin, Some(a)) => a,
+                    _ => g.a_pmin,
+                },
             }
         }
     };

@@ -305,3 +305,27 @@ fn regress_min_on_time_near_a_star_over_n_finds_the_two_gaps_born_at_perigee() {
         );
     }
 }
+
+#[test]
+fn regress_min_and_max_a_pmin_converge_from_a_first_guess_far_off() {
+    // The case's a_pmin is the first guess of the unknown: from 0.02 or 0.5 mm/s² (the
+    // answers are 0.0541 and 0.0974) the solver must land on a*/n and a*.
+    let a_star = solve(&case("nominal_max_a_pmin")).a_pmin_mm_s2;
+    for (name, want) in [
+        ("nominal_min_a_pmin", a_star / 1.8),
+        ("nominal_max_a_pmin", a_star),
+    ] {
+        for guess in [0.02, 0.5] {
+            let mut c = case(name);
+            assert_eq!(c.thrust.n, 1.8);
+            c.thrust.a_pmin_mm_s2 = Some(guess);
+            let s = solve(&c);
+            assert!(
+                (s.a_pmin_mm_s2 / want - 1.0).abs() < 1e-8,
+                "{name} from {guess}: {} vs {want}",
+                s.a_pmin_mm_s2
+            );
+            assert!(s.stats.iterations >= 2, "it must have had to move");
+        }
+    }
+}
