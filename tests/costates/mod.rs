@@ -21,8 +21,12 @@ const MU: f64 = 1.0;
 const OM: f64 = 0.0113;
 /// Relative tolerance against automatic differentiation.
 const AD_RTOL: f64 = 1e-10;
-/// Relative tolerance against central differences.
-const FD_RTOL: f64 = 1e-6;
+/// Relative tolerance against central differences (sixth order, Richardson). Not the
+/// 1e-10 of AD: at some random states the functions are sums of terms that cancel, and
+/// the rounding of those terms (not of the result) divided by the step reaches a few
+/// 1e-10 of the derivative. The AD comparison is the 1e-10 check; this one is independent
+/// of num-dual and of the hand-written rates.
+const FD_RTOL: f64 = 1e-8;
 const CASES: u32 = 512;
 
 type Vec4Fn = fn(f64, &[f64; 4], f64, f64, f64) -> [f64; 4];
@@ -324,18 +328,24 @@ fn steps(c: &Case) -> [f64; 5] {
 }
 
 /// `∂g/∂var_v` by fourth-order central differences,
-/// `(−g(+2h) + 8 g(+h) − 8 g(−h) + g(−2h)) / 12h`. (Second order is not enough: for
-/// small `e` and large `A` the exact form is strongly nonlinear in `A`, because
-/// `dt/dν = 1/(h/r² − ω̇)` with `ω̇ ∝ A/e`.)
+/// `D(h) = (−g(+2h) + 8 g(+h) − 8 g(−h) + g(−2h)) / 12h`, Richardson-extrapolated to sixth
+/// order, `(16 D(h/2) − D(h)) / 15`, so that the truncation error stays far below the
+/// 1e-10 tolerance. (Second order is not enough even for 1e-6: for small `e` and large `A`
+/// the exact form is strongly nonlinear in `A`, because `dt/dν = 1/(h/r² − ω̇)` with
+/// `ω̇ ∝ A/e`.)
 fn central<const N: usize>(c: &Case, v: usize, g: impl Fn(&Case) -> [f64; N]) -> [f64; N] {
-    let h = steps(c)[v];
-    let at = |k: f64| {
-        let mut q = c.vars();
-        q[v] += k * h;
-        g(&c.with_vars(q))
+    let d = |h: f64| -> [f64; N] {
+        let at = |k: f64| {
+            let mut q = c.vars();
+            q[v] += k * h;
+            g(&c.with_vars(q))
+        };
+        let (p2, p1, m1, m2) = (at(2.0), at(1.0), at(-1.0), at(-2.0));
+        std::array::from_fn(|i| (-p2[i] + 8.0 * p1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * h))
     };
-    let (p2, p1, m1, m2) = (at(2.0), at(1.0), at(-1.0), at(-2.0));
-    std::array::from_fn(|i| (-p2[i] + 8.0 * p1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * h))
+    let h = steps(c)[v];
+    let (coarse, fine) = (d(h), d(0.5 * h));
+    std::array::from_fn(|i| (16.0 * fine[i] - coarse[i]) / 15.0)
 }
 
 /// Compares `got[i] = ∂g_i/∂var_v` with central differences of `g`. The absolute
@@ -355,7 +365,7 @@ fn fd_compare<const N: usize>(
     let mut worst = 0.0f64;
     for i in 0..N {
         let noise = 100.0 * f64::EPSILON * g0[i].abs().max(scale[i]) / h;
-        let floor = (noise / FD_RTOL).max(1e-6 * scale[i]);
+        let floor = (noise / FD_RTOL).max(1e-12 * scale[i]);
         let e = rel(
             &format!("{what}[{i}] wrt var {v}"),
             got[i],
