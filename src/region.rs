@@ -64,9 +64,14 @@ pub struct OnTimeRow {
     pub residual_norm: f64,
     /// Initial costates `λ_a, λ_e, λ_ω, λ_t` at `ν = 0` (canonical units): the next
     /// cell's warm start, and a resumed sweep's.
+    /// (Columns `lambda0_*_canonical`: canonical units, `a0 = μ = 1`.)
+    #[serde(rename = "lambda0_a_canonical")]
     pub lambda0_a: f64,
+    #[serde(rename = "lambda0_e_canonical")]
     pub lambda0_e: f64,
+    #[serde(rename = "lambda0_omega_canonical")]
     pub lambda0_omega: f64,
+    #[serde(rename = "lambda0_t_canonical")]
     pub lambda0_t: f64,
     /// How the reported solve was started: `cold`, `warm` (from the costates of the
     /// previous converged cell of its chain), or `warm_after_cold` / `cold_after_warm`

@@ -120,6 +120,10 @@ enum Command {
         /// Output CSV.
         #[arg(long)]
         out: PathBuf,
+        /// Exit 0 even when indices are missing (a partial merge); by default the merged
+        /// CSV is still written but the exit code is 5.
+        #[arg(long)]
+        allow_missing: bool,
         /// Shard CSVs.
         inputs: Vec<PathBuf>,
     },
@@ -285,7 +289,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
             json,
         } => cmd_design(n, a_pmin_mm_s2, rp_re, ra_re_range, r_star_re, case, json),
         Command::Plot { case, out, samples } => cmd_plot(case, out, samples),
-        Command::Merge { out, inputs } => cmd_merge(out, inputs),
+        Command::Merge {
+            out,
+            allow_missing,
+            inputs,
+        } => cmd_merge(out, inputs, allow_missing),
         Command::Solve {
             case,
             integrator,
@@ -1161,7 +1169,7 @@ fn cmd_plot(path: PathBuf, out: PathBuf, samples: usize) -> Result<(), Failure> 
     Ok(())
 }
 
-fn cmd_merge(out: PathBuf, inputs: Vec<PathBuf>) -> Result<(), Failure> {
+fn cmd_merge(out: PathBuf, inputs: Vec<PathBuf>, allow_missing: bool) -> Result<(), Failure> {
     if inputs.is_empty() {
         return Err(CaseError::invalid("merge inputs", "give at least one shard CSV").into());
     }
@@ -1180,7 +1188,18 @@ fn cmd_merge(out: PathBuf, inputs: Vec<PathBuf>) -> Result<(), Failure> {
             format!(" (first: {:?})", &r.missing[..r.missing.len().min(10)])
         }
     );
-    Ok(())
+    if r.missing.is_empty() || allow_missing {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 5,
+            message: format!(
+                "merge incomplete: {} indices missing (a shard not run or not finished); {} was written; --allow-missing accepts a partial merge",
+                r.missing.len(),
+                out.display()
+            ),
+        })
+    }
 }
 
 fn solve_steered(case: &Case, opts: &SolveOptions, json_out: bool) -> Result<(), Failure> {

@@ -235,6 +235,17 @@ fn regress_region_shards_merge_to_the_unsharded_csv() {
     run(&p0, Some("0/2"));
     run(&p1, Some("1/2"));
     let merged = merge_ok(&d, &[&p1, &p0]);
+    // One shard alone is an incomplete merge: exit 5 unless asked for.
+    let part = d.join("part.csv");
+    let (p, q) = (part.to_str().unwrap(), p0.to_str().unwrap());
+    let (code, _, err) = smartdust(&["merge", "--out", p, q]);
+    assert_eq!(code, 5, "{err}");
+    assert!(
+        err.contains("missing") && err.contains("--allow-missing"),
+        "{err}"
+    );
+    let (code, _, err) = smartdust(&["merge", "--out", p, "--allow-missing", q]);
+    assert_eq!(code, 0, "{err}");
     let a = std::fs::read_to_string(&full).unwrap();
     let b = std::fs::read_to_string(&merged).unwrap();
     assert_eq!(a, b);
@@ -287,7 +298,7 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
     let a = std::fs::read_to_string(&full).unwrap();
     assert_eq!(a, std::fs::read_to_string(&merged).unwrap());
     assert!(
-        a.contains("asymmetry_deg") && a.contains("lambda0_omega"),
+        a.contains("asymmetry_deg") && a.contains("lambda0_omega_canonical"),
         "{a}"
     );
 }
