@@ -960,6 +960,8 @@ pub struct GRow {
     pub g_quadrature: f64,
     /// Fit (36).
     pub g_fit: f64,
+    /// F(e0) of eq (34) from the exact G (`None` at e0 = 0, where it is infinite).
+    pub f_capital: Option<f64>,
     /// `G_fit − G_exact` (signed).
     pub fit_error: f64,
     /// `(G_fit − G_exact)/G_exact` (signed).
@@ -1113,6 +1115,7 @@ pub fn report(
                 g_exact: ge,
                 g_quadrature: g_quadrature(e, tol)?.value,
                 g_fit: gf,
+                f_capital: (e > 0.0).then(|| f_capital(e)),
                 fit_error: gf - ge,
                 fit_rel_error: (gf - ge) / ge,
             })

@@ -1422,7 +1422,31 @@ pub fn analytic_figure(report: &AnalyticReport, which: AnalyticFigure) -> Figure
             }];
             bottom.x_range = Some((0.0, report.case.g_table_e0_max));
             bottom.legend = LegendPos::LowerLeft;
-            Figure::stacked(vec![top, bottom], vec![1.4, 1.0])
+            // F(e0) of (34), infinite at e0 = 0: drawn from e0 = 0.15.
+            let mut f = LineChart::new(
+                format!(
+                    "F(e0) = (1 − e0²)² G(e0) / e0, eq (34): F = {:.4} at the design e0 = {:.4}",
+                    report.f_capital, report.e0
+                ),
+                "orbit eccentricity e0 (–)",
+                "F(e0) (–)",
+            );
+            f.series = vec![
+                Series::line(
+                    "F(e0) with the exact G",
+                    t.iter()
+                        .filter(|r| r.e0 >= 0.15)
+                        .filter_map(|r| r.f_capital.map(|v| (r.e0, v)))
+                        .collect(),
+                    BLUE,
+                ),
+                Series::line("design orbit", vec![(report.e0, report.f_capital)], BLACK)
+                    .markers(Marker::Square)
+                    .marker_size(7),
+            ];
+            f.x_range = Some((0.0, report.case.g_table_e0_max));
+            f.legend = LegendPos::UpperRight;
+            Figure::stacked(vec![top, bottom, f], vec![1.4, 1.0, 1.0])
         }
         AnalyticFigure::RequirementsVsRa => {
             let mut c = LineChart::new(

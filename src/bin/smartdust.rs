@@ -976,8 +976,15 @@ fn cmd_analytic(
             println!("                 |error| reaches 0.1 at e0 = {e:.5}");
         }
         println!(
-            "  eq (39)      : a_pmin^(max) = {:.9} mm/s² (with fit: {:.9}; paper ≈ 0.096)",
-            rep.a_pmin_max_eq39_mm_s2, rep.a_pmin_max_eq39_fit_mm_s2
+            "  eq (39)      : a_pmin^(max) = {:.9} mm/s² (with fit: {:.9}){}",
+            rep.a_pmin_max_eq39_mm_s2,
+            rep.a_pmin_max_eq39_fit_mm_s2,
+            // The paper's printed value is for its nominal 11 × 23 R⊕ orbit only.
+            if (rep.e0 - 6.0 / 17.0).abs() < 1e-9 && (rep.a0_re - 17.0).abs() < 1e-9 {
+                "; paper ≈ 0.096"
+            } else {
+                ""
+            }
         );
         println!(
             "  eq (41)      : a_pmin^(min) = {:.9} mm/s² for n = {n}",
