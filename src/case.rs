@@ -225,12 +225,32 @@ impl ThrustKind {
             ThrustKind::SteeredSail => "steered_sail",
         }
     }
-    /// `a_pmin / a_c` of the equivalent smart dust (1 for the ideal sails).
-    pub fn a_pmin_per_a_c(&self) -> f64 {
+    /// The thrust model behind this kind with characteristic acceleration `a_c` (for
+    /// `spsd`, `a_c` is `a_pmin` and `n` must be given).
+    pub fn model(&self, a_c: f64, n: f64) -> Box<dyn crate::thrust::ThrustModel> {
+        use crate::thrust::{Spsd, SteeredSail, SunPointingSail};
         match self {
-            ThrustKind::PanelSail(p) => p.factor_off(),
-            _ => 1.0,
+            ThrustKind::Spsd => Box::new(Spsd { n, a_pmin: a_c }),
+            ThrustKind::SunPointingSail => Box::new(SunPointingSail { a_c }),
+            ThrustKind::PanelSail(p) => Box::new(crate::thrust::PanelSail { a_c, ..*p }),
+            ThrustKind::SteeredSail => Box::new(SteeredSail { a_c }),
         }
+    }
+
+    /// `a_pmin / a_c` of the equivalent smart dust (1 for the ideal sails), from the
+    /// model's [`crate::thrust::ThrustModel::bang_bang`].
+    pub fn a_pmin_per_a_c(&self) -> f64 {
+        self.model(1.0, 1.0).bang_bang().a_pmin
+    }
+}
+
+/// A sail's equivalent smart dust (seed 002, Section 3.3), through its thrust model's
+/// [`crate::thrust::ThrustModel::bang_bang`]; `a_c` in mm/s² (absent for `min_a_c`).
+fn equivalent_spsd(kind: &ThrustKind, a_c: Option<f64>) -> SpsdThrust {
+    let spsd = kind.model(a_c.unwrap_or(1.0), 1.0).bang_bang();
+    SpsdThrust {
+        n: spsd.n,
+        a_pmin_mm_s2: a_c.map(|_| spsd.a_pmin),
     }
 }
 
@@ -547,13 +567,7 @@ fn validate_thrust(t: &RawThrust) -> Result<(ThrustKind, SpsdThrust), CaseError>
             } else {
                 ThrustKind::SunPointingSail
             };
-            Ok((
-                kind,
-                SpsdThrust {
-                    n: 1.0,
-                    a_pmin_mm_s2: a_c,
-                },
-            ))
+            Ok((kind, equivalent_spsd(&kind, a_c)))
         }
         "panel_sail" => {
             not_allowed("thrust.n", t.n, "panel_sail")?;
@@ -570,13 +584,8 @@ fn validate_thrust(t: &RawThrust) -> Result<(ThrustKind, SpsdThrust), CaseError>
                 rho_panel_off: need("thrust.rho_panel_off", t.rho_panel_off)?,
             };
             p.validate()?;
-            Ok((
-                ThrustKind::PanelSail(p),
-                SpsdThrust {
-                    n: p.n(),
-                    a_pmin_mm_s2: a_c.map(|a| a * p.factor_off()),
-                },
-            ))
+            let kind = ThrustKind::PanelSail(p);
+            Ok((kind, equivalent_spsd(&kind, a_c)))
         }
         other => Err(CaseError::invalid(
             "thrust.model",
