@@ -19,7 +19,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use num_dual::{Dual64, DualNum, HyperDual64};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use smartdust::model::{rates, rates_rt, sun_pointing_components, Dynamics};
 use smartdust::ocp::generated;
 use smartdust::ocp::steered_generated::{exact, paper};
@@ -136,11 +136,15 @@ fn run_with<T: std::fmt::Debug>(
     check: impl Fn(&T) -> Result<f64, TestCaseError>,
 ) {
     let worst = Cell::new(0.0f64);
-    let mut runner = TestRunner::new(Config {
-        cases: CASES,
-        failure_persistence: None,
-        ..Config::default()
-    });
+    // A fixed seed: the same states on every run.
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: CASES,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
     let result = runner.run(&strategy, |c| {
         let e = check(&c)?;
         worst.set(worst.get().max(e));
