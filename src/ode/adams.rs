@@ -46,9 +46,15 @@ const K_MAX: usize = 12;
 const NC: usize = K_MAX + 2;
 /// Number of difference columns `φ_1 … φ_{K_MAX+2}`.
 const N_PHI: usize = K_MAX + 2;
-/// In fixed-step mode the start-up steps are `h/2^FIXED_STARTUP_DOUBLINGS, …, h/2`
-/// (the order rising by one per step), so the start-up error is negligible.
+/// In fixed-step mode the start-up steps grow geometrically from `h/2^FIXED_STARTUP_DOUBLINGS`
+/// to `h` by the factor [`FIXED_STEP_GROWTH`] (the order rising by one per step), so the
+/// start-up error is negligible and scales with `h` like the rest.
 const FIXED_STARTUP_DOUBLINGS: i32 = 10;
+/// Step growth per start-up step in fixed-step mode: `2^(1/4)`. Doubling at every step, as
+/// the variable-step start-up does, makes the high-order extrapolation over such unevenly
+/// spaced history ill-conditioned (it is harmless there, where the error test rejects
+/// it), and measured orders above 6 fall apart.
+const FIXED_STEP_GROWTH: f64 = 1.090_507_732_665_257_7;
 /// The local error is controlled to this fraction of the requested tolerance (see the
 /// type-level docs): per-step control lets the global error of long integrations grow with
 /// the number of steps, and at high order a tighter local target costs few extra steps.
@@ -548,7 +554,7 @@ impl Adams {
             if k < k_fixed {
                 self.k = k + 1;
             }
-            self.h = self.h.signum() * (2.0 * absh).min(h_fixed);
+            self.h = self.h.signum() * (FIXED_STEP_GROWTH * absh).min(h_fixed);
             return;
         }
         let dim = self.dim;

@@ -84,12 +84,21 @@ fn fitted_slope(hs: &[f64], errs: &[f64]) -> f64 {
 
 #[test]
 fn analytic_adams_fixed_order_convergence() {
-    let t_end: f64 = 1.0;
+    // y' = y on [0, 8] at fixed order k and fixed step h (after a start-up ramp from
+    // h/1024 that scales with h), four steps a factor √2 apart: the error must fall as
+    // h^(k+1). For k ≥ 7 the window between the pre-asymptotic range (h k not small) and
+    // round-off is narrow in double precision: the measured order lags k + 1 by 0.3–1.8
+    // there (7.69, 8.81, 9.17, 9.74, 10.21, 11.52 for k = 7…12) and is allowed to by up
+    // to 2, but it must rise with k at every step.
+    let t_end: f64 = 8.0;
     let exact = t_end.exp();
-    for k in 1..=6usize {
-        // Coarsest step per order, chosen so the finest error stays above round-off.
-        let h0 = [0.02, 0.04, 0.05, 0.05, 0.07, 0.1][k - 1];
-        let hs: Vec<f64> = (0..4).map(|j| h0 / 2f64.powi(j)).collect();
+    let mut last = 0.0;
+    for k in 1..=12usize {
+        // Coarsest step per order: errors between about 1e-4 and 1e-13.
+        let h0 = [
+            0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.1, 0.1, 0.2, 0.2, 0.3, 0.1,
+        ][k - 1];
+        let hs: Vec<f64> = (0..4).map(|j| h0 * 0.5f64.sqrt().powi(j)).collect();
         let errs: Vec<f64> = hs
             .iter()
             .map(|&h| {
@@ -102,19 +111,24 @@ fn analytic_adams_fixed_order_convergence() {
                 s.restart(&Growth, 0.0, &[1.0]).unwrap();
                 assert_eq!(s.advance(&Growth, t_end).unwrap(), Stop::Reached);
                 assert_eq!(s.stats().max_order_used, k);
-                (s.y()[0] - exact).abs()
+                (s.y()[0] / exact - 1.0).abs()
             })
             .collect();
-        // Fit the three finest steps (the coarsest is still pre-asymptotic at high k).
-        let slope = fitted_slope(&hs[1..], &errs[1..]);
+        let slope = fitted_slope(&hs, &errs);
         println!(
             "order k = {k}: errors {errs:?}, fitted slope {slope:.3} (expected {})",
             k + 1
         );
+        let allowed = if k <= 6 { 0.3 } else { 2.0 };
         assert!(
-            (slope - (k + 1) as f64).abs() <= 0.3,
+            (slope - (k + 1) as f64).abs() <= allowed,
             "k = {k}: slope {slope} errors {errs:?}"
         );
+        assert!(
+            slope > last,
+            "k = {k}: measured order {slope} not above {last}"
+        );
+        last = slope;
     }
 }
 
