@@ -107,6 +107,11 @@ fn with_problem(case: &Case, kind: ProblemKind, n: f64) -> Case {
     let mut c = case.clone();
     c.problem = kind;
     c.thrust.n = n;
+    if kind != ProblemKind::MinOnTime {
+        // The case's a_pmin is a guess for its own n, not for the others: start from
+        // the solver's own a*/n or a*.
+        c.thrust.a_pmin_mm_s2 = None;
+    }
     c
 }
 
