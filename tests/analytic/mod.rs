@@ -64,20 +64,28 @@ fn analytic_gk15_reports_non_convergence_and_bad_integrands() {
 #[test]
 fn analytic_g_closed_form_matches_quadrature_to_1e12_on_0_to_0_95() {
     let mut worst = (0.0f64, 0.0f64);
+    let mut worst_abs = 0.0f64;
     for i in 0..=190 {
         let e0 = 0.95 * i as f64 / 190.0;
         let q = g_quadrature(e0, 1e-14).unwrap();
         let r = rel(g_exact(e0), q.value);
+        worst_abs = worst_abs.max((g_exact(e0) - q.value).abs());
         if r > worst.0 {
             worst = (r, e0);
         }
     }
+    println!(
+        "worst relative {:e} at e0 = {}, worst absolute {worst_abs:e}",
+        worst.0, worst.1
+    );
     assert!(
         worst.0 < 1e-12,
         "worst relative difference {:e} at e0 = {}",
         worst.0,
         worst.1
     );
+    // Absolute too (G reaches 310 at e0 = 0.95): 2.8e-13 here.
+    assert!(worst_abs < 1e-12, "worst absolute difference {worst_abs:e}");
 }
 
 #[test]
