@@ -1987,21 +1987,59 @@ pub fn on_time_chart(curves: &RegionCurves, cells: &[OnTimeCell]) -> LineChart {
         outline: Some(Rgb(255, 255, 255)),
         cross: Some(Rgb(60, 60, 60)),
     };
+    // A tile is a rectangle, but the lower boundary a*/n of S falls across its width: a
+    // tile that reaches below the boundary is drawn as vertical slices, each cut at the
+    // boundary's value at its left edge (the highest in the slice), so none spills out.
+    let slices = |x: [f64; 2], y: [f64; 2]| -> Vec<([f64; 2], [f64; 2])> {
+        let floor = |n: f64| {
+            let n = n.clamp(curves.n[0], curves.n[curves.n.len() - 1]);
+            curves.interp(&curves.a_min_mm_s2, n)
+        };
+        match floor(x[0]) {
+            Some(f) if f > y[0] => {
+                const PARTS: usize = 8;
+                let w = (x[1] - x[0]) / PARTS as f64;
+                (0..PARTS)
+                    .filter_map(|k| {
+                        let xs = [x[0] + w * k as f64, x[0] + w * (k + 1) as f64];
+                        let bottom = floor(xs[0]).map_or(y[0], |f| f.max(y[0]));
+                        (bottom < y[1]).then_some((xs, [bottom, y[1]]))
+                    })
+                    .collect()
+            }
+            _ => vec![(x, y)],
+        }
+    };
+    // Sliced tiles go without outlines (an outline per slice would stripe them).
+    let mut sliced = CellSet {
+        name: String::new(),
+        cells: Vec::new(),
+        outline: None,
+        cross: None,
+    };
     for &(i, x, y) in &inside {
-        match cells[i].on_fraction.filter(|f| f.is_finite()) {
-            Some(f) => solved.cells.push(Cell {
-                x,
-                y,
-                fill: bar.color_at(f),
-            }),
-            None => failed.cells.push(Cell {
-                x,
-                y,
-                fill: Rgb(200, 200, 200),
-            }),
+        let (set, fill) = match cells[i].on_fraction.filter(|f| f.is_finite()) {
+            Some(f) => (&mut solved, bar.color_at(f)),
+            None => (&mut failed, Rgb(200, 200, 200)),
+        };
+        match slices(x, y).as_slice() {
+            [(x, y)] => set.cells.push(Cell { x: *x, y: *y, fill }),
+            parts => {
+                let target = if set.cross.is_some() {
+                    set
+                } else {
+                    &mut sliced
+                };
+                for (x, y) in parts {
+                    target.cells.push(Cell { x: *x, y: *y, fill });
+                }
+            }
         }
     }
     c.cell_sets.push(solved);
+    if !sliced.cells.is_empty() {
+        c.cell_sets.push(sliced);
+    }
     if !failed.cells.is_empty() {
         c.cell_sets.push(failed);
     }
