@@ -22,7 +22,7 @@ use crate::analytic;
 use crate::case::{Case, ProblemKind};
 use crate::error::{CaseError, Error};
 use crate::propagate::Scaled;
-use crate::shoot::{self, Solution, SolveOptions, Status, WarmStart};
+use crate::shoot::{self, Fallback, Solution, SolveOptions, Status, WarmStart};
 
 /// One `n` of the region boundary.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -272,12 +272,10 @@ impl RegionSetup {
         let (s, start) = match best {
             Some((Ok(s), label)) => {
                 // Say also which fallback inside the solve answered, if one did.
-                let how = if s.method.starts_with("switch-time") {
-                    "+switch_time"
-                } else if s.method.contains("continued in") {
-                    "+from_above"
-                } else {
-                    ""
+                let how = match s.fallback {
+                    Some(Fallback::SwitchTime) => "+switch_time",
+                    Some(Fallback::FromAbove) => "+from_above",
+                    None => "",
                 };
                 let label = format!("{label}{how}");
                 (s, label)

@@ -9,6 +9,7 @@ mod direct;
 mod dynamics;
 mod ode;
 mod plots;
+mod property;
 mod sails;
 mod solve;
 mod steered;

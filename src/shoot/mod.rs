@@ -223,9 +223,20 @@ pub struct Solution {
     pub admissible_mm_s2: Option<[f64; 2]>,
     /// `a*` in L/T² for this orbit.
     pub a_star: f64,
-    /// How the solution was obtained (formulation, start, fallbacks used).
+    /// How the solution was obtained (formulation, start, fallbacks used), for people.
     pub method: String,
+    /// The fallback of [`solve_with`] that answered, if the first attempt did not.
+    pub fallback: Option<Fallback>,
     pub stats: SolveStats,
+}
+
+/// The fallbacks of [`solve_with`] for a `min_on_time` solve whose first attempt failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Fallback {
+    /// Continued from a slightly larger `a_pmin` ([`solve_with`]).
+    FromAbove,
+    /// Switch-time shooting near an end of the interval ([`switch_time`]).
+    SwitchTime,
 }
 
 /// The switching law in the units users read.
@@ -552,7 +563,6 @@ fn solve_from_above(
     let units = Scaled::from_case(case).units;
     let mut base = opts.clone();
     base.a_star_hint = Some(failed.a_star);
-    base.warm_start = None;
     let mut stats = failed.stats;
     let at = |f: f64| {
         let mut c = case.clone();
@@ -583,6 +593,7 @@ fn solve_from_above(
         }
         if s.status == Status::Converged {
             stats.wall_ms = failed.stats.wall_ms + s.stats.wall_ms;
+            s.fallback = Some(Fallback::FromAbove);
             s.method = format!(
                 "costate shooting continued in {steps} warm-started steps from the cold solution at {:.4} of the interval (the cold start at {frac:.4} failed: {})",
                 start,
@@ -787,6 +798,7 @@ fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
         flight,
         admissible_mm_s2: Some(interval),
         a_star: a_star_v,
+        fallback: None,
         method: format!(
             "costate shooting from the {} start",
             if opts.warm_start.is_some() {

@@ -105,10 +105,9 @@ fn violations(probe: &[(f64, u8, f64)], switches: &[f64]) -> Vec<Violation> {
     out
 }
 
-/// The worst of [`violations`], if any.
-fn violation(probe: &[(f64, u8, f64)], switches: &[f64]) -> Option<Violation> {
-    violations(probe, switches)
-        .into_iter()
+/// The worst of `vs`, if any.
+fn worst(vs: Vec<Violation>) -> Option<Violation> {
+    vs.into_iter()
         .max_by(|a, b| a.worst.1.abs().total_cmp(&b.worst.1.abs()))
 }
 
@@ -443,7 +442,10 @@ pub(super) fn solve_near_end(
     let mut steps = 0;
     let mut failure: Option<String> = None;
     for _ in 0..80 {
-        let here = path.last().expect("a point").clone();
+        // `path` always holds a point (the anchor, or the last birth's).
+        let Some(here) = path.last().cloned() else {
+            break;
+        };
         let guess = match pending.take() {
             Some(p) => p,
             None if here.d <= d_target => break,
@@ -547,8 +549,7 @@ pub(super) fn solve_near_end(
                 lam0,
                 switches,
             });
-        } else {
-            let v = violation(&probe, &switches).expect("not empty");
+        } else if let Some(v) = worst(found) {
             failure = Some(format!(
                 "S_W − 1 = {:.3e} at ν = {:.6} deg has the wrong sign after {births} arc births",
                 v.worst.1,
@@ -557,7 +558,9 @@ pub(super) fn solve_near_end(
             break;
         }
     }
-    let last = path.last().expect("a point").clone();
+    let Some(last) = path.last().cloned() else {
+        return Ok(None);
+    };
     let reached = last.d <= d_target && failure.is_none();
     let (tau0, lam0, switches) = (last.tau0, last.lam0, last.switches);
     let pb = problem_at(a, tau0);
@@ -579,7 +582,7 @@ pub(super) fn solve_near_end(
             "switch-time shooting: residual norm {residual_norm:.3e} above {:.1e}",
             opts.tol_residual
         ))
-    } else if let Some(v) = violation(&probe, &switches) {
+    } else if let Some(v) = worst(violations(&probe, &switches)) {
         Status::NotConverged(format!(
             "switch-time solution violates the maximum principle: S_W − 1 = {:.3e} at ν = {:.6} deg against τ there",
             v.worst.1,
@@ -618,6 +621,7 @@ pub(super) fn solve_near_end(
         flight,
         admissible_mm_s2: failed.admissible_mm_s2,
         a_star: failed.a_star,
+        fallback: Some(super::Fallback::SwitchTime),
         method: format!(
             "switch-time shooting with the S_W = 1 conditions, continued in {steps} solves ({births} arc births) from {d_anchor} to {d_target:.3e} of the interval from {} (the costate shooting failed: {})",
             if top { "a*" } else { "a*/n" },

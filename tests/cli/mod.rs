@@ -303,20 +303,28 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
     );
 }
 
-#[test]
-fn regress_design_ends_satisfy_their_equations() {
-    let (code, out, err) = smartdust(&[
+/// `smartdust design --n 1.8 --a-pmin-mm-s2 A --rp-re 11 EXTRA --json`, which must exit 0;
+/// its JSON.
+fn design_json(a_pmin_mm_s2: &str, extra: &[&str]) -> serde_json::Value {
+    let mut a = vec![
         "design",
         "--n",
         "1.8",
         "--a-pmin-mm-s2",
-        "0.0794",
+        a_pmin_mm_s2,
         "--rp-re",
         "11",
-        "--json",
-    ]);
+    ];
+    a.extend_from_slice(extra);
+    a.push("--json");
+    let (code, out, err) = smartdust(&a);
     assert_eq!(code, 0, "{err}");
-    let v = json(&out);
+    json(&out)
+}
+
+#[test]
+fn regress_design_ends_satisfy_their_equations() {
+    let v = design_json("0.0794", &[]);
     let (lo, hi) = (
         v["ra_re_min"].as_f64().unwrap(),
         v["ra_re_max"].as_f64().unwrap(),
@@ -341,18 +349,7 @@ fn regress_design_ends_satisfy_their_equations() {
     );
     assert!(v["delta_t_sp_days_at_min"].as_f64().unwrap() > 0.0);
     // SPSD2 needs a longer orbit; its upper end lies beyond lunar distance.
-    let (code, out, _) = smartdust(&[
-        "design",
-        "--n",
-        "1.8",
-        "--a-pmin-mm-s2",
-        "0.1487",
-        "--rp-re",
-        "11",
-        "--json",
-    ]);
-    assert_eq!(code, 0);
-    let v = json(&out);
+    let v = design_json("0.1487", &[]);
     assert!(v["ra_re_min"].as_f64().unwrap() > 30.0);
     assert!(v["ra_re_max"].is_null());
     assert!(v["ra_re_max_reason"].as_str().unwrap().contains("lunar"));
@@ -470,20 +467,7 @@ fn regress_solve_that_does_not_converge_prints_its_status_and_exits_3() {
 fn regress_design_end_past_an_unsolvable_orbit_is_null_with_the_reason() {
     // Out to 100 R⊕ the max a_pmin TPBVP stops converging; SPSD2's upper end lies out
     // there. The lower end must still be found and the upper one reported null, with why.
-    let (code, out, err) = smartdust(&[
-        "design",
-        "--n",
-        "1.8",
-        "--a-pmin-mm-s2",
-        "0.1487",
-        "--rp-re",
-        "11",
-        "--ra-re-range",
-        "30,100",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v = json(&out);
+    let v = design_json("0.1487", &["--ra-re-range", "30,100"]);
     let lo = v["ra_re_min"].as_f64().unwrap();
     assert!((lo - 40.03).abs() < 0.01, "{lo}");
     assert!(v["ra_re_max"].is_null());

@@ -9,11 +9,9 @@
 //! `t ∈ [0, 7]`, `ν ∈ [0, 2π]`, `λ_i ∈ [−10, 10]`, `A ∈ [1e-4, 5e-3]`, `μ = 1`,
 //! `Ω⊕ = 0.0113`.
 
-use std::cell::Cell;
-
 use num_dual::{Dual64, HyperDual64};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use proptest::test_runner::TestCaseError;
 use smartdust::model::{rates, Dynamics};
 use smartdust::ocp::generated::{exact, paper};
 
@@ -114,27 +112,9 @@ fn cases() -> impl Strategy<Value = Case> {
         })
 }
 
-/// Runs `check` on random cases and prints the largest error ratio it reported.
+/// Runs `check` on the random cases and prints the largest error it reported.
 fn run(name: &str, check: impl Fn(&Case) -> Result<f64, TestCaseError>) {
-    let worst = Cell::new(0.0f64);
-    // A fixed seed: the same 512 states on every run, so that CI cannot be unlucky.
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: CASES,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
-    );
-    let result = runner.run(&cases(), |c| {
-        let e = check(&c)?;
-        worst.set(worst.get().max(e));
-        Ok(())
-    });
-    if let Err(e) = result {
-        panic!("{name}: {e}");
-    }
-    eprintln!("{name}: max relative error {:.3e}", worst.get());
+    crate::property::run_fixed_seed(name, CASES, cases(), check);
 }
 
 /// Relative error `|got − want| / max(|want|, floor)`, failing above `rtol`.
@@ -339,13 +319,11 @@ fn steps(c: &Case) -> [f64; 5] {
 /// `ω̇ ∝ A/e`.)
 fn central<const N: usize>(c: &Case, v: usize, g: impl Fn(&Case) -> [f64; N]) -> [f64; N] {
     let d = |h: f64| -> [f64; N] {
-        let at = |k: f64| {
+        crate::property::central4(h, |k| {
             let mut q = c.vars();
             q[v] += k * h;
             g(&c.with_vars(q))
-        };
-        let (p2, p1, m1, m2) = (at(2.0), at(1.0), at(-1.0), at(-2.0));
-        std::array::from_fn(|i| (-p2[i] + 8.0 * p1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * h))
+        })
     };
     let h = steps(c)[v];
     let (coarse, fine) = (d(h), d(0.5 * h));

@@ -19,7 +19,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use num_dual::{Dual64, DualNum, HyperDual64};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use proptest::test_runner::TestCaseError;
 use smartdust::model::{rates, rates_rt, sun_pointing_components, Dynamics};
 use smartdust::ocp::generated;
 use smartdust::ocp::steered_generated::{exact, paper};
@@ -135,25 +135,7 @@ fn run_with<T: std::fmt::Debug>(
     strategy: impl Strategy<Value = T>,
     check: impl Fn(&T) -> Result<f64, TestCaseError>,
 ) {
-    let worst = Cell::new(0.0f64);
-    // A fixed seed: the same states on every run.
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: CASES,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
-    );
-    let result = runner.run(&strategy, |c| {
-        let e = check(&c)?;
-        worst.set(worst.get().max(e));
-        Ok(())
-    });
-    if let Err(e) = result {
-        panic!("{name}: {e}");
-    }
-    eprintln!("{name}: max error {:.3e}", worst.get());
+    crate::property::run_fixed_seed(name, CASES, strategy, check);
 }
 
 fn run(name: &str, check: impl Fn(&Case) -> Result<f64, TestCaseError>) {
@@ -369,13 +351,11 @@ fn steps(c: &Case) -> [f64; 6] {
 /// `∂g/∂var_v` by fourth-order central differences.
 fn central<const N: usize>(c: &Case, v: usize, g: impl Fn(&Case) -> [f64; N]) -> [f64; N] {
     let h = steps(c)[v];
-    let at = |k: f64| {
+    crate::property::central4(h, |k| {
         let mut q = c.vars();
         q[v] += k * h;
         g(&c.with_vars(q))
-    };
-    let (p2, p1, m1, m2) = (at(2.0), at(1.0), at(-1.0), at(-2.0));
-    std::array::from_fn(|i| (-p2[i] + 8.0 * p1[i] - 8.0 * m1[i] + m2[i]) / (12.0 * h))
+    })
 }
 
 /// Compares `got[i] = ∂g_i/∂var_v` with central differences of `g`, with the rounding
