@@ -62,3 +62,33 @@ pub enum Error {
     #[error("{0}")]
     Other(String),
 }
+
+impl CaseError {
+    /// The field (case key or command-line flag) at fault, when there is one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            CaseError::OutOfBounds { field, .. } | CaseError::Invalid { field, .. } => Some(field),
+            CaseError::Io { .. } | CaseError::Parse { .. } => None,
+        }
+    }
+}
+
+impl Error {
+    /// The CLI's exit code for this error: 2 bad input, 4 integrator failure, 1 anything
+    /// else.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Case(_) => 2,
+            Error::Ode(_) => 4,
+            Error::Other(_) => 1,
+        }
+    }
+
+    /// The input field at fault, when the error is an input error naming one.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::Case(c) => c.field(),
+            _ => None,
+        }
+    }
+}

@@ -12,6 +12,7 @@ pub mod ode;
 pub mod plot;
 pub mod propagate;
 pub mod region;
+pub mod report;
 pub mod shoot;
 pub mod sweep;
 pub mod thrust;

@@ -1,0 +1,233 @@
+//! `smartdust region`: the admissible region S, and the on-time map inside it.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use smartdust::case::Case;
+use smartdust::propagate::Scaled;
+use smartdust::region::{self, OnTimeRow, RegionRow, RegionSetup};
+use smartdust::report::region::{RegionReport, SweepStatsReport};
+use smartdust::sweep::{self, Shard, SweepOptions};
+
+use crate::common::{place_figures, print_json, Failure};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Case file (TOML): orbit, constants, dynamics, tolerances; its SPSD is marked.
+    case: PathBuf,
+    #[arg(long, default_value_t = 1.0)]
+    n_min: f64,
+    #[arg(long, default_value_t = 2.0)]
+    n_max: f64,
+    /// Number of n values.
+    #[arg(long, default_value_t = 51)]
+    points: usize,
+    /// Region figure (Fig 6); a* /n figure (Fig 5) and the on-time map are written beside it.
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Boundary rows as CSV (resumable: rerun to continue an interrupted sweep).
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Also solve min on-time on a grid inside S and colour S by the on-time fraction.
+    #[arg(long)]
+    on_time_map: bool,
+    /// Grid size per axis of the on-time map.
+    #[arg(long, default_value_t = 21)]
+    map_points: usize,
+    /// On-time map cells as CSV (resumable).
+    #[arg(long)]
+    map_csv: Option<PathBuf>,
+    /// Evaluate only shard i of N (0 ≤ i < N); join shard CSVs with `smartdust merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar on stderr.
+    #[arg(long)]
+    quiet: bool,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: Args) -> Result<(), Failure> {
+    let case = Case::from_path(&a.case)?;
+    let ns = region::n_grid(a.n_min, a.n_max, a.points)?;
+    let cells = if a.on_time_map {
+        region::on_time_grid(a.n_min, a.n_max, a.map_points)?
+    } else {
+        Vec::new()
+    };
+    let shard: Option<Shard> = match &a.shard {
+        Some(s) => Some(
+            s.parse()
+                .map_err(|e: sweep::SweepError| Failure::new(2, e.to_string()))?,
+        ),
+        None => None,
+    };
+    if let Some(0) = a.threads {
+        return Err(smartdust::error::CaseError::bounds("--threads", 0.0, ">= 1").into());
+    }
+    let start = Instant::now();
+    let setup = RegionSetup::new(&case)?;
+    let opts = |csv: &Option<PathBuf>| SweepOptions {
+        shard,
+        out_csv: csv.clone(),
+        progress: !a.quiet,
+        threads: a.threads,
+    };
+    let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
+        setup
+            .boundary_row(n)
+            .unwrap_or_else(|_| RegionRow::failed(n))
+    })?;
+    let map = if a.on_time_map {
+        // One continuation chain per n, downward in a_pmin (see region.rs).
+        sweep::run_chains(
+            &cells,
+            a.map_points,
+            &opts(&a.map_csv),
+            |_, &(n, f), prev| {
+                setup
+                    .on_time_cell(n, f, prev)
+                    .unwrap_or_else(|_| OnTimeRow::failed(n, f))
+            },
+        )?
+    } else {
+        Vec::new()
+    };
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let units = Scaled::from_case(&case).units;
+    let a_star_mm = units.accel_to_mm_s2(setup.a_star);
+    let all_converged = rows.iter().all(|(_, r)| r.min_converged && r.max_converged)
+        && map.iter().all(|(_, c)| c.converged);
+    if let Some(png) = &a.png {
+        if shard.is_some() {
+            eprintln!("note: --png skipped for a shard (plot the merged CSV's sweep unsharded)");
+        } else {
+            draw(&case, png, &rows, &map, a.on_time_map)?;
+        }
+    }
+    if a.json {
+        let stats = SweepStatsReport {
+            solves: 2 * rows.len() + map.len() + 2,
+            rhs_evals: rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
+                + map.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
+            wall_ms,
+        };
+        print_json(&RegionReport::new(
+            &case,
+            a_star_mm,
+            a.shard.clone(),
+            &rows,
+            &map,
+            stats,
+        ))?;
+    } else {
+        print_table(&case, a_star_mm, &rows, &map, a.on_time_map, wall_ms);
+    }
+    if all_converged {
+        Ok(())
+    } else {
+        Err(Failure::reported(
+            3,
+            "some region points did not converge (see converged = false rows)",
+        ))
+    }
+}
+
+fn draw(
+    case: &Case,
+    png: &std::path::Path,
+    rows: &[(usize, RegionRow)],
+    map: &[(usize, OnTimeRow)],
+    on_time_map: bool,
+) -> Result<(), Failure> {
+    let curves = smartdust::plot::RegionCurves {
+        n: rows.iter().map(|(_, r)| r.n).collect(),
+        a_min_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_min_mm_s2).collect(),
+        a_max_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_max_mm_s2).collect(),
+        a_min_eq41_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_min_eq41_mm_s2).collect(),
+        a_max_eq39_mm_s2: rows.iter().map(|(_, r)| r.a_pmin_max_eq39_mm_s2).collect(),
+        case_point: case
+            .thrust
+            .a_pmin_mm_s2
+            .map(|ap| (case.thrust.n, ap, case.name.clone())),
+        title: format!(
+            "{} (a0 = {:.2} R⊕, e0 = {:.4}, {})",
+            case.name,
+            case.orbit.a0_km / case.constants.r_earth_km,
+            case.orbit.e0,
+            case.dynamics.name()
+        ),
+    };
+    let cells_plot: Vec<smartdust::plot::OnTimeCell> = map
+        .iter()
+        .map(|(_, c)| smartdust::plot::OnTimeCell {
+            n: c.n,
+            a_pmin_mm_s2: c.a_pmin_mm_s2,
+            on_fraction: c.converged.then_some(c.on_fraction),
+            n_arcs: c.n_arcs,
+        })
+        .collect();
+    let written = place_figures(png, "region.png", |dir| {
+        smartdust::plot::region_figures(&curves, on_time_map.then_some(cells_plot.as_slice()), dir)
+    })?;
+    for w in written {
+        eprintln!("wrote {}", w.display());
+    }
+    Ok(())
+}
+
+fn print_table(
+    case: &Case,
+    a_star_mm: f64,
+    rows: &[(usize, RegionRow)],
+    map: &[(usize, OnTimeRow)],
+    on_time_map: bool,
+    wall_ms: f64,
+) {
+    println!(
+        "smartdust region — {} ({} dynamics, rtol {:e}); a* = {:.9} mm/s² (n-independent)",
+        case.name,
+        case.dynamics.name(),
+        case.solver.rtol,
+        a_star_mm
+    );
+    println!(
+        "{:>8} {:>16} {:>16} {:>16} {:>16} {:>10}",
+        "n", "a_min [mm/s²]", "eq41 [mm/s²]", "a_max [mm/s²]", "eq39 [mm/s²]", "converged"
+    );
+    for (_, r) in rows {
+        println!(
+            "{:>8.4} {:>16.9} {:>16.9} {:>16.9} {:>16.9} {:>10}",
+            r.n,
+            r.a_pmin_min_mm_s2,
+            r.a_pmin_min_eq41_mm_s2,
+            r.a_pmin_max_mm_s2,
+            r.a_pmin_max_eq39_mm_s2,
+            r.min_converged && r.max_converged
+        );
+    }
+    if on_time_map {
+        let ok = map.iter().filter(|(_, c)| c.converged).count();
+        let arcs: std::collections::BTreeMap<usize, usize> =
+            map.iter().fold(Default::default(), |mut m, (_, c)| {
+                *m.entry(c.n_arcs).or_insert(0) += 1;
+                m
+            });
+        let starts: std::collections::BTreeMap<&str, usize> =
+            map.iter().fold(Default::default(), |mut m, (_, c)| {
+                *m.entry(c.start.as_str()).or_insert(0) += 1;
+                m
+            });
+        println!(
+            "on-time map: {} cells, {} converged; cells by number of on-arcs: {:?}; by start: {:?}",
+            map.len(),
+            ok,
+            arcs,
+            starts
+        );
+    }
+    println!("wall time {:.1} ms", wall_ms);
+}
