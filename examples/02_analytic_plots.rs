@@ -5,11 +5,12 @@
 
 use std::path::Path;
 
-use smartdust::analytic::{report, AnalyticCase, PhysicalConstants};
+use smartdust::analytic::{report, AnalyticCase};
+use smartdust::case::Constants;
 use smartdust::plot::analytic_figures;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let r = report(&PhysicalConstants::default(), &AnalyticCase::default())?;
+    let r = report(&Constants::default(), &AnalyticCase::default())?;
     println!("a0 = {} R_E, e0 = {:.6}", r.a0_re, r.e0);
     println!(
         "G(e0): exact {:.15}, quadrature {:.15}, fit {:.6}",

@@ -31,7 +31,8 @@ use std::f64::consts::PI;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::constants::{DAY_S, MU_EARTH_KM3_S2, OMEGA_SUN_DEG_DAY, R_EARTH_KM};
+use crate::case::Constants;
+use crate::constants::DAY_S;
 
 /// Why an analytic evaluation was refused or did not converge.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -871,37 +872,6 @@ pub fn delta_t_sp_days(
 // Report
 // ---------------------------------------------------------------------------------------
 
-/// Physical constants used by [`report`]; `Default` is [`crate::constants`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PhysicalConstants {
-    /// R⊕, km.
-    pub r_earth_km: f64,
-    /// μ⊕, km³/s².
-    pub mu_km3_s2: f64,
-    /// Ω⊕, deg/day.
-    pub omega_sun_deg_day: f64,
-    /// Length of a day, s.
-    pub day_s: f64,
-}
-
-impl Default for PhysicalConstants {
-    fn default() -> Self {
-        Self {
-            r_earth_km: R_EARTH_KM,
-            mu_km3_s2: MU_EARTH_KM3_S2,
-            omega_sun_deg_day: OMEGA_SUN_DEG_DAY,
-            day_s: DAY_S,
-        }
-    }
-}
-
-impl PhysicalConstants {
-    /// Ω⊕ in rad/s.
-    pub fn omega_sun_rad_s(&self) -> f64 {
-        self.omega_sun_deg_day.to_radians() / self.day_s
-    }
-}
-
 /// The orbit and the sweeps of the Section 3 report; `Default` is the paper's nominal
 /// case: r_p = 11 R⊕, r_a = 23 R⊕ (a0 = 17 R⊕, e0 = 12/34), n = 1.8, r* = 15 R⊕, G on
 /// e0 ∈ [0, 0.9], r_a ∈ [22, 30] R⊕ (Figs 10–13).
@@ -998,7 +968,7 @@ pub struct RaRow {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalyticReport {
     /// Constants used.
-    pub constants: PhysicalConstants,
+    pub constants: Constants,
     /// Orbit and sweep settings used.
     pub case: AnalyticCase,
     /// Semimajor axis, km.
@@ -1045,10 +1015,11 @@ pub struct AnalyticReport {
     pub a_pmin_min_eq41_mm_s2: f64,
     /// Eq. (41), fitted G, mm/s².
     pub a_pmin_min_eq41_fit_mm_s2: f64,
-    /// The paper's printed value of (39) for the nominal orbit, mm/s².
-    pub paper_a_pmin_max_eq39_mm_s2: f64,
-    /// The paper's numerical optimum a* (Fig. 6), mm/s², for comparison.
-    pub paper_a_star_numerical_mm_s2: f64,
+    /// The paper's printed value of (39), mm/s²: only for the paper's nominal orbit
+    /// (11 × 23 R⊕ with the default constants), `None` for any other.
+    pub paper_a_pmin_max_eq39_mm_s2: Option<f64>,
+    /// The paper's numerical optimum a* (Fig. 6), mm/s², under the same condition.
+    pub paper_a_star_numerical_mm_s2: Option<f64>,
     /// Eq. (43), days.
     pub delta_t_sp_days: f64,
     /// The whole scientific-phase result (ν*, E*, regime, period).
@@ -1070,15 +1041,13 @@ pub struct AnalyticReport {
 ///
 /// # Example
 /// ```
-/// use smartdust::analytic::{report, AnalyticCase, PhysicalConstants};
-/// let r = report(&PhysicalConstants::default(), &AnalyticCase::default()).unwrap();
+/// use smartdust::analytic::{report, AnalyticCase};
+/// use smartdust::case::Constants;
+/// let r = report(&Constants::default(), &AnalyticCase::default()).unwrap();
 /// assert!(!r.g_fit_paper_claim_holds);
 /// assert!((r.a_pmin_max_eq39_mm_s2 - 0.096).abs() < 5e-4);
 /// ```
-pub fn report(
-    consts: &PhysicalConstants,
-    case: &AnalyticCase,
-) -> Result<AnalyticReport, AnalyticError> {
+pub fn report(consts: &Constants, case: &AnalyticCase) -> Result<AnalyticReport, AnalyticError> {
     check_positive("r_earth_km", consts.r_earth_km)?;
     check_positive("mu_km3_s2", consts.mu_km3_s2)?;
     check_positive("day_s", consts.day_s)?;
@@ -1100,6 +1069,8 @@ pub fn report(
     let tol = case.quadrature_rel_tol;
 
     let (a0_re, e0) = a0_e0_from_rp_ra(case.rp_re, case.ra_re)?;
+    // The paper's printed numbers belong to its nominal orbit and constants only.
+    let paper_orbit = case.rp_re == 11.0 && case.ra_re == 23.0 && *consts == Constants::default();
     let a0_km = a0_re * re;
     let q = g_quadrature(e0, tol)?;
     let scan = g_fit_error_scan(0.0, case.g_table_e0_max, case.fit_scan_points)?;
@@ -1170,8 +1141,8 @@ pub fn report(
         a_pmin_max_eq39_fit_mm_s2: a_pmin_max_eq39_fit(a0_km, e0, mu, om)?,
         a_pmin_min_eq41_mm_s2: a_pmin_min_eq41(a0_km, e0, mu, om, case.n)?,
         a_pmin_min_eq41_fit_mm_s2: a_pmin_min_eq41_fit(a0_km, e0, mu, om, case.n)?,
-        paper_a_pmin_max_eq39_mm_s2: 0.096,
-        paper_a_star_numerical_mm_s2: 0.0974,
+        paper_a_pmin_max_eq39_mm_s2: paper_orbit.then_some(0.096),
+        paper_a_star_numerical_mm_s2: paper_orbit.then_some(0.0974),
         delta_t_sp_days: phase.delta_t_days,
         scientific_phase: phase,
         nu_star_deg: phase.nu_star_rad.to_degrees(),

@@ -30,7 +30,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use crate::constants;
-use crate::error::CaseError;
+use crate::error::{CaseError, Shown};
 use crate::model::Dynamics;
 
 #[derive(Debug, Deserialize)]
@@ -318,11 +318,31 @@ fn positive(field: &str, v: f64) -> Result<f64, CaseError> {
 
 impl Case {
     /// Reads and validates a case file.
+    ///
+    /// At most [`MAX_CASE_FILE_BYTES`] are read (a case is a few hundred bytes; this stops
+    /// `/dev/zero` or a mistyped data file from being read without end).
     pub fn from_path(path: &Path) -> Result<Case, CaseError> {
-        let label = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
+        use std::io::Read;
+        let label = escape_controls(&path.display().to_string());
+        let io = |what: String| CaseError::Io {
             path: label.clone(),
-            what: e.to_string(),
+            what,
+        };
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_CASE_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
+            return Err(io(format!(
+                "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            io(format!(
+                "not UTF-8 text (byte {})",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
         Self::from_toml_str(&text, &label)
     }
@@ -337,10 +357,15 @@ impl Case {
         let constants = validate_constants(raw.constants)?;
         let orbit = validate_orbit(&raw.orbit, &constants)?;
         let (model, thrust) = validate_thrust(&raw.thrust)?;
+        // No default: which problem is solved must be said, not guessed.
         let problem = match raw.problem {
             Some(p) => ProblemKind::parse(&p.kind)?,
-            None if matches!(model, ThrustKind::Spsd) => ProblemKind::MinOnTime,
-            None => ProblemKind::MinAC,
+            None => {
+                return Err(CaseError::invalid(
+                    "problem.kind",
+                    "missing: add a [problem] section with kind = min_a_pmin, max_a_pmin, min_on_time or min_a_c",
+                ))
+            }
         };
         check_problem_for_model(&model, problem)?;
         let dynamics = match raw.model.as_ref().map(|m| m.dynamics.as_str()) {
@@ -356,12 +381,13 @@ impl Case {
         let solver = validate_solver(raw.solver)?;
         if problem == ProblemKind::MinOnTime && thrust.a_pmin_mm_s2.is_none() {
             return Err(CaseError::invalid(
-                "thrust.a_pmin_mm_s2",
+                acceleration_field(&model),
                 "missing: required for problem.kind = min_on_time",
             ));
         }
         Ok(Case {
-            name: raw.name.unwrap_or_else(|| label.to_string()),
+            // Shown on terminals and in figure titles: no raw control characters.
+            name: escape_controls(raw.name.as_deref().unwrap_or(label)),
             orbit,
             model,
             thrust,
@@ -380,14 +406,79 @@ impl Case {
     /// `a_pmin` in mm/s², or an error naming the field when the case omits it.
     /// The field is named as the case's model spells it (`a_c_mm_s2` for sails).
     pub fn a_pmin_mm_s2(&self) -> Result<f64, CaseError> {
-        let field = match self.model {
-            ThrustKind::Spsd => "thrust.a_pmin_mm_s2",
-            _ => "thrust.a_c_mm_s2",
-        };
-        self.thrust
-            .a_pmin_mm_s2
-            .ok_or_else(|| CaseError::invalid(field, "missing: required for this command"))
+        self.thrust.a_pmin_mm_s2.ok_or_else(|| {
+            CaseError::invalid(
+                acceleration_field(&self.model),
+                "missing: required for this command",
+            )
+        })
     }
+}
+
+/// The largest case file [`Case::from_path`] reads, in bytes (1 MiB).
+pub const MAX_CASE_FILE_BYTES: u64 = 1 << 20;
+
+/// Bounds on the physical inputs of a case: wide enough for any planet-centred orbit,
+/// narrow enough that `a0³/μ`, the canonical units and Ω⊕ stay finite and nonzero.
+pub mod bounds {
+    /// Body radius (`constants.r_earth_km`), km.
+    pub const R_EARTH_KM: [f64; 2] = [1.0, 1e6];
+    /// Gravitational parameter (`constants.mu_km3_s2`), km³/s².
+    pub const MU_KM3_S2: [f64; 2] = [1.0, 1e12];
+    /// Length of a day (`constants.day_s`), s.
+    pub const DAY_S: [f64; 2] = [1.0, 1e8];
+    /// Radii given in body radii (`orbit.rp_re`, `orbit.ra_re`, `orbit.a0_re`).
+    pub const RADIUS_RE_MAX: f64 = 1e4;
+    /// Semimajor axis in km (`orbit.a0_km`, and any orbit after conversion).
+    pub const A0_KM_MAX: f64 = 1e9;
+    /// Accelerations (`thrust.a_pmin_mm_s2`, `thrust.a_c_mm_s2`), mm/s².
+    pub const ACCEL_MM_S2_MAX: f64 = 1e6;
+}
+
+/// The key holding the acceleration of a case's thrust model (`a_c_mm_s2` for sails).
+fn acceleration_field(model: &ThrustKind) -> &'static str {
+    match model {
+        ThrustKind::Spsd => "thrust.a_pmin_mm_s2",
+        _ => "thrust.a_c_mm_s2",
+    }
+}
+
+/// `s` with every control character replaced by its escape (`\u{1b}`), so a case name
+/// cannot move the cursor or recolour a terminal.
+pub fn escape_controls(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+fn in_range(field: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<f64, CaseError> {
+    if finite(field, v)? >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(CaseError::bounds(
+            field,
+            v,
+            format!("in [{}, {}]", Shown(lo), Shown(hi)),
+        ))
+    }
+}
+
+fn radius_re(field: &str, v: f64) -> Result<f64, CaseError> {
+    positive(field, v)?;
+    if v > bounds::RADIUS_RE_MAX {
+        return Err(CaseError::bounds(
+            field,
+            v,
+            format!("> 0 and <= {}", Shown(bounds::RADIUS_RE_MAX)),
+        ));
+    }
+    Ok(v)
 }
 
 /// Canonical units of one design orbit.
@@ -428,10 +519,10 @@ fn validate_constants(raw: Option<RawConstants>) -> Result<Constants, CaseError>
     let mut c = Constants::default();
     if let Some(r) = raw {
         if let Some(v) = r.r_earth_km {
-            c.r_earth_km = positive("constants.r_earth_km", v)?;
+            c.r_earth_km = in_range("constants.r_earth_km", v, bounds::R_EARTH_KM)?;
         }
         if let Some(v) = r.mu_km3_s2 {
-            c.mu_km3_s2 = positive("constants.mu_km3_s2", v)?;
+            c.mu_km3_s2 = in_range("constants.mu_km3_s2", v, bounds::MU_KM3_S2)?;
         }
         if let Some(v) = r.omega_sun_deg_day {
             c.omega_sun_deg_day = finite("constants.omega_sun_deg_day", v)?;
@@ -444,7 +535,7 @@ fn validate_constants(raw: Option<RawConstants>) -> Result<Constants, CaseError>
             }
         }
         if let Some(v) = r.day_s {
-            c.day_s = positive("constants.day_s", v)?;
+            c.day_s = in_range("constants.day_s", v, bounds::DAY_S)?;
         }
     }
     Ok(c)
@@ -463,6 +554,14 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
             "give exactly one pair: rp_re+ra_re, a0_re+e0, or a0_km+e0",
         ));
     }
+    // The key the orbit's size came from, named when the orbit is too large.
+    let size_field = if pairs[0] {
+        "orbit.ra_re"
+    } else if pairs[1] {
+        "orbit.a0_re"
+    } else {
+        "orbit.a0_km"
+    };
     let orbit = if pairs[0] {
         if o.e0.is_some() {
             return Err(CaseError::invalid(
@@ -470,12 +569,12 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
                 "not allowed with rp_re+ra_re (exactly one orbit pair)",
             ));
         }
-        let rp = positive(
+        let rp = radius_re(
             "orbit.rp_re",
             o.rp_re
                 .ok_or_else(|| CaseError::invalid("orbit.rp_re", "missing: needed with ra_re"))?,
         )?;
-        let ra = positive(
+        let ra = radius_re(
             "orbit.ra_re",
             o.ra_re
                 .ok_or_else(|| CaseError::invalid("orbit.ra_re", "missing: needed with rp_re"))?,
@@ -484,7 +583,7 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
             return Err(CaseError::bounds(
                 "orbit.ra_re",
                 ra,
-                format!("> orbit.rp_re = {rp} (e0 must lie in (0, 1))"),
+                format!("> orbit.rp_re = {} (e0 must lie in (0, 1))", Shown(rp)),
             ));
         }
         Orbit {
@@ -493,7 +592,7 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
         }
     } else {
         let a0_km = if let Some(a) = o.a0_re {
-            positive("orbit.a0_re", a)? * c.r_earth_km
+            radius_re("orbit.a0_re", a)? * c.r_earth_km
         } else {
             positive("orbit.a0_km", o.a0_km.unwrap_or(f64::NAN))?
         };
@@ -506,12 +605,32 @@ fn validate_orbit(o: &RawOrbit, c: &Constants) -> Result<Orbit, CaseError> {
         }
         Orbit { a0_km, e0 }
     };
+    if orbit.a0_km > bounds::A0_KM_MAX {
+        return Err(CaseError::bounds(
+            size_field,
+            [o.ra_re, o.a0_re, o.a0_km]
+                .into_iter()
+                .flatten()
+                .next()
+                .unwrap_or(orbit.a0_km),
+            if size_field == "orbit.a0_km" {
+                format!("<= {} km", Shown(bounds::A0_KM_MAX))
+            } else {
+                format!(
+                    "such that a0 <= {} km (a0 = {} km with constants.r_earth_km = {})",
+                    Shown(bounds::A0_KM_MAX),
+                    Shown(orbit.a0_km),
+                    Shown(c.r_earth_km)
+                )
+            },
+        ));
+    }
     let rp_km = orbit.a0_km * (1.0 - orbit.e0);
     if rp_km <= c.r_earth_km {
         return Err(CaseError::bounds(
             "orbit perigee radius (km)",
             rp_km,
-            format!("> R⊕ = {} km", c.r_earth_km),
+            format!("> R⊕ = {} km", Shown(c.r_earth_km)),
         ));
     }
     Ok(orbit)
@@ -527,8 +646,20 @@ fn not_allowed(field: &str, v: Option<f64>, model: &str) -> Result<(), CaseError
     }
 }
 
+/// An optional acceleration in mm/s²: `> 0` and at most [`bounds::ACCEL_MM_S2_MAX`].
 fn optional_positive(field: &str, v: Option<f64>) -> Result<Option<f64>, CaseError> {
-    v.map(|a| positive(field, a)).transpose()
+    v.map(|a| {
+        positive(field, a)?;
+        if a > bounds::ACCEL_MM_S2_MAX {
+            return Err(CaseError::bounds(
+                field,
+                a,
+                format!("> 0 and <= {}", Shown(bounds::ACCEL_MM_S2_MAX)),
+            ));
+        }
+        Ok(a)
+    })
+    .transpose()
 }
 
 fn validate_thrust(t: &RawThrust) -> Result<(ThrustKind, SpsdThrust), CaseError> {

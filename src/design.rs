@@ -9,8 +9,11 @@
 //! solved TPBVPs, and reported with the scientific-phase time `Δt_sp` of eqs (43)–(45).
 
 use crate::analytic;
+use std::cell::Cell;
+
+use crate::case::bounds::{ACCEL_MM_S2_MAX, RADIUS_RE_MAX};
 use crate::case::{Case, Orbit, ProblemKind};
-use crate::error::{CaseError, Error};
+use crate::error::{kind_of_exit_code, CaseError, Error, Shown};
 use crate::shoot::{self, SolveOptions, Status};
 
 /// Beyond this apogee (lunar distance, ≈ 60.3 R⊕) lunisolar gravity is no longer
@@ -41,8 +44,11 @@ pub struct DesignEnd {
     pub a_star_mm_s2: Option<f64>,
     /// `Δt_sp` at the end, days.
     pub delta_t_sp_days: Option<f64>,
-    /// TPBVP solves used to locate it.
+    /// TPBVP solves used to locate it (the scan's included).
     pub solves: usize,
+    /// `integrator_failure` or `not_converged` when the end is missing because a
+    /// computation failed (not merely because it lies outside the range).
+    pub error_kind: Option<&'static str>,
 }
 
 /// The answer.
@@ -57,7 +63,34 @@ pub struct Design {
     pub upper: DesignEnd,
     /// `(r_a, a*)` samples of the scan, R⊕ and mm/s².
     pub scan: Vec<[f64; 2]>,
+    /// Every TPBVP solve attempted (scan and both refinements, failed ones included).
+    pub solves: usize,
 }
+
+impl Design {
+    /// The exit code the failure of an end calls for: 4 for an integrator failure, 3 for
+    /// a refinement that did not converge, `None` when both ends are answered.
+    pub fn failure_exit_code(&self) -> Option<u8> {
+        let kinds = [self.lower.error_kind, self.upper.error_kind];
+        if kinds.contains(&Some("integrator_failure")) {
+            Some(4)
+        } else if kinds.iter().any(Option::is_some) {
+            Some(3)
+        } else {
+            None
+        }
+    }
+}
+
+/// Illinois stops when `|a*(r_a) − target| ≤ F_TOL_REL_EARLY · target`; the end is
+/// accepted when `|a*(r_a) − target| ≤ F_TOL_REL · target` (a* is a TPBVP optimum,
+/// computed to about 1e-11 – 1e-10 relative: the search may stop on a bracket narrower than
+/// 1e-9 r_a with |f| at that noise level).
+const F_TOL_REL_EARLY: f64 = 1e-12;
+/// See [`F_TOL_REL_EARLY`].
+pub const F_TOL_REL: f64 = 1e-9;
+/// Illinois iterations per end.
+pub const MAX_ILLINOIS_ITERATIONS: usize = 60;
 
 /// Validates a query, naming the flag and the bound.
 pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
@@ -73,8 +106,12 @@ pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
         return Err(CaseError::bounds("--n", q.n, "in [1, 2]"));
     }
     fin("--a-pmin-mm-s2", q.a_pmin_mm_s2)?;
-    if q.a_pmin_mm_s2 <= 0.0 {
-        return Err(CaseError::bounds("--a-pmin-mm-s2", q.a_pmin_mm_s2, "> 0"));
+    if !(q.a_pmin_mm_s2 > 0.0 && q.a_pmin_mm_s2 <= ACCEL_MM_S2_MAX) {
+        return Err(CaseError::bounds(
+            "--a-pmin-mm-s2",
+            q.a_pmin_mm_s2,
+            format!("> 0 and <= {}", Shown(ACCEL_MM_S2_MAX)),
+        ));
     }
     fin("--rp-re", q.rp_re)?;
     if q.rp_re <= 1.0 {
@@ -85,25 +122,43 @@ pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
         ));
     }
     let [lo, hi] = q.ra_re_range;
+    if q.rp_re > RADIUS_RE_MAX {
+        return Err(CaseError::bounds(
+            "--rp-re",
+            q.rp_re,
+            format!("> 1 and <= {}", Shown(RADIUS_RE_MAX)),
+        ));
+    }
     fin("--ra-re-range", lo)?;
     fin("--ra-re-range", hi)?;
     if lo <= q.rp_re * 1.0001 {
         return Err(CaseError::bounds(
             "--ra-re-range (low end)",
             lo,
-            format!("> --rp-re = {} (e0 must be > 0)", q.rp_re),
+            format!("> --rp-re = {} (e0 must be > 0)", Shown(q.rp_re)),
         ));
     }
     if hi <= lo {
         return Err(CaseError::bounds(
             "--ra-re-range (high end)",
             hi,
-            format!("> low end {lo}"),
+            format!("> low end {}", Shown(lo)),
+        ));
+    }
+    if hi > RADIUS_RE_MAX {
+        return Err(CaseError::bounds(
+            "--ra-re-range (high end)",
+            hi,
+            format!("<= {} R⊕", Shown(RADIUS_RE_MAX)),
         ));
     }
     fin("--r-star-re", q.r_star_re)?;
-    if q.r_star_re <= 0.0 {
-        return Err(CaseError::bounds("--r-star-re", q.r_star_re, "> 0"));
+    if !(q.r_star_re > 0.0 && q.r_star_re <= RADIUS_RE_MAX) {
+        return Err(CaseError::bounds(
+            "--r-star-re",
+            q.r_star_re,
+            format!("> 0 and <= {}", Shown(RADIUS_RE_MAX)),
+        ));
     }
     Ok(())
 }
@@ -131,17 +186,23 @@ fn a_star_mm_s2(base: &Case, rp_re: f64, ra_re: f64, n: f64) -> Result<f64, Erro
 pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
     validate(q)?;
     let [lo, hi] = q.ra_re_range;
+    // Every solve attempted, failed ones included.
+    let solves = Cell::new(0_usize);
+    let a_star_mm_s2 = |base: &Case, rp_re: f64, ra_re: f64, n: f64| {
+        solves.set(solves.get() + 1);
+        a_star_mm_s2(base, rp_re, ra_re, n)
+    };
     let n_scan = 9;
     let mut scan = Vec::with_capacity(n_scan);
     // Where the scan had to stop: a TPBVP that did not converge (far out, typically).
-    let mut stopped: Option<String> = None;
+    let mut stopped: Option<(String, u8)> = None;
     for i in 0..n_scan {
         // Geometric spacing: a* varies fastest near r_p.
         let ra = lo * (hi / lo).powf(i as f64 / (n_scan - 1) as f64);
         match a_star_mm_s2(base, q.rp_re, ra, q.n) {
             Ok(a) => scan.push([ra, a]),
             Err(e) => {
-                stopped = Some(e.to_string());
+                stopped = Some((e.to_string(), e.exit_code()));
                 break;
             }
         }
@@ -149,16 +210,20 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
     if scan.is_empty() {
         return Err(Error::Other(format!(
             "no apogee of the searched range could be solved: {}",
-            stopped.unwrap_or_default()
+            stopped.map(|s| s.0).unwrap_or_default()
         )));
     }
     let scanned_to = scan.last().map_or(lo, |p| p[0]);
-    let null_end = |reason: String, solves: usize| DesignEnd {
+    // The scan's integrator failure is a failure; a TPBVP that stops converging far out
+    // only ends the search (the model is not credible there anyway).
+    let failure_kind = |code: u8| (code == 4).then_some(kind_of_exit_code(code));
+    let null_end = |reason: String, solves: usize, error_kind: Option<&'static str>| DesignEnd {
         ra_re: None,
         reason: Some(reason),
         a_star_mm_s2: None,
         delta_t_sp_days: None,
         solves,
+        error_kind,
     };
     let re = base.constants.r_earth_km;
     let mu = base.constants.mu_km3_s2;
@@ -171,11 +236,13 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
             .windows(2)
             .position(|w| (w[0][1] - target) * (w[1][1] - target) <= 0.0);
         let Some(k) = k else {
+            let mut kind = None;
             let reason = if scan[0][1] > target {
                 format!(
                     "a* > {target:.6} mm/s² already at r_a = {lo} R⊕: the {which} end lies below the searched range"
                 )
-            } else if let Some(why) = &stopped {
+            } else if let Some((why, code)) = &stopped {
+                kind = failure_kind(*code);
                 let moon = if scanned_to >= LUNAR_DISTANCE_RE {
                     format!(" (past lunar distance, {LUNAR_DISTANCE_RE} R⊕, the model is not credible anyway)")
                 } else {
@@ -193,13 +260,13 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
                     "a* < {target:.6} mm/s² up to r_a = {hi} R⊕: the {which} end lies above the searched range"
                 )
             };
-            return Ok(null_end(reason, solves));
+            return Ok(null_end(reason, solves, kind));
         };
         // Illinois on f(r_a) = a*(r_a) − target.
         let (mut x0, mut f0) = (scan[k][0], scan[k][1] - target);
         let (mut x1, mut f1) = (scan[k + 1][0], scan[k + 1][1] - target);
-        let mut side = 0;
-        for _ in 0..60 {
+        let mut iterations = 0;
+        for _ in 0..MAX_ILLINOIS_ITERATIONS {
             if f1 == 0.0 || (x1 - x0).abs() < 1e-9 * x1.abs() {
                 break;
             }
@@ -208,23 +275,31 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
                 Ok(a) => a - target,
                 Err(e) => {
                     let why = format!("refining the {which} end near r_a = {x:.3} R⊕: {e}");
-                    return Ok(null_end(why, solves + 1));
+                    let kind = kind_of_exit_code(e.exit_code().max(3));
+                    return Ok(null_end(why, solves + 1, Some(kind)));
                 }
             };
             solves += 1;
+            iterations += 1;
             if f * f1 < 0.0 {
                 (x0, f0) = (x1, f1);
-                side = 0;
             } else {
-                side += 1;
-                if side >= 1 {
-                    f0 *= 0.5;
-                }
+                // The same end is kept again: halve its value (the Illinois step).
+                f0 *= 0.5;
             }
             (x1, f1) = (x, f);
-            if f.abs() < 1e-12 * target {
+            if f.abs() < F_TOL_REL_EARLY * target {
                 break;
             }
+        }
+        if f1.abs() > F_TOL_REL * target {
+            let why = format!(
+                "the {which} end did not converge: |a* − {}| = {} mm/s² at r_a = {x1:.6} R⊕ after {iterations} Illinois iterations (tolerance {} mm/s²)",
+                Shown(target),
+                Shown(f1.abs()),
+                Shown(F_TOL_REL * target)
+            );
+            return Ok(null_end(why, solves, Some("not_converged")));
         }
         let beyond_moon = x1 > LUNAR_DISTANCE_RE;
         Ok(DesignEnd {
@@ -237,6 +312,7 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
             a_star_mm_s2: Some(f1 + target),
             delta_t_sp_days: dtsp(x1),
             solves,
+            error_kind: None,
         })
     };
     let lower = find(q.a_pmin_mm_s2, "lower")?;
@@ -250,5 +326,6 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
         lower,
         upper,
         scan,
+        solves: solves.get(),
     })
 }

@@ -22,8 +22,9 @@ pub enum CaseError {
 }
 
 /// A value as a user would write it: positional for ordinary magnitudes, scientific for
-/// very small or very large ones (`1e-20`, not twenty zeros).
-struct Shown(f64);
+/// very small or very large ones (`1e-20`, not twenty zeros). Use it for every number
+/// written into a message.
+pub struct Shown(pub f64);
 
 impl std::fmt::Display for Shown {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -90,5 +91,17 @@ impl Error {
             Error::Case(c) => c.field(),
             _ => None,
         }
+    }
+}
+
+/// The name of an exit code's class of failure (the `kind` of JSON error objects and of
+/// failed sweep rows).
+pub fn kind_of_exit_code(code: u8) -> &'static str {
+    match code {
+        2 => "bad_input",
+        3 => "not_converged",
+        4 => "integrator_failure",
+        5 => "file",
+        _ => "unexpected",
     }
 }

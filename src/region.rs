@@ -4,9 +4,17 @@
 //!
 //! `a*` does not depend on `n`, so it is computed once per orbit. Every point is an
 //! independent solve, so sweeps run in parallel, shard and resume (see [`crate::sweep`]).
-//! Boundary points are warm-started from one pilot solve at the case's `n`: for
-//! `τ ≡ const` the costates scale exactly as `1/n` (min a_pmin) or not at all (max a_pmin),
-//! which makes the pilot an excellent start for every `n`.
+//! Boundary points are warm-started from one pilot solve at the case's `n`, raised to
+//! [`PILOT_N_MIN`] = 1.2 when the case's `n` is below it: for `τ ≡ const` the costates
+//! scale exactly as `1/n` (min a_pmin) or not at all (max a_pmin), which makes the pilot
+//! an excellent start for every `n`. At `n = 1` τ has no effect and the min a_pmin solve
+//! returns the `τ ≡ 0` law (its costates are not the `τ ≡ 1` ones that scale), hence the
+//! floor.
+//!
+//! A point whose solve fails (an integrator failure, say) is kept as a row with the
+//! error's text, its kind and the work done before it ([`RegionRow::error`]); the sweep
+//! goes on. Sizes are bounded: at most [`MAX_POINTS`] values of `n` and a
+//! [`MAX_MAP_POINTS`]² on-time map.
 //!
 //! The on-time map is swept by continuation: one chain per `n`, from the top of
 //! `[a*/n, a*]` downward. Each cell is solved from the cold start, and, when that fails,
@@ -20,7 +28,14 @@
 
 use crate::analytic;
 use crate::case::{Case, ProblemKind};
-use crate::error::{CaseError, Error};
+use crate::error::{kind_of_exit_code, CaseError, Error};
+
+/// The pilot solve's `n` is `max(case n, PILOT_N_MIN)` (see the module doc).
+pub const PILOT_N_MIN: f64 = 1.2;
+/// Most values of `n` in one region sweep (`--points`): a step of 1e-3 on `[1, 2]`.
+pub const MAX_POINTS: usize = 1001;
+/// Most grid points per axis of the on-time map (`--map-points`): 101² = 10 201 solves.
+pub const MAX_MAP_POINTS: usize = 101;
 use crate::propagate::Scaled;
 use crate::shoot::{self, Fallback, Solution, SolveOptions, Status, WarmStart};
 
@@ -43,7 +58,14 @@ pub struct RegionRow {
     /// On-fraction of the optimal law at each boundary (1 and 0 when τ ≡ 1 / τ ≡ 0).
     pub min_on_fraction: f64,
     pub max_on_fraction: f64,
+    /// RHS evaluations of the solves that returned (a failed solve reports none).
     pub rhs_evals: usize,
+    /// TPBVP solves attempted for this row.
+    pub solves: usize,
+    /// `integrator_failure`, `bad_input` or `unexpected` when a solve failed (empty otherwise).
+    pub error_kind: Option<String>,
+    /// The failed solve's message, prefixed by which (`min a_pmin: …`).
+    pub error: Option<String>,
 }
 
 /// One cell of the on-time map inside `S`.
@@ -81,6 +103,12 @@ pub struct OnTimeRow {
     pub start: String,
     /// RHS evaluations of every attempt at this cell.
     pub rhs_evals: usize,
+    /// TPBVP solves attempted for this cell (cold and warm starts).
+    pub solves: usize,
+    /// `integrator_failure`, `bad_input` or `unexpected` when every attempt failed.
+    pub error_kind: Option<String>,
+    /// The last failed attempt's message.
+    pub error: Option<String>,
 }
 
 /// What a region sweep needs that does not change from point to point.
@@ -94,6 +122,9 @@ pub struct RegionSetup {
     pub pilot_min: WarmStart,
     pub pilot_max: WarmStart,
     pub pilot_n: f64,
+    /// Work of the two pilot solves.
+    pub pilot_rhs_evals: usize,
+    pub pilot_solves: usize,
     /// Analytic eq (39) for this orbit, mm/s².
     pub eq39_mm_s2: f64,
     /// Solve every boundary point from the cold start instead of the pilot's costates.
@@ -126,7 +157,7 @@ impl RegionSetup {
     /// Solves the pilot problems at the case's `n` and evaluates eq (39).
     pub fn new(case: &Case) -> Result<Self, Error> {
         let opts = SolveOptions::from_settings(&case.solver);
-        let n = case.thrust.n.max(1.2);
+        let n = case.thrust.n.max(PILOT_N_MIN);
         let pmin = shoot::solve_with(&with_problem(case, ProblemKind::MinAPmin, n), &opts)?;
         require_converged(&pmin, "min a_pmin")?;
         let mut o = opts.clone();
@@ -146,6 +177,8 @@ impl RegionSetup {
             pilot_min: pmin.warm_start(),
             pilot_max: pmax.warm_start(),
             pilot_n: n,
+            pilot_rhs_evals: pmin.stats.rhs_evals + pmax.stats.rhs_evals,
+            pilot_solves: 2,
             opts,
             eq39_mm_s2: eq39,
             cold: false,
@@ -176,23 +209,45 @@ impl RegionSetup {
             lambda0: self.pilot_min.lambda0.map(|l| l * scale),
             a_pmin: self.a_star / n,
         });
-        let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o)?;
+        let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o);
         o.warm_start = (!self.cold).then_some(self.pilot_max);
-        let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o)?;
-        Ok(RegionRow {
-            n,
-            a_pmin_min_mm_s2: smin.a_pmin_mm_s2,
-            a_pmin_max_mm_s2: smax.a_pmin_mm_s2,
-            a_pmin_min_eq41_mm_s2: self.eq39_mm_s2 / n,
-            a_pmin_max_eq39_mm_s2: self.eq39_mm_s2,
-            min_converged: smin.status == Status::Converged,
-            max_converged: smax.status == Status::Converged,
-            min_residual_norm: smin.residual_norm,
-            max_residual_norm: smax.residual_norm,
-            min_on_fraction: smin.law.law().on_fraction(),
-            max_on_fraction: smax.law.law().on_fraction(),
-            rhs_evals: smin.stats.rhs_evals + smax.stats.rhs_evals,
-        })
+        let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o);
+        let mut row = RegionRow::failed(n);
+        row.a_pmin_min_eq41_mm_s2 = self.eq39_mm_s2 / n;
+        row.a_pmin_max_eq39_mm_s2 = self.eq39_mm_s2;
+        row.solves = 2;
+        let mut errors = Vec::new();
+        match &smin {
+            Ok(s) => {
+                row.a_pmin_min_mm_s2 = s.a_pmin_mm_s2;
+                row.min_converged = s.status == Status::Converged;
+                row.min_residual_norm = s.residual_norm;
+                row.min_on_fraction = s.law.law().on_fraction();
+                row.rhs_evals += s.stats.rhs_evals;
+            }
+            Err(e) => errors.push(("min a_pmin", e)),
+        }
+        match &smax {
+            Ok(s) => {
+                row.a_pmin_max_mm_s2 = s.a_pmin_mm_s2;
+                row.max_converged = s.status == Status::Converged;
+                row.max_residual_norm = s.residual_norm;
+                row.max_on_fraction = s.law.law().on_fraction();
+                row.rhs_evals += s.stats.rhs_evals;
+            }
+            Err(e) => errors.push(("max a_pmin", e)),
+        }
+        if let Some((_, first)) = errors.first() {
+            row.error_kind = Some(kind_of_exit_code(first.exit_code()).to_string());
+            row.error = Some(
+                errors
+                    .iter()
+                    .map(|(which, e)| format!("{which}: {e}"))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            );
+        }
+        Ok(row)
     }
 
     /// Solves min on-time at `n` and `a_pmin = a*/n + frac·(a* − a*/n)`. `previous` are
@@ -251,9 +306,11 @@ impl RegionSetup {
             (Some(g), true) => &[(Some(g), "warm"), (None, "cold_after_warm")],
         };
         let mut rhs_evals = 0;
+        let mut solves = 0;
         let mut best: Option<(Result<Solution, Error>, &str)> = None;
         for &(warm, label) in order {
             let r = attempt(warm);
+            solves += 1;
             rhs_evals += evals(&r);
             let done = converged(&r);
             let better = match (&best, &r) {
@@ -280,7 +337,16 @@ impl RegionSetup {
                 let label = format!("{label}{how}");
                 (s, label)
             }
-            Some((Err(e), _)) => return Err(e),
+            Some((Err(e), _)) => {
+                // Every attempt failed outright: keep the error, its kind and the work.
+                let mut row = OnTimeRow::failed(n, frac);
+                row.a_pmin_mm_s2 = a;
+                row.rhs_evals = rhs_evals;
+                row.solves = solves;
+                row.error_kind = Some(kind_of_exit_code(e.exit_code()).to_string());
+                row.error = Some(e.to_string());
+                return Ok(row);
+            }
             None => return Err(Error::Other("no on-time solve attempted".into())),
         };
         let law = s.law.law();
@@ -309,6 +375,9 @@ impl RegionSetup {
             lambda0_t: s.lambda0[3],
             start,
             rhs_evals,
+            solves,
+            error_kind: None,
+            error: None,
         })
     }
 }
@@ -330,6 +399,13 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
             "--n-max",
             n_max,
             format!(">= --n-min = {n_min}"),
+        ));
+    }
+    if points > MAX_POINTS {
+        return Err(CaseError::bounds(
+            "--points",
+            points as f64,
+            format!("<= {MAX_POINTS}"),
         ));
     }
     if points == 0 || (points == 1 && n_max > n_min) {
@@ -354,8 +430,12 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
 /// descending, for [`crate::sweep::run_chains`]), `(n, fraction)` cells with `n` on `[max(n_min, 1.05), n_max]`
 /// (at `n = 1` the interval collapses) and fractions `0.025 … 0.975` of `[a*/n, a*]`.
 pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f64)>, CaseError> {
-    if points < 2 {
-        return Err(CaseError::bounds("--map-points", points as f64, ">= 2"));
+    if !(2..=MAX_MAP_POINTS).contains(&points) {
+        return Err(CaseError::bounds(
+            "--map-points",
+            points as f64,
+            format!("in [2, {MAX_MAP_POINTS}]"),
+        ));
     }
     let ns = n_grid(n_min.max(1.05), n_max.max(1.05), points)?;
     let mut cells = Vec::with_capacity(points * points);
@@ -368,7 +448,7 @@ pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f
 }
 
 impl RegionRow {
-    /// A row for an `n` whose solves failed outright (integration error).
+    /// A row for an `n` with nothing solved yet (no values, no work, no error).
     pub fn failed(n: f64) -> Self {
         Self {
             n,
@@ -383,12 +463,40 @@ impl RegionRow {
             min_on_fraction: f64::NAN,
             max_on_fraction: f64::NAN,
             rhs_evals: 0,
+            solves: 0,
+            error_kind: None,
+            error: None,
         }
     }
 }
 
+impl RegionRow {
+    /// A row for an `n` that could not be evaluated at all, keeping the error and its kind.
+    pub fn from_error(n: f64, e: &Error) -> Self {
+        Self {
+            error_kind: Some(kind_of_exit_code(e.exit_code()).to_string()),
+            error: Some(e.to_string()),
+            ..Self::failed(n)
+        }
+    }
+
+    /// Both boundary solves converged and none failed.
+    pub fn converged(&self) -> bool {
+        self.min_converged && self.max_converged && self.error.is_none()
+    }
+}
+
 impl OnTimeRow {
-    /// A cell whose solve failed outright (integration error).
+    /// A cell that could not be evaluated at all, keeping the error and its kind.
+    pub fn from_error(n: f64, frac: f64, e: &Error) -> Self {
+        Self {
+            error_kind: Some(kind_of_exit_code(e.exit_code()).to_string()),
+            error: Some(e.to_string()),
+            ..Self::failed(n, frac)
+        }
+    }
+
+    /// A cell with nothing solved yet (no values, no work, no error).
     pub fn failed(n: f64, frac: f64) -> Self {
         Self {
             n,
@@ -406,6 +514,9 @@ impl OnTimeRow {
             lambda0_t: f64::NAN,
             start: String::new(),
             rhs_evals: 0,
+            solves: 0,
+            error_kind: None,
+            error: None,
         }
     }
 

@@ -31,6 +31,10 @@ pub struct DesignReport {
     pub delta_t_sp_days_at_max: Option<f64>,
     pub a_star_mm_s2_at_min: Option<f64>,
     pub a_star_mm_s2_at_max: Option<f64>,
+    /// `integrator_failure` / `not_converged` when an end is missing because a
+    /// computation failed.
+    pub ra_re_min_error_kind: Option<&'static str>,
+    pub ra_re_max_error_kind: Option<&'static str>,
     /// `(r_a, a*)` samples of the scan, R⊕ and mm/s².
     pub scan_ra_re_a_star_mm_s2: Vec<[f64; 2]>,
     pub stats: DesignStatsReport,
@@ -39,7 +43,13 @@ pub struct DesignReport {
 impl DesignReport {
     pub fn new(dynamics: &'static str, d: &Design, wall_ms: f64) -> Self {
         Self {
-            status: "computed".into(),
+            status: match (d.lower.error_kind, d.upper.error_kind) {
+                (None, None) => "computed".into(),
+                (lo, hi) => format!(
+                    "incomplete: {} (see ra_re_min_reason, ra_re_max_reason)",
+                    lo.or(hi).unwrap_or_default()
+                ),
+            },
             command: "design",
             dynamics,
             n: d.n,
@@ -55,9 +65,11 @@ impl DesignReport {
             delta_t_sp_days_at_max: d.upper.delta_t_sp_days,
             a_star_mm_s2_at_min: d.lower.a_star_mm_s2,
             a_star_mm_s2_at_max: d.upper.a_star_mm_s2,
+            ra_re_min_error_kind: d.lower.error_kind,
+            ra_re_max_error_kind: d.upper.error_kind,
             scan_ra_re_a_star_mm_s2: d.scan.clone(),
             stats: DesignStatsReport {
-                solves: d.lower.solves + d.upper.solves - d.scan.len(),
+                solves: d.solves,
                 wall_ms,
             },
         }

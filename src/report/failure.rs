@@ -1,5 +1,6 @@
 //! The JSON object a command prints on stdout when it fails with `--json`.
 
+pub use crate::error::kind_of_exit_code;
 use crate::error::{CaseError, Error};
 
 /// `{"status": "error", "command", "kind", "error", "field", "exit_code"}`.
@@ -42,16 +43,5 @@ impl ErrorReport {
     /// The report of an input error (exit code 2).
     pub fn from_case_error(command: &str, e: &CaseError) -> Self {
         Self::new(command, 2, e.to_string(), e.field().map(str::to_string))
-    }
-}
-
-/// The name of an exit code's class of failure.
-pub fn kind_of_exit_code(code: u8) -> &'static str {
-    match code {
-        2 => "bad_input",
-        3 => "not_converged",
-        4 => "integrator_failure",
-        5 => "file",
-        _ => "unexpected",
     }
 }

@@ -32,6 +32,8 @@ pub struct RegionReport {
     pub rtol: f64,
     pub atol: f64,
     pub a_star_mm_s2: f64,
+    /// `n` of the pilot solves that warm-start the boundary ([`crate::region::PILOT_N_MIN`]).
+    pub pilot_n: f64,
     /// `i/N` when only one shard was evaluated.
     pub shard: Option<String>,
     pub rows: Vec<Indexed<RegionRow>>,
@@ -44,15 +46,20 @@ impl RegionReport {
     pub fn new(
         case: &Case,
         a_star_mm_s2: f64,
+        pilot_n: f64,
         shard: Option<String>,
         rows: &[(usize, RegionRow)],
         map: &[(usize, OnTimeRow)],
         stats: SweepStatsReport,
     ) -> Self {
-        let all_converged = rows.iter().all(|(_, r)| r.min_converged && r.max_converged)
-            && map.iter().all(|(_, c)| c.converged);
+        let all_converged =
+            rows.iter().all(|(_, r)| r.converged()) && map.iter().all(|(_, c)| c.converged);
+        let failed = rows.iter().filter(|(_, r)| r.error.is_some()).count()
+            + map.iter().filter(|(_, c)| c.error.is_some()).count();
         Self {
-            status: if all_converged {
+            status: if failed > 0 {
+                format!("failed: {failed} point(s) with an error (see error_kind, error)")
+            } else if all_converged {
                 "converged".into()
             } else {
                 "not converged: see rows".into()
@@ -63,6 +70,7 @@ impl RegionReport {
             rtol: case.solver.rtol,
             atol: case.solver.atol,
             a_star_mm_s2,
+            pilot_n,
             shard,
             rows: rows
                 .iter()

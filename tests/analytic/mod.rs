@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 use smartdust::analytic::*;
+use smartdust::case::Constants;
 use smartdust::constants::*;
 
 const RE: f64 = R_EARTH_KM;
@@ -282,7 +283,7 @@ fn analytic_delta_t_sp_edge_cases() {
 
 #[test]
 fn paper_report_nominal_values_and_tables() {
-    let r = report(&PhysicalConstants::default(), &AnalyticCase::default()).unwrap();
+    let r = report(&Constants::default(), &AnalyticCase::default()).unwrap();
     assert_eq!((r.a0_re, r.e0), (17.0, E0_NOMINAL));
     assert!(rel(r.g_quadrature, r.g_exact) < 1e-12);
     assert!((r.g_exact - 11.506_337_535_230_147).abs() < 1e-12);
@@ -342,7 +343,7 @@ fn png_size(path: &std::path::Path) -> (u32, u32) {
 #[test]
 fn regress_analytic_figures_are_written_at_full_size() {
     use smartdust::plot::analytic_figures;
-    let r = report(&PhysicalConstants::default(), &AnalyticCase::default()).unwrap();
+    let r = report(&Constants::default(), &AnalyticCase::default()).unwrap();
     let dir = std::env::temp_dir().join(format!("smartdust_analytic_{}", std::process::id()));
     let paths = analytic_figures(&r, &dir).unwrap();
     let names: Vec<_> = paths

@@ -141,3 +141,73 @@ fn regress_missing_file_is_io_error() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn regress_physical_inputs_are_bounded_and_name_their_field() {
+    let with_constant = |k: &str, v: &str| format!("{GOOD}[constants]\n{k} = {v}\n");
+    for (text, field, bound) in [
+        (
+            with_constant("r_earth_km", "1e300"),
+            "constants.r_earth_km",
+            "1000000",
+        ),
+        (
+            with_constant("mu_km3_s2", "1e-300"),
+            "constants.mu_km3_s2",
+            "[1, 1e12]",
+        ),
+        (with_constant("day_s", "1e-300"), "constants.day_s", "[1, "),
+        (
+            GOOD.replace("rp_re = 11.0\nra_re = 23.0", "a0_km = 1e300\ne0 = 0.3"),
+            "orbit.a0_km",
+            "1e9 km",
+        ),
+        (
+            GOOD.replace("ra_re = 23.0", "ra_re = 1e300"),
+            "orbit.ra_re",
+            "10000",
+        ),
+        (
+            GOOD.replace("a_pmin_mm_s2 = 0.0794", "a_pmin_mm_s2 = 1e300"),
+            "thrust.a_pmin_mm_s2",
+            "1000000",
+        ),
+    ] {
+        let m = err(&text);
+        assert!(m.contains(field) && m.contains(bound), "{field}: {m}");
+        // Never the derived quantity with a meaningless value, never 300 digits.
+        assert!(
+            !m.contains("perigee") && !m.contains("NaN") && m.len() < 200,
+            "{m}"
+        );
+    }
+    // Inside the bounds a changed constant is used as given.
+    let c = Case::from_toml_str(&with_constant("r_earth_km", "6371.0"), "t").unwrap();
+    assert_eq!(c.orbit.a0_km, 17.0 * 6371.0);
+}
+
+#[test]
+fn regress_missing_problem_section_is_an_error() {
+    let m = err(&GOOD.replace("[problem]\nkind = \"min_on_time\"\n", ""));
+    assert!(m.contains("problem.kind") && m.contains("[problem]"), "{m}");
+}
+
+#[test]
+fn regress_panel_sail_without_a_c_names_a_c() {
+    let text = std::fs::read_to_string("cases/geosail_panel.toml").unwrap();
+    let bad: String = text
+        .lines()
+        .filter(|l| !l.starts_with("a_c_mm_s2"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let m = err(&bad);
+    assert!(m.contains("thrust.a_c_mm_s2"), "{m}");
+    assert!(!m.contains("a_pmin"), "{m}");
+}
+
+#[test]
+fn regress_control_characters_in_the_name_are_escaped() {
+    let c =
+        Case::from_toml_str(&GOOD.replace("name = \"t\"", "name = \"a\\u001bb\""), "t").unwrap();
+    assert_eq!(c.name, "a\\u{1b}b");
+}

@@ -2,6 +2,8 @@
 
 use std::process::Command;
 
+mod bounds;
+
 fn smartdust(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_smartdust"))
         .args(args)
@@ -209,20 +211,54 @@ fn regress_region_boundaries_are_a_star_over_n_and_a_star() {
     assert!((a_star - 0.0974).abs() < 5e-5, "{a_star}");
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 6);
-    for r in rows {
+    // Against an independent computation: each boundary solved again here, from the cold
+    // start (the sweep warm-starts from a pilot), in this process.
+    let cold = |kind: &str, n: f64| {
+        let text = std::fs::read_to_string("cases/spsd1.toml")
+            .unwrap()
+            .replace("kind = \"min_on_time\"", &format!("kind = \"{kind}\""))
+            .replace("n = 1.8", &format!("n = {n}"));
+        let c = smartdust::case::Case::from_toml_str(&text, "t").unwrap();
+        let s = smartdust::shoot::solve(&c).unwrap();
+        assert_eq!(s.status, smartdust::shoot::Status::Converged);
+        s.a_pmin_mm_s2
+    };
+    for (k, r) in rows.iter().enumerate() {
         let n = r["n"].as_f64().unwrap();
         let (lo, hi) = (
             r["a_pmin_min_mm_s2"].as_f64().unwrap(),
             r["a_pmin_max_mm_s2"].as_f64().unwrap(),
         );
+        if k % 2 == 1 || n == 1.0 {
+            let (clo, chi) = (cold("min_a_pmin", n), cold("max_a_pmin", n));
+            assert!(
+                (lo - clo).abs() < 1e-9 * a_star,
+                "n {n}: {lo} vs cold {clo}"
+            );
+            assert!(
+                (hi - chi).abs() < 1e-9 * a_star,
+                "n {n}: {hi} vs cold {chi}"
+            );
+        }
+        // Eq (23): the region is [a*/n, a*].
         assert!((lo * n - a_star).abs() < 1e-9 * a_star, "n {n}: {lo}");
         assert!((hi - a_star).abs() < 1e-9 * a_star, "n {n}: {hi}");
+        assert_eq!(r["solves"], 2);
+        assert!(r["error"].is_null() && r["error_kind"].is_null(), "{r}");
         // The analytic eqs (39)/(41) are within 2 % (they assume a = a0, e = e0, ω = δ).
         let e41 = r["a_pmin_min_eq41_mm_s2"].as_f64().unwrap();
         assert!(((e41 - lo) / lo).abs() < 0.02, "{e41} vs {lo}");
         assert_eq!(r["min_converged"], true);
         assert_eq!(r["max_converged"], true);
     }
+    // Solves counted, not a formula: two pilots plus each row's own.
+    assert_eq!(v["stats"]["solves"], 2 + 2 * 6);
+    assert_eq!(v["pilot_n"], 1.8);
+    let rows_evals: u64 = rows.iter().map(|r| r["rhs_evals"].as_u64().unwrap()).sum();
+    assert!(
+        v["stats"]["rhs_evals"].as_u64().unwrap() > rows_evals,
+        "pilot work counted"
+    );
 }
 
 #[test]
@@ -269,6 +305,15 @@ fn regress_on_time_map_shards_are_whole_chains_and_merge_to_the_unsharded_csv() 
     let v = run(&full, None);
     let cells = v["on_time_map"].as_array().unwrap();
     assert_eq!(cells.len(), 9);
+    // Counted: the pilots, two per boundary row, and every attempt at every cell.
+    let cell_solves: u64 = cells.iter().map(|c| c["solves"].as_u64().unwrap()).sum();
+    assert!(cells
+        .iter()
+        .all(|c| (1..=2).contains(&c["solves"].as_u64().unwrap())));
+    assert_eq!(
+        v["stats"]["solves"].as_u64().unwrap(),
+        2 + 2 * 2 + cell_solves
+    );
     // One chain per n, fractions descending, each cell recording its start.
     for c in cells {
         assert_eq!(c["converged"], true, "{c}");
@@ -429,6 +474,12 @@ fn regress_closed_stdout_ends_quietly_not_with_a_panic() {
     let out = child.wait_with_output().expect("wait");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
+    // Ended by SIGPIPE like any Unix tool (a panic would exit 101, an error 1).
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
+    }
 }
 
 #[test]

@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use smartdust::analytic::{self, AnalyticCase, PhysicalConstants};
+use smartdust::analytic::{self, AnalyticCase};
+use smartdust::case::Constants;
 use smartdust::error::CaseError;
 use smartdust::report::analytic::AnalyticJson;
 
@@ -59,7 +60,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
         r_star_re,
         ..AnalyticCase::default()
     };
-    let rep = analytic::report(&PhysicalConstants::default(), &case)
+    let rep = analytic::report(&Constants::default(), &case)
         .map_err(|e| Failure::new(2, e.to_string()))?;
     if let Some(p) = &png {
         let written = place_figures(p, "g_e0.png", |dir| {
@@ -103,10 +104,9 @@ pub fn run(a: Args) -> Result<(), Failure> {
         rep.a_pmin_max_eq39_mm_s2,
         rep.a_pmin_max_eq39_fit_mm_s2,
         // The paper's printed value is for its nominal 11 × 23 R⊕ orbit only.
-        if (rep.e0 - 6.0 / 17.0).abs() < 1e-9 && (rep.a0_re - 17.0).abs() < 1e-9 {
-            "; paper ≈ 0.096"
-        } else {
-            ""
+        match rep.paper_a_pmin_max_eq39_mm_s2 {
+            Some(p) => format!("; paper ≈ {p}"),
+            None => String::new(),
         }
     );
     println!(

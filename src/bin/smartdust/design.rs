@@ -42,6 +42,17 @@ pub fn run(a: Args) -> Result<(), Failure> {
         json,
     } = a;
     let range = match ra_re_range.as_deref() {
+        None if rp_re.is_finite() && rp_re * 1.05 >= LUNAR_DISTANCE_RE => {
+            return Err(CaseError::bounds(
+                "--rp-re",
+                rp_re,
+                format!(
+                    "< {:.4} for the default search 1.05·r_p to lunar distance ({LUNAR_DISTANCE_RE} R⊕); give --ra-re-range LO,HI to search elsewhere",
+                    LUNAR_DISTANCE_RE / 1.05
+                ),
+            )
+            .into())
+        }
         None => [rp_re * 1.05, LUNAR_DISTANCE_RE],
         Some([lo, hi]) => [*lo, *hi],
         Some(other) => {
@@ -70,8 +81,17 @@ pub fn run(a: Args) -> Result<(), Failure> {
     let start = Instant::now();
     let d = design::design(&base, &q)?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let failed = d.failure_exit_code().map(|code| {
+        let why = [&d.lower, &d.upper]
+            .iter()
+            .find(|e| e.error_kind.is_some())
+            .and_then(|e| e.reason.clone())
+            .unwrap_or_default();
+        Failure::reported(code, format!("design incomplete: {why}"))
+    });
     if json {
-        return print_json(&DesignReport::new(base.dynamics.name(), &d, wall_ms));
+        print_json(&DesignReport::new(base.dynamics.name(), &d, wall_ms))?;
+        return failed.map_or(Ok(()), Err);
     }
     println!(
         "smartdust design — n = {n}, a_pmin = {a_pmin_mm_s2} mm/s², r_p = {rp_re} R⊕, r_a searched in [{:.3}, {:.3}] R⊕ ({} dynamics)",
@@ -91,5 +111,5 @@ pub fn run(a: Args) -> Result<(), Failure> {
         }
     }
     println!("  wall time {wall_ms:.1} ms");
-    Ok(())
+    failed.map_or(Ok(()), Err)
 }

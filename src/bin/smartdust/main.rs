@@ -118,7 +118,11 @@ fn main() -> ExitCode {
                     let s = v.to_string();
                     s.split_whitespace().next().unwrap_or_default().to_string()
                 });
-                let r = ErrorReport::new(command, 2, message, field);
+                let text = message
+                    .strip_prefix("error: ")
+                    .unwrap_or(&message)
+                    .to_string();
+                let r = ErrorReport::new(command, 2, text, field);
                 if let Ok(v) = smartdust::report::to_json(&r) {
                     println!("{v}");
                 }

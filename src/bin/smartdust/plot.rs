@@ -11,12 +11,16 @@ use smartdust::shoot::{self, SolveOptions, Status};
 
 use crate::common::Failure;
 
+/// Most samples per revolution `--samples` accepts (a plot is 1–2 k pixels wide; the
+/// default 1441 is every 0.25°).
+const MAX_SAMPLES: usize = 100_001;
+
 #[derive(clap::Args)]
 pub struct Args {
     case: PathBuf,
     #[arg(long)]
     out: PathBuf,
-    /// Samples over one revolution.
+    /// Samples over one revolution (2 to 100001).
     #[arg(long, default_value_t = 1441)]
     samples: usize,
 }
@@ -28,8 +32,13 @@ pub fn run(a: Args) -> Result<(), Failure> {
         samples,
     } = a;
     let case = Case::from_path(&path)?;
-    if samples < 2 {
-        return Err(CaseError::bounds("--samples", samples as f64, ">= 2").into());
+    if !(2..=MAX_SAMPLES).contains(&samples) {
+        return Err(CaseError::bounds(
+            "--samples",
+            samples as f64,
+            format!("in [2, {MAX_SAMPLES}]"),
+        )
+        .into());
     }
     let opts = SolveOptions::from_settings(&case.solver);
     if case.model == ThrustKind::SteeredSail {

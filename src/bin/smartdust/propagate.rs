@@ -39,12 +39,26 @@ pub fn run(a: Args) -> Result<(), Failure> {
         )
         .into());
     }
-    let switches_deg = a
-        .switches_deg
+    // `--switches-deg ""` is the law without switches; an empty value among others
+    // (`119.6,,151.6`) is a typo, not a value to drop.
+    let given: &[String] = match a.switches_deg.as_slice() {
+        [only] if only.trim().is_empty() => &[],
+        all => all,
+    };
+    let switches_deg = given
         .iter()
-        .filter(|s| !s.trim().is_empty())
         .enumerate()
-        .map(|(i, s)| parse_f64(&format!("--switches-deg[{i}]"), s))
+        .map(|(i, s)| {
+            let field = format!("--switches-deg[{i}]");
+            if s.trim().is_empty() {
+                Err(CaseError::invalid(
+                    field,
+                    "empty value (two commas in a row?)",
+                ))
+            } else {
+                parse_f64(&field, s)
+            }
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let tau0 = match a.tau0.trim() {
         "0" => 0,

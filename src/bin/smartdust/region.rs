@@ -9,7 +9,24 @@ use smartdust::region::{self, OnTimeRow, RegionRow, RegionSetup};
 use smartdust::report::region::{RegionReport, SweepStatsReport};
 use smartdust::sweep::{self, Shard, SweepOptions};
 
+use smartdust::error::CaseError;
+
 use crate::common::{place_figures, print_json, Failure};
+
+/// Most worker threads `--threads` accepts.
+const MAX_THREADS: usize = 256;
+
+/// Whether two output paths name the same file (as given, or once made absolute).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    let abs = |p: &std::path::Path| {
+        let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        match (p.parent(), p.file_name()) {
+            (Some(d), Some(f)) => d.canonicalize().map(|d| d.join(f)).unwrap_or(p.clone()),
+            _ => p,
+        }
+    };
+    a == b || abs(a) == abs(b)
+}
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -19,7 +36,7 @@ pub struct Args {
     n_min: f64,
     #[arg(long, default_value_t = 2.0)]
     n_max: f64,
-    /// Number of n values.
+    /// Number of n values (at most 1001).
     #[arg(long, default_value_t = 51)]
     points: usize,
     /// Region figure (Fig 6); a* /n figure (Fig 5) and the on-time map are written beside it.
@@ -31,16 +48,16 @@ pub struct Args {
     /// Also solve min on-time on a grid inside S and colour S by the on-time fraction.
     #[arg(long)]
     on_time_map: bool,
-    /// Grid size per axis of the on-time map.
+    /// Grid size per axis of the on-time map (2 to 101).
     #[arg(long, default_value_t = 21)]
     map_points: usize,
     /// On-time map cells as CSV (resumable).
-    #[arg(long)]
+    #[arg(long, requires = "on_time_map")]
     map_csv: Option<PathBuf>,
     /// Evaluate only shard i of N (0 ≤ i < N); join shard CSVs with `smartdust merge`.
     #[arg(long)]
     shard: Option<String>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 256).
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar on stderr.
@@ -65,8 +82,24 @@ pub fn run(a: Args) -> Result<(), Failure> {
         ),
         None => None,
     };
-    if let Some(0) = a.threads {
-        return Err(smartdust::error::CaseError::bounds("--threads", 0.0, ">= 1").into());
+    if let Some(t) = a.threads {
+        if !(1..=MAX_THREADS).contains(&t) {
+            return Err(
+                CaseError::bounds("--threads", t as f64, format!("in [1, {MAX_THREADS}]")).into(),
+            );
+        }
+    }
+    if let (Some(c), Some(m)) = (&a.csv, &a.map_csv) {
+        if same_file(c, m) {
+            return Err(CaseError::invalid(
+                "--map-csv",
+                format!(
+                    "{} is also the --csv file: the two tables need two files",
+                    m.display()
+                ),
+            )
+            .into());
+        }
     }
     let start = Instant::now();
     let setup = RegionSetup::new(&case)?;
@@ -79,7 +112,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
     let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
         setup
             .boundary_row(n)
-            .unwrap_or_else(|_| RegionRow::failed(n))
+            .unwrap_or_else(|e| RegionRow::from_error(n, &e))
     })?;
     let map = if a.on_time_map {
         // One continuation chain per n, downward in a_pmin (see region.rs).
@@ -90,7 +123,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
             |_, &(n, f), prev| {
                 setup
                     .on_time_cell(n, f, prev)
-                    .unwrap_or_else(|_| OnTimeRow::failed(n, f))
+                    .unwrap_or_else(|e| OnTimeRow::from_error(n, f, &e))
             },
         )?
     } else {
@@ -99,8 +132,24 @@ pub fn run(a: Args) -> Result<(), Failure> {
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let units = Scaled::from_case(&case).units;
     let a_star_mm = units.accel_to_mm_s2(setup.a_star);
-    let all_converged = rows.iter().all(|(_, r)| r.min_converged && r.max_converged)
-        && map.iter().all(|(_, c)| c.converged);
+    let all_converged =
+        rows.iter().all(|(_, r)| r.converged()) && map.iter().all(|(_, c)| c.converged);
+    // The first failed point's kind decides the exit code (integrator failure 4, …).
+    let failed = rows
+        .iter()
+        .filter_map(|(_, r)| {
+            r.error_kind
+                .as_deref()
+                .zip(r.error.as_deref())
+                .map(|e| (r.n, e))
+        })
+        .chain(map.iter().filter_map(|(_, c)| {
+            c.error_kind
+                .as_deref()
+                .zip(c.error.as_deref())
+                .map(|e| (c.n, e))
+        }))
+        .collect::<Vec<_>>();
     if let Some(png) = &a.png {
         if shard.is_some() {
             eprintln!("note: --png skipped for a shard (plot the merged CSV's sweep unsharded)");
@@ -110,14 +159,18 @@ pub fn run(a: Args) -> Result<(), Failure> {
     }
     if a.json {
         let stats = SweepStatsReport {
-            solves: 2 * rows.len() + map.len() + 2,
-            rhs_evals: rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
+            solves: setup.pilot_solves
+                + rows.iter().map(|(_, r)| r.solves).sum::<usize>()
+                + map.iter().map(|(_, c)| c.solves).sum::<usize>(),
+            rhs_evals: setup.pilot_rhs_evals
+                + rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
                 + map.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
             wall_ms,
         };
         print_json(&RegionReport::new(
             &case,
             a_star_mm,
+            setup.pilot_n,
             a.shard.clone(),
             &rows,
             &map,
@@ -125,6 +178,20 @@ pub fn run(a: Args) -> Result<(), Failure> {
         ))?;
     } else {
         print_table(&case, a_star_mm, &rows, &map, a.on_time_map, wall_ms);
+    }
+    if let Some(&(n, (kind, why))) = failed.first() {
+        let code = match kind {
+            "integrator_failure" => 4,
+            "bad_input" => 2,
+            _ => 1,
+        };
+        return Err(Failure::reported(
+            code,
+            format!(
+                "{} region point(s) failed ({kind}), first at n = {n}: {why}",
+                failed.len()
+            ),
+        ));
     }
     if all_converged {
         Ok(())
@@ -206,7 +273,7 @@ fn print_table(
             r.a_pmin_min_eq41_mm_s2,
             r.a_pmin_max_mm_s2,
             r.a_pmin_max_eq39_mm_s2,
-            r.min_converged && r.max_converged
+            r.converged()
         );
     }
     if on_time_map {
