@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod analytic;
+pub mod astro;
 pub mod case;
 pub mod constants;
 pub mod design;

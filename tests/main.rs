@@ -2,6 +2,7 @@
 //! reference (analytic solutions, automatic differentiation, the seed papers).
 
 mod analytic;
+mod astro;
 mod case;
 mod cli;
 mod costates;
