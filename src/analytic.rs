@@ -32,6 +32,11 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::constants::{DAY_S, MU_EARTH_KM3_S2, OMEGA_SUN_DEG_DAY, R_EARTH_KM};
+use crate::numerics::golden::scan_max;
+use crate::numerics::linspace;
+use crate::numerics::quadrature::QuadratureError;
+pub use crate::numerics::quadrature::{integrate_gk15, Quadrature};
+use crate::numerics::roots::{illinois_from, RootNotConverged, RootTolerance};
 
 /// Why an analytic evaluation was refused or did not converge.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -92,30 +97,12 @@ pub enum AnalyticError {
         /// The rejected tolerance.
         tol: f64,
     },
-    /// Adaptive quadrature stopped before reaching the requested tolerance.
-    #[error("adaptive Gauss-Kronrod quadrature on [{a}, {b}] did not converge: value {value}, error estimate {abs_error:e} > target {target:e} after {intervals} subintervals")]
-    QuadratureNotConverged {
-        /// Lower limit.
-        a: f64,
-        /// Upper limit.
-        b: f64,
-        /// Best value reached.
-        value: f64,
-        /// Its error estimate.
-        abs_error: f64,
-        /// The error target `max(abs_tol, rel_tol·|value|)`.
-        target: f64,
-        /// Subintervals used.
-        intervals: usize,
-    },
-    /// The integrand returned a non-finite value.
-    #[error("integrand is not finite (value {value}) at x = {x}")]
-    NonFiniteIntegrand {
-        /// Abscissa.
-        x: f64,
-        /// The value returned there.
-        value: f64,
-    },
+    /// A quadrature was refused or did not converge.
+    #[error(transparent)]
+    Quadrature(#[from] QuadratureError),
+    /// A root search did not meet its residual tolerance.
+    #[error(transparent)]
+    RootNotConverged(#[from] RootNotConverged),
 }
 
 // ---------------------------------------------------------------------------------------
@@ -171,192 +158,6 @@ fn check_range(
             n_points,
             min_points,
         })
-    }
-}
-
-/// `n_points` equally spaced values from `lo` to `hi` inclusive (`n_points ≥ 2`).
-fn linspace(lo: f64, hi: f64, n_points: usize) -> impl Iterator<Item = f64> {
-    let last = n_points.saturating_sub(1).max(1);
-    (0..n_points).map(move |i| {
-        if i == last {
-            hi
-        } else {
-            lo + (hi - lo) * (i as f64) / (last as f64)
-        }
-    })
-}
-
-// ---------------------------------------------------------------------------------------
-// Adaptive Gauss–Kronrod 7-15 quadrature
-// ---------------------------------------------------------------------------------------
-
-/// Result of an adaptive quadrature, with the work it took.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Quadrature {
-    /// The integral (sum of the 15-point Kronrod values over all subintervals).
-    pub value: f64,
-    /// Error estimate: sum over subintervals of `|K15 − G7|` (conservative for smooth
-    /// integrands, where K15 is far more accurate than this difference suggests).
-    pub abs_error: f64,
-    /// Integrand evaluations.
-    pub evals: usize,
-    /// Subintervals in the final partition.
-    pub intervals: usize,
-}
-
-/// Kronrod 15-point abscissae on `[-1, 1]` (non-negative half, descending to 0);
-/// odd indices 1, 3, 5 and the centre 7 are the Gauss 7-point nodes.
-/// Source: QUADPACK `qk15.f` (Piessens et al., 1983).
-const XGK: [f64; 8] = [
-    0.991_455_371_120_812_6,
-    0.949_107_912_342_758_5,
-    0.864_864_423_359_769_1,
-    0.741_531_185_599_394_4,
-    0.586_087_235_467_691_1,
-    0.405_845_151_377_397_2,
-    0.207_784_955_007_898_5,
-    0.0,
-];
-/// Kronrod 15-point weights matching [`XGK`]. Source: QUADPACK `qk15.f`.
-const WGK: [f64; 8] = [
-    0.022_935_322_010_529_22,
-    0.063_092_092_629_978_55,
-    0.104_790_010_322_250_18,
-    0.140_653_259_715_525_92,
-    0.169_004_726_639_267_9,
-    0.190_350_578_064_785_4,
-    0.204_432_940_075_298_9,
-    0.209_482_141_084_727_83,
-];
-/// Gauss 7-point weights for the nodes `XGK[1], XGK[3], XGK[5], XGK[7]`.
-/// Source: QUADPACK `qk15.f`.
-const WG: [f64; 4] = [
-    0.129_484_966_168_869_7,
-    0.279_705_391_489_276_7,
-    0.381_830_050_505_118_9,
-    0.417_959_183_673_469_4,
-];
-
-/// One 15-point Kronrod / 7-point Gauss pair on `[a, b]`: `(K15, |K15 − G7|)`.
-fn gk15_panel<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> Result<(f64, f64), AnalyticError> {
-    let centre = 0.5 * (a + b);
-    let half = 0.5 * (b - a);
-    let eval = |x: f64| -> Result<f64, AnalyticError> {
-        let value = f(x);
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            Err(AnalyticError::NonFiniteIntegrand { x, value })
-        }
-    };
-    let fc = eval(centre)?;
-    let mut kronrod = WGK[7] * fc;
-    let mut gauss = WG[3] * fc;
-    for (j, (&x, &w)) in XGK.iter().zip(WGK.iter()).take(7).enumerate() {
-        let dx = half * x;
-        let pair = eval(centre - dx)? + eval(centre + dx)?;
-        kronrod += w * pair;
-        if j % 2 == 1 {
-            gauss += WG[j / 2] * pair;
-        }
-    }
-    Ok((kronrod * half, ((kronrod - gauss) * half).abs()))
-}
-
-/// Integrate `f` over `[a, b]` by globally adaptive Gauss–Kronrod 7-15 quadrature.
-///
-/// The subinterval with the largest error estimate `|K15 − G7|` is bisected until the
-/// summed estimate is at most `max(abs_tol, rel_tol·|value|)` (QUADPACK QAG strategy,
-/// written here because no maintained Rust crate in our dependency set provides it).
-/// The Kronrod rule is exact for polynomials of degree ≤ 22.
-///
-/// # Errors
-/// [`AnalyticError::InvalidRange`] for non-finite or reversed limits,
-/// [`AnalyticError::InvalidTolerance`] if both tolerances are unusable,
-/// [`AnalyticError::NonFiniteIntegrand`] if `f` returns NaN/∞,
-/// [`AnalyticError::QuadratureNotConverged`] after `max_intervals` subintervals.
-///
-/// # Example
-/// ```
-/// let q = smartdust::analytic::integrate_gk15(|x: f64| x.sin(), 0.0, std::f64::consts::PI,
-///                                            0.0, 1e-13, 200).unwrap();
-/// assert!((q.value - 2.0).abs() < 1e-13);
-/// ```
-pub fn integrate_gk15<F: Fn(f64) -> f64>(
-    f: F,
-    a: f64,
-    b: f64,
-    abs_tol: f64,
-    rel_tol: f64,
-    max_intervals: usize,
-) -> Result<Quadrature, AnalyticError> {
-    if !(a.is_finite() && b.is_finite() && a <= b) {
-        return Err(AnalyticError::InvalidRange {
-            name: "integration limits",
-            lo: a,
-            hi: b,
-            n_points: 0,
-            min_points: 0,
-        });
-    }
-    if !(abs_tol.is_finite() && abs_tol >= 0.0) {
-        return Err(AnalyticError::InvalidTolerance { tol: abs_tol });
-    }
-    if !(rel_tol.is_finite() && (0.0..1.0).contains(&rel_tol)) || (abs_tol == 0.0 && rel_tol == 0.0)
-    {
-        return Err(AnalyticError::InvalidTolerance { tol: rel_tol });
-    }
-    if a == b {
-        return Ok(Quadrature {
-            value: 0.0,
-            abs_error: 0.0,
-            evals: 0,
-            intervals: 0,
-        });
-    }
-    // (a, b, value, error) per subinterval.
-    let mut panels: Vec<(f64, f64, f64, f64)> = Vec::new();
-    let (v, e) = gk15_panel(&f, a, b)?;
-    panels.push((a, b, v, e));
-    let mut evals = 15;
-    let max_intervals = max_intervals.max(1);
-    loop {
-        let value: f64 = panels.iter().map(|p| p.2).sum();
-        let abs_error: f64 = panels.iter().map(|p| p.3).sum();
-        let target = abs_tol.max(rel_tol * value.abs());
-        if abs_error <= target {
-            return Ok(Quadrature {
-                value,
-                abs_error,
-                evals,
-                intervals: panels.len(),
-            });
-        }
-        // Worst panel.
-        let worst = panels
-            .iter()
-            .enumerate()
-            .max_by(|x, y| x.1 .3.total_cmp(&y.1 .3))
-            .map(|(i, _)| i)
-            .unwrap_or(0);
-        let (pa, pb, _, _) = panels[worst];
-        let mid = 0.5 * (pa + pb);
-        let too_narrow = !(pa < mid && mid < pb);
-        if panels.len() >= max_intervals || too_narrow {
-            return Err(AnalyticError::QuadratureNotConverged {
-                a,
-                b,
-                value,
-                abs_error,
-                target,
-                intervals: panels.len(),
-            });
-        }
-        let (vl, el) = gk15_panel(&f, pa, mid)?;
-        let (vr, er) = gk15_panel(&f, mid, pb)?;
-        evals += 30;
-        panels[worst] = (pa, mid, vl, el);
-        panels.push((mid, pb, vr, er));
     }
 }
 
@@ -426,20 +227,20 @@ pub fn g_exact(e0: f64) -> f64 {
 ///
 /// # Errors
 /// [`AnalyticError::EccentricityOutOfRange`], [`AnalyticError::InvalidTolerance`],
-/// [`AnalyticError::QuadratureNotConverged`].
+/// [`AnalyticError::Quadrature`].
 pub fn g_quadrature(e0: f64, rel_tol: f64) -> Result<Quadrature, AnalyticError> {
     check_e0(e0)?;
     if !(rel_tol.is_finite() && rel_tol > 0.0 && rel_tol < 1.0) {
         return Err(AnalyticError::InvalidTolerance { tol: rel_tol });
     }
-    integrate_gk15(
+    Ok(integrate_gk15(
         |nu| g_integrand(e0, nu),
         0.0,
         2.0 * PI,
         0.0,
         rel_tol,
         QUADRATURE_MAX_INTERVALS,
-    )
+    )?)
 }
 
 /// The paper's curve fit of G(e0), eq. (36):
@@ -494,55 +295,14 @@ pub struct FitErrorScan {
     pub n_points: usize,
 }
 
-/// Golden-section maximisation of `g` on `[lo, hi]` (assumed unimodal there).
-fn golden_max<F: Fn(f64) -> f64>(g: F, mut lo: f64, mut hi: f64) -> (f64, f64) {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - r * (hi - lo);
-    let mut x2 = lo + r * (hi - lo);
-    let mut g1 = g(x1);
-    let mut g2 = g(x2);
-    for _ in 0..200 {
-        if hi - lo <= 1e-13 * (1.0 + lo.abs().max(hi.abs())) {
-            break;
+/// The tolerance on `|G_fit − G_exact| − threshold` in [`g_fit_first_exceedance`].
+fn exceedance_tolerance(threshold: f64) -> Result<RootTolerance, AnalyticError> {
+    RootTolerance::new(1e-13 * (1.0 + threshold), 1e-15, 200).map_err(|_| {
+        AnalyticError::NotPositive {
+            name: "threshold",
+            value: threshold,
         }
-        if g1 < g2 {
-            lo = x1;
-            x1 = x2;
-            g1 = g2;
-            x2 = lo + r * (hi - lo);
-            g2 = g(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            g2 = g1;
-            x1 = hi - r * (hi - lo);
-            g1 = g(x1);
-        }
-    }
-    // Compare the interior optimum with the interval ends (the maximum may sit on one).
-    [(x1, g1), (x2, g2), (lo, g(lo)), (hi, g(hi))]
-        .into_iter()
-        .fold((x1, g1), |best, c| if c.1 > best.1 { c } else { best })
-}
-
-/// Dense scan plus refinement of `g` on `[lo, hi]`: the grid maximum is refined by
-/// golden-section search on its two neighbouring grid cells.
-fn scan_max<F: Fn(f64) -> f64>(g: F, lo: f64, hi: f64, n_points: usize) -> (f64, f64) {
-    let grid: Vec<f64> = linspace(lo, hi, n_points).collect();
-    let (i_best, _) =
-        grid.iter()
-            .map(|&x| g(x))
-            .enumerate()
-            .fold((0usize, f64::NEG_INFINITY), |best, (i, v)| {
-                if v > best.1 {
-                    (i, v)
-                } else {
-                    best
-                }
-            });
-    let a = grid[i_best.saturating_sub(1)];
-    let b = grid[(i_best + 1).min(grid.len() - 1)];
-    golden_max(&g, a, b)
+    })
 }
 
 /// Measure the true error of the fit (36) against the closed form on `[e_lo, e_hi]`.
@@ -579,11 +339,14 @@ pub fn g_fit_error_scan(
 }
 
 /// The smallest e0 in `[e_lo, e_hi]` at which `|G_fit − G_exact|` reaches `threshold`,
-/// located by a scan of `n_points` and bisection to ~1e-14; `None` if it never does.
+/// located by a scan of `n_points` and the Illinois method on the first cell where it
+/// does, to `| |G_fit − G_exact| − threshold | ≤ 1e-13 (1 + threshold)` (about 50 ulps of
+/// G; e0 then to ~1e-14); `None` if it never does.
 ///
 /// # Errors
 /// [`AnalyticError::InvalidRange`] unless `0 ≤ e_lo < e_hi < 1` and `n_points ≥ 2`;
-/// [`AnalyticError::NotPositive`] for a threshold that is not positive.
+/// [`AnalyticError::NotPositive`] for a threshold that is not positive;
+/// [`AnalyticError::RootNotConverged`] if the crossing cannot be resolved to that tolerance.
 pub fn g_fit_first_exceedance(
     e_lo: f64,
     e_hi: f64,
@@ -598,24 +361,20 @@ pub fn g_fit_first_exceedance(
     if excess(e_lo) >= 0.0 {
         return Ok(Some(e_lo));
     }
-    let mut prev = e_lo;
+    let mut prev = (e_lo, excess(e_lo));
     for x in linspace(e_lo, e_hi, n_points).skip(1) {
-        if excess(x) >= 0.0 {
-            let (mut lo, mut hi) = (prev, x);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if !(lo < mid && mid < hi) {
-                    break;
-                }
-                if excess(mid) >= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Ok(Some(hi));
+        let fx = excess(x);
+        if fx >= 0.0 {
+            let root = illinois_from(
+                |e| Ok::<_, AnalyticError>(excess(e)),
+                prev,
+                (x, fx),
+                &exceedance_tolerance(threshold)?,
+            )?
+            .into_converged()?;
+            return Ok(Some(root.x));
         }
-        prev = x;
+        prev = (x, fx);
     }
     Ok(None)
 }

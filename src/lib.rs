@@ -7,6 +7,7 @@ pub mod design;
 pub mod direct;
 pub mod error;
 pub mod model;
+pub mod numerics;
 pub mod ocp;
 pub mod ode;
 pub mod plot;

@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use smartdust::analytic::*;
 use smartdust::constants::*;
+use smartdust::numerics::quadrature::QuadratureError;
 
 const RE: f64 = R_EARTH_KM;
 const MU: f64 = MU_EARTH_KM3_S2;
@@ -49,13 +50,12 @@ fn analytic_gk15_reports_non_convergence_and_bad_integrands() {
     let err = integrate_gk15(|x: f64| x.abs().sqrt().recip(), -1.0, 1.0, 0.0, 1e-14, 5);
     assert!(matches!(
         err,
-        Err(AnalyticError::NonFiniteIntegrand { .. })
-            | Err(AnalyticError::QuadratureNotConverged { .. })
+        Err(QuadratureError::NonFiniteIntegrand { .. }) | Err(QuadratureError::NotConverged { .. })
     ));
     let err = integrate_gk15(|x: f64| x.abs().sqrt(), -1.0, 1.0, 0.0, 1e-15, 3);
     assert!(matches!(
         err,
-        Err(AnalyticError::QuadratureNotConverged { intervals: 3, .. })
+        Err(QuadratureError::NotConverged { intervals: 3, .. })
     ));
     assert!(integrate_gk15(|x: f64| x, 1.0, 0.0, 0.0, 1e-10, 10).is_err());
     assert!(integrate_gk15(|x: f64| x, 0.0, 1.0, 0.0, 0.0, 10).is_err());
