@@ -13,4 +13,5 @@ mod property;
 mod sails;
 mod solve;
 mod steered;
+mod steering;
 mod sweep;

@@ -1,0 +1,3 @@
+//! Force terms of the Earth-orbit engine.
+
+pub mod plate;
