@@ -76,7 +76,7 @@ pub struct ConeNormal {
 /// ```
 pub fn locally_optimal_normal(s_hat: &V3, lambda: &V3) -> Result<ConeNormal, SteeringError> {
     let s_norm = norm(s_hat);
-    if !((s_norm - 1.0).abs() < 1e-9) {
+    if s_norm.is_nan() || (s_norm - 1.0).abs() >= 1e-9 {
         return Err(SteeringError::BadSunDirection { norm: s_norm });
     }
     let l_hat = unit(lambda).ok_or(SteeringError::ZeroPrimer)?;
