@@ -14,4 +14,5 @@ mod property;
 mod sails;
 mod solve;
 mod steered;
+mod steering;
 mod sweep;
