@@ -23,6 +23,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// `C = (1.914602° − 0.004817° T − 0.000014° T²) sin M + (0.019993° − 0.000101° T) sin 2M
 ///  + 0.000289° sin 3M` (equation of the centre),
 /// `☉ = L₀ + C`, `ν = M + C`, `R = 1.000001018 (1 − e²)/(1 + e cos ν)` (25.5).
+///
 /// Geometric: no aberration (−20.5″) and no nutation, i.e. the true direction of the Sun
 /// at that instant, as forces and shadows need.
 pub fn sun_ecliptic_of_date(t: f64) -> (f64, f64) {

@@ -81,9 +81,9 @@ fn paper_sofa_earth_rotation_angle_and_gmst() {
     // (UT1 = TT there; here UT1 ≈ UTC and TT = UTC + 65.184 s in 2006, which moves the
     // polynomial part by 65 s · 4612″/century ≈ 1e-10 rad).
     let era = earth_rotation_angle_rad(Epoch::from_mjd_utc(54388.0));
-    assert!((era - 0.4022837240028158102).abs() < 1e-12, "ERA = {era}");
+    assert!((era - 0.402_283_724_002_815_8).abs() < 1e-12, "ERA = {era}");
     let gmst = gmst_rad(Epoch::from_mjd_utc(53736.0));
-    assert!((gmst - 1.754174971870091203).abs() < 1e-9, "GMST = {gmst}");
+    assert!((gmst - 1.754_174_971_870_091).abs() < 1e-9, "GMST = {gmst}");
     // The Earth turns once per sidereal day, 86164.0905 s of UT1.
     let e0 = Epoch::from_mjd_utc(58000.25);
     let e1 = e0 + hifitime::Unit::Second * 86164.0905;
