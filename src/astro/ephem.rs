@@ -52,7 +52,8 @@ fn spherical(lon: f64, lat: f64, r: f64) -> Vector3<f64> {
 /// let e = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap(); // March equinox
 /// let s = sun_eme2000_km(e);
 /// assert!((s.norm() / AU_KM - 0.996).abs() < 0.001);
-/// assert!(s.z.abs() / s.norm() < 1e-3); // on the equator
+/// // On the equator of date; the J2000 equator is 18 years of precession (≈ 0.1°) away.
+/// assert!((s.z / s.norm()).asin().to_degrees().abs() < 0.15);
 /// ```
 pub fn sun_eme2000_km(e: Epoch) -> Vector3<f64> {
     let (lon, r_au) = sun_ecliptic_of_date(tt_centuries_since_j2000(e));
