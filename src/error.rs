@@ -3,6 +3,7 @@
 use thiserror::Error;
 
 use crate::ode::OdeError;
+pub use crate::shoot::error::{NotConverged, ShootError};
 
 /// A case (or command-line input) that cannot be used, naming the field and the bound.
 #[derive(Debug, Clone, Error, PartialEq)]
@@ -59,6 +60,12 @@ pub enum Error {
     Case(#[from] CaseError),
     #[error("integration failed: {0}")]
     Ode(#[from] OdeError),
+    /// A shooting step could not be carried out (exit 4).
+    #[error(transparent)]
+    Shoot(#[from] ShootError),
+    /// A solve ran but did not converge (exit 3).
+    #[error(transparent)]
+    NotConverged(#[from] NotConverged),
     #[error("{0}")]
     Other(String),
 }

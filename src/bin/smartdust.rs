@@ -194,7 +194,8 @@ impl From<Error> for Failure {
     fn from(e: Error) -> Self {
         let code = match e {
             Error::Case(_) => 2,
-            Error::Ode(_) => 4,
+            Error::Ode(_) | Error::Shoot(_) => 4,
+            Error::NotConverged(_) => 3,
             Error::Other(_) => 1,
         };
         Failure {

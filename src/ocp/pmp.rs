@@ -55,6 +55,43 @@ pub fn df_damag(d: Dynamics, nu: f64, x: &[f64; 4], amag: f64, om: f64) -> [f64;
     }
 }
 
+/// `∂f/∂x` (row `i` = `∂f_i/∂x_j`).
+#[inline]
+pub fn jac_x(d: Dynamics, nu: f64, x: &[f64; 4], amag: f64, om: f64) -> [[f64; 4]; 4] {
+    match d {
+        Dynamics::Paper => paper::jac_x(nu, x, amag, 1.0, om),
+        Dynamics::Exact => exact::jac_x(nu, x, amag, 1.0, om),
+    }
+}
+
+/// The derivatives of the costate rates and of `h1` that the variational equations need:
+/// `(∂(−∂H/∂x)/∂x, ∂(−∂H/∂x)/∂A, ∂h1/∂x, ∂h1/∂A)`.
+#[inline]
+#[allow(clippy::type_complexity)]
+fn second_derivatives(
+    d: Dynamics,
+    nu: f64,
+    x: &[f64; 4],
+    lam: &[f64; 4],
+    amag: f64,
+    om: f64,
+) -> ([[f64; 4]; 4], [f64; 4], [f64; 4], f64) {
+    match d {
+        Dynamics::Paper => (
+            paper::dcostate_dx(nu, x, lam, amag, 1.0, om),
+            paper::dcostate_damag(nu, x, lam, amag, 1.0, om),
+            paper::dh1_dx(nu, x, lam, amag, 1.0, om),
+            paper::dh1_damag(nu, x, lam, amag, 1.0, om),
+        ),
+        Dynamics::Exact => (
+            exact::dcostate_dx(nu, x, lam, amag, 1.0, om),
+            exact::dcostate_damag(nu, x, lam, amag, 1.0, om),
+            exact::dh1_dx(nu, x, lam, amag, 1.0, om),
+            exact::dh1_damag(nu, x, lam, amag, 1.0, om),
+        ),
+    }
+}
+
 /// How the control `τ` is chosen along the integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Control {
@@ -129,6 +166,101 @@ impl PmpSystem {
             Control::Fixed(t) => t,
             Control::Smooth(eps) => 0.5 * (1.0 + (self.switch_indicator(nu, y) / eps).tanh()),
         }
+    }
+}
+
+impl PmpSystem {
+    /// The right-hand side `F` at a fixed control `tau` and its Jacobians: `jy = ∂F/∂y`
+    /// (`DIM × DIM`, row `i` = `∂F_i/∂y_j`) and `jp = ∂F/∂a_pmin`, from the generated
+    /// second derivatives of `H` (`tools/derive_costates.py`). `F` is what
+    /// [`OdeSystem::rhs`] computes for the same `tau`.
+    pub fn rhs_jacobian(
+        &self,
+        nu: f64,
+        y: &[f64],
+        tau: f64,
+        f_out: &mut [f64],
+        jy: &mut [[f64; DIM]; DIM],
+        jp: &mut [f64; DIM],
+    ) {
+        let c = 1.0 + tau * (self.n - 1.0);
+        let amag = self.a_pmin * c;
+        let x = [y[0], y[1], y[2], y[3]];
+        let lam = [y[4], y[5], y[6], y[7]];
+        let d = self.dynamics;
+        let f = state_rhs(d, nu, &x, amag, self.om);
+        let g = costate_rhs(d, nu, &x, &lam, amag, self.om);
+        let h = h1(d, nu, &x, &lam, amag, self.om);
+        let jx = jac_x(d, nu, &x, amag, self.om);
+        let fa = df_damag(d, nu, &x, amag, self.om);
+        let (gx, ga, hx, ha) = second_derivatives(d, nu, &x, &lam, amag, self.om);
+        f_out[..4].copy_from_slice(&f);
+        f_out[4..8].copy_from_slice(&g);
+        f_out[8] = -c * h;
+        for row in jy.iter_mut() {
+            *row = [0.0; DIM];
+        }
+        for i in 0..4 {
+            for j in 0..4 {
+                jy[i][j] = jx[i][j];
+                jy[4 + i][j] = gx[i][j];
+                // ∂(−∂H/∂x)_i/∂λ_j = −∂f_j/∂x_i.
+                jy[4 + i][4 + j] = -jx[j][i];
+            }
+            jy[8][i] = -c * hx[i];
+            // h1 = λ·∂f/∂A, so ∂h1/∂λ = ∂f/∂A.
+            jy[8][4 + i] = -c * fa[i];
+            jp[i] = c * fa[i];
+            jp[4 + i] = c * ga[i];
+        }
+        jp[8] = -c * c * ha;
+    }
+
+    /// The switch indicator's gradient: `(∂g/∂y, ∂g/∂a_pmin, ∂g/∂ν)` at `(ν, y)`, the
+    /// first two from the generated derivatives, the explicit `ν`-derivative by a
+    /// fourth-order central difference (step 1e-3 rad, truncation ≈ 1e-13 relative).
+    pub fn indicator_gradient(&self, nu: f64, y: &[f64]) -> ([f64; DIM], f64, f64) {
+        let x = [y[0], y[1], y[2], y[3]];
+        let lam = [y[4], y[5], y[6], y[7]];
+        let (d, om, a, n) = (self.dynamics, self.om, self.a_pmin, self.n);
+        let sign = match self.problem {
+            ProblemKind::MaxAPmin => -1.0,
+            _ => 1.0,
+        };
+        let mut gy = [0.0; DIM];
+        let gp;
+        match d {
+            Dynamics::Paper => {
+                let (_, _, hx, ha) = second_derivatives(d, nu, &x, &lam, a, om);
+                let fa = df_damag(d, nu, &x, a, om);
+                let k = sign * a * (n - 1.0);
+                for i in 0..4 {
+                    gy[i] = k * hx[i];
+                    gy[4 + i] = k * fa[i];
+                }
+                gp = sign * (n - 1.0) * (h1(d, nu, &x, &lam, a, om) + a * ha);
+            }
+            Dynamics::Exact => {
+                let (a1, a0) = (self.amag(1.0), self.amag(0.0));
+                let (j1, j0) = (jac_x(d, nu, &x, a1, om), jac_x(d, nu, &x, a0, om));
+                let (f1, f0) = (state_rhs(d, nu, &x, a1, om), state_rhs(d, nu, &x, a0, om));
+                let (fa1, fa0) = (df_damag(d, nu, &x, a1, om), df_damag(d, nu, &x, a0, om));
+                let mut p = 0.0;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        gy[j] += sign * lam[i] * (j1[i][j] - j0[i][j]);
+                    }
+                    gy[4 + i] = sign * (f1[i] - f0[i]);
+                    p += lam[i] * (fa1[i] * n - fa0[i]);
+                }
+                gp = sign * p;
+            }
+        }
+        let h = 1e-3;
+        let g = |v: f64| self.switch_indicator(v, y);
+        let gt =
+            (-g(nu + 2.0 * h) + 8.0 * g(nu + h) - 8.0 * g(nu - h) + g(nu - 2.0 * h)) / (12.0 * h);
+        (gy, gp, gt)
     }
 }
 

@@ -19,6 +19,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::ShootError;
 use crate::case::ProblemKind;
 use crate::error::Error;
 use crate::model::Dynamics;
@@ -140,7 +141,13 @@ pub fn sensitivity<S: Stepper>(
         match stop {
             Stop::Step => continue,
             Stop::Reached => break,
-            Stop::Event(_) => return Err(Error::Other("unexpected event in adjoint sweep".into())),
+            Stop::Event(_) => {
+                return Err(ShootError::UnexpectedStop {
+                    nu_deg: stepper.t().to_degrees(),
+                    what: "event in the adjoint sweep",
+                }
+                .into())
+            }
         }
     }
     let y = stepper.y();
@@ -170,7 +177,11 @@ pub fn sensitivity<S: Stepper>(
 fn expect_reached(s: Stop) -> Result<(), Error> {
     match s {
         Stop::Reached => Ok(()),
-        other => Err(Error::Other(format!("unexpected stop {other:?}"))),
+        _ => Err(ShootError::UnexpectedStop {
+            nu_deg: f64::NAN,
+            what: "the reference flight did not reach 2π",
+        }
+        .into()),
     }
 }
 
@@ -186,6 +197,19 @@ pub struct LinearGuess {
     /// Residual norm of the linearised conditions at the final ε.
     pub residual: f64,
     pub newton_iterations: usize,
+    /// Newton steps at some ε whose line search found no decrease (the iteration went on
+    /// at the next ε from where it was).
+    pub line_search_failures: usize,
+}
+
+impl LinearGuess {
+    /// Residual of the linearised conditions below which the guess counts as solved.
+    pub const TOL: f64 = 1e-10;
+
+    /// Whether the linearised conditions were solved at the final ε.
+    pub fn converged(&self) -> bool {
+        self.residual <= Self::TOL
+    }
 }
 
 /// Solves the linearised problem `kind` by smoothed Newton continuation in ε.
@@ -204,13 +228,9 @@ pub fn solve_linear(
         .collect();
     let with_a = kind != ProblemKind::MinOnTime;
     let dim = if with_a { 4 } else { 3 };
-    // Unknowns u = [μ1, μ2, μ3, (a)], scaled: μ in natural units of 1/(a(n−1)|v|).
-    let vscale = sens
-        .v
-        .iter()
-        .map(|r| r.iter().map(|x| x * x).sum::<f64>().sqrt())
-        .fold(0.0, f64::max)
-        .max(1e-300);
+    // Unknowns u = [μ1, μ2, μ3, (a)], unscaled: the SVD step with its relative cut is
+    // insensitive to the scaling of the unknowns, and the smoothing width ε is set on the
+    // indicator g = gcoef·μ·v − threshold, which is dimensionless.
     let sign = match kind {
         ProblemKind::MaxAPmin => -1.0,
         _ => 1.0,
@@ -275,10 +295,10 @@ pub fn solve_linear(
     } else {
         0.3
     };
-    let _ = vscale;
     let mut eps = g_scale;
     let mut iters = 0;
     let mut res = f64::INFINITY;
+    let mut line_search_failures = 0;
     let eps_min = 2e-4 * g_scale;
     loop {
         // Newton at this ε.
@@ -292,7 +312,9 @@ pub fn solve_linear(
             let svd = jac.clone().svd(true, true);
             let step = svd
                 .solve(&(-&f), 1e-12 * svd.singular_values.max())
-                .map_err(|e| Error::Other(format!("linearised Newton: {e}")))?;
+                .map_err(|_| ShootError::Singular {
+                    what: "linearised cold start",
+                })?;
             // Backtracking on |F|.
             let mut t = 1.0;
             let mut accepted = false;
@@ -308,6 +330,7 @@ pub fn solve_linear(
             }
             iters += 1;
             if !accepted {
+                line_search_failures += 1;
                 break;
             }
         }
@@ -330,5 +353,6 @@ pub fn solve_linear(
         lambda0,
         residual: res,
         newton_iterations: iters,
+        line_search_failures,
     })
 }

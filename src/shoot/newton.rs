@@ -34,8 +34,11 @@ pub struct MinNormGaussNewton {
     pub tol: f64,
     /// Relative singular-value cut for the numerical rank.
     pub rank_rtol: f64,
-    /// Numerical rank of the last Jacobian.
+    /// Numerical rank of the last Jacobian, counted at [`Self::rank_cut`].
     pub rank: usize,
+    /// The relative singular-value cut of the last step taken (the rank is counted at
+    /// the cut the step used; `rank_rtol` when no step was taken).
+    pub rank_cut: f64,
     /// Singular values of the last Jacobian.
     pub singular_values: Vec<f64>,
     stalled: Option<String>,
@@ -47,9 +50,19 @@ impl MinNormGaussNewton {
             tol,
             rank_rtol,
             rank: 0,
+            rank_cut: rank_rtol,
             singular_values: Vec::new(),
             stalled: None,
         }
+    }
+
+    /// Records the rank (at `rank_rtol`) and singular values of `jac` without a step.
+    pub fn record_rank(&mut self, jac: &DMatrix<f64>) {
+        let sv = jac.clone().svd(false, false).singular_values;
+        let smax = sv.max();
+        self.rank = sv.iter().filter(|&&s| s > self.rank_rtol * smax).count();
+        self.rank_cut = self.rank_rtol;
+        self.singular_values = sv.iter().copied().collect();
     }
 }
 
@@ -103,6 +116,7 @@ where
                 .iter()
                 .filter(|&&s| s > self.rank_rtol * smax)
                 .count();
+            self.rank_cut = self.rank_rtol;
             self.singular_values = svd.singular_values.iter().copied().collect();
             // Steps from the numerical rank first; if none decreases ‖r‖, admit smaller
             // singular values (an ill-conditioned but full-rank Jacobian near a change of
@@ -126,6 +140,9 @@ where
                             let c = rt.norm();
                             let same = pass == 1 || structure(problem) == s0;
                             if same && c.is_finite() && c < (1.0 - 1e-4 * t) * r_norm {
+                                // The rank reported is the one this step was taken at.
+                                self.rank = rank;
+                                self.rank_cut = cut_rel;
                                 return Ok((state.param(trial).residuals(rt).cost(c), None));
                             }
                         }
@@ -186,11 +203,11 @@ where
         + Jacobian<Param = DVector<f64>, Jacobian = DMatrix<f64>>
         + Structured,
 {
-    use crate::error::Error;
+    use super::ShootError;
     let res = Executor::new(op, MinNormGaussNewton::new(tol, rank_rtol))
         .configure(|s| s.param(u0).max_iters(max_iterations))
         .run()
-        .map_err(|e| Error::Other(format!("shooting failed: {e}")))?;
+        .map_err(super::problem::from_argmin)?;
     let termination = res.state.get_termination_reason().cloned();
     let iterations = res.state.get_iter();
     let best = res
@@ -198,11 +215,11 @@ where
         .get_best_param()
         .or(res.state.get_param())
         .cloned()
-        .ok_or_else(|| Error::Other("no parameter after shooting".into()))?;
+        .ok_or_else(|| ShootError::Solver("no parameter after shooting".into()))?;
     let op = res
         .problem
         .problem
-        .ok_or_else(|| Error::Other("argmin lost the shooting operator".into()))?;
+        .ok_or_else(|| ShootError::Solver("argmin lost the shooting operator".into()))?;
     Ok(Run {
         op,
         best,

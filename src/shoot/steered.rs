@@ -13,21 +13,20 @@
 //! `λ_ac` normalisation) fix `μ` and `a_c`; Newton's method with a finite-difference
 //! Jacobian on grid quadrature solves them.
 
-use std::cell::{Cell, RefCell};
 use std::time::Instant;
 
-use argmin::core::{Error as ArgminError, Jacobian, Operator};
 use nalgebra::{DMatrix, DVector};
 
-use super::newton::{self, Structured};
-use super::{linear, SolveOptions, SolveStats, Status};
+use super::problem::{solve_problem, JacobianKind, ShootingProblem, Shot};
+use super::{linear, ShootError, SolveOptions, SolveStats, Status};
 use crate::error::Error;
 use crate::model::Dynamics;
 use crate::ocp::steered_generated::{exact, paper};
 use crate::ode::{AnyStepper, OdeSystem, Stepper, Stop};
 use crate::propagate::Scaled;
 use crate::thrust::steered::{
-    locally_optimal_cone_angle, optimal_alpha, primer_angle_from_sun_line, sun_line_angle,
+    locally_optimal_cone_angle, optimal_alpha, optimal_alpha_counted, primer_angle_from_sun_line,
+    sun_line_angle,
 };
 
 /// State–costate system of the steered sail: `y = [x(4), λ(4), λ_ac]`.
@@ -40,6 +39,13 @@ pub struct SteeredSystem {
 }
 
 impl SteeredSystem {
+    /// Whether the inner Newton iteration of [`optimal_alpha`] converged at `(ν, y)`.
+    pub fn alpha_converged(&self, nu: f64, y: &[f64]) -> bool {
+        let x = [y[0], y[1], y[2], y[3]];
+        let lam = [y[4], y[5], y[6], y[7]];
+        optimal_alpha_counted(self.dynamics, nu, &x, &lam, self.ac, 1.0, self.om).converged
+    }
+
     /// The optimal cone angle at `(ν, y)`.
     pub fn alpha(&self, nu: f64, y: &[f64]) -> f64 {
         let x = [y[0], y[1], y[2], y[3]];
@@ -109,17 +115,14 @@ pub struct SteeredSolution {
 /// Samples `(ν, y, α)` collected during a flight.
 type Samples = Vec<(f64, [f64; 9], f64)>;
 
-struct SteeredOp<'a> {
+struct SteeredProblem<'a> {
     scaled: &'a Scaled,
     opts: &'a SolveOptions,
     scale: [f64; 5],
     lambda_scale: f64,
-    stats: RefCell<SolveStats>,
-    central: Cell<bool>,
-    last: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
 }
 
-impl SteeredOp<'_> {
+impl SteeredProblem<'_> {
     fn unpack(&self, u: &DVector<f64>) -> ([f64; 4], f64) {
         let z: Vec<f64> = u.iter().zip(&self.scale).map(|(a, b)| a * b).collect();
         ([z[0], z[1], z[2], z[3]], z[4])
@@ -130,10 +133,22 @@ impl SteeredOp<'_> {
         &self,
         lam0: [f64; 4],
         ac: f64,
+        stats: &mut SolveStats,
         mut grid: Option<(&[f64], &mut Samples)>,
     ) -> Result<[f64; 9], Error> {
-        if ac.is_nan() || ac <= 0.0 || !lam0.iter().all(|l| l.is_finite()) {
-            return Err(Error::Other(format!("unphysical iterate a_c = {ac:e}")));
+        if ac.is_nan() || ac <= 0.0 {
+            return Err(ShootError::Unphysical {
+                what: "a_c",
+                value: ac,
+            }
+            .into());
+        }
+        if !lam0.iter().all(|l| l.is_finite()) {
+            return Err(ShootError::Unphysical {
+                what: "initial costate",
+                value: lam0.iter().fold(0.0, |m: f64, l| m.max(l.abs())),
+            }
+            .into());
         }
         let sys = SteeredSystem {
             dynamics: self.scaled.dynamics,
@@ -148,7 +163,7 @@ impl SteeredOp<'_> {
         st.restart(&sys, 0.0, &y0)?;
         let mut next = 0;
         let mut buf = [0.0; 9];
-        let result = loop {
+        let result: Result<(), Error> = loop {
             match st.step(&sys, std::f64::consts::TAU) {
                 Ok(stop) => {
                     if let Some((g, out)) = grid.as_mut() {
@@ -166,13 +181,19 @@ impl SteeredOp<'_> {
                     match stop {
                         Stop::Reached => break Ok(()),
                         Stop::Step => continue,
-                        Stop::Event(_) => break Err(Error::Other("unexpected event".into())),
+                        Stop::Event(_) => {
+                            break Err(ShootError::UnexpectedStop {
+                                nu_deg: st.t().to_degrees(),
+                                what: "event in the steered-sail flight",
+                            }
+                            .into())
+                        }
                     }
                 }
                 Err(e) => break Err(e.into()),
             }
         };
-        self.stats.borrow_mut().add(st.stats());
+        stats.add(st.stats());
         result?;
         let mut y = [0.0; 9];
         y.copy_from_slice(st.y());
@@ -191,46 +212,20 @@ impl SteeredOp<'_> {
     }
 }
 
-impl Operator for SteeredOp<'_> {
-    type Param = DVector<f64>;
-    type Output = DVector<f64>;
-    fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
-        if let Some((lu, lr)) = self.last.borrow().as_ref() {
-            if lu == u {
-                return Ok(lr.clone());
-            }
-        }
+impl ShootingProblem for SteeredProblem<'_> {
+    type Flown = ();
+
+    fn n_unknowns(&self) -> usize {
+        5
+    }
+
+    fn flight(&self, u: &DVector<f64>, stats: &mut SolveStats) -> Result<Shot<()>, Error> {
         let (lam0, ac) = self.unpack(u);
-        let r = self.residual_of(&self.fly(lam0, ac, None)?);
-        *self.last.borrow_mut() = Some((u.clone(), r.clone()));
-        Ok(r)
-    }
-}
-
-impl Jacobian for SteeredOp<'_> {
-    type Param = DVector<f64>;
-    type Jacobian = DMatrix<f64>;
-    fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
-        let r0 = self.apply(u)?;
-        let base = self.last.borrow().clone();
-        let jac = newton::fd_jacobian(
-            |v| self.apply(v),
-            u,
-            &r0,
-            self.opts.fd_step,
-            self.central.get(),
-        )?;
-        *self.last.borrow_mut() = base;
-        Ok(jac)
-    }
-}
-
-impl Structured for SteeredOp<'_> {
-    fn last_structure(&self) -> usize {
-        0
-    }
-    fn refine_jacobian(&self) -> bool {
-        !self.central.replace(true)
+        Ok(Shot {
+            residual: self.residual_of(&self.fly(lam0, ac, stats, None)?),
+            structure: 0,
+            flown: (),
+        })
     }
 }
 
@@ -347,7 +342,9 @@ fn solve_linear_steered(
                 &DVector::from_iterator(4, f.iter().map(|x| -x)),
                 1e-12 * svd.singular_values.max(),
             )
-            .map_err(|e| Error::Other(format!("linearised steered Newton: {e}")))?;
+            .map_err(|_| ShootError::Singular {
+                what: "linearised steered-sail cold start",
+            })?;
         let mut t = 1.0;
         let mut accepted = false;
         for _ in 0..30 {
@@ -401,42 +398,45 @@ pub fn solve_min_ac(
         }
     }
     let lambda_scale = lam0.iter().fold(0.0_f64, |m, l| m.max(l.abs())).max(1.0);
-    let op = SteeredOp {
+    let op = SteeredProblem {
         scaled,
         opts,
         scale: [lambda_scale, lambda_scale, lambda_scale, lambda_scale, ac0],
         lambda_scale,
-        stats: RefCell::new(SolveStats::default()),
-        central: Cell::new(false),
-        last: RefCell::new(None),
     };
     let mut u0: Vec<f64> = lam0.iter().map(|l| l / lambda_scale).collect();
     u0.push(1.0);
-    let run = newton::run(
-        op,
-        DVector::from_vec(u0),
-        opts.tol_residual,
-        opts.rank_rtol,
-        opts.max_iterations,
-    )?;
-    let op = run.op;
-    let (lam0, ac) = op.unpack(&run.best);
+    let mut gn = opts.gauss_newton();
+    // No variational equations for the steered sail yet: forward differences.
+    gn.jacobian = JacobianKind::Forward;
+    let run = solve_problem(&op, DVector::from_vec(u0), &gn, &mut stats)?;
+    let (lam0, ac) = op.unpack(&run.unknowns);
     let m = n_samples.max(2);
     let grid: Vec<f64> = (0..m)
         .map(|j| std::f64::consts::TAU * j as f64 / (m - 1) as f64)
         .collect();
     let mut pts = Vec::with_capacity(m);
-    let y_f = op.fly(lam0, ac, Some((&grid, &mut pts)))?;
+    let y_f = op.fly(lam0, ac, &mut stats, Some((&grid, &mut pts)))?;
     let residual = op.residual_of(&y_f);
     let residual_norm = residual.norm();
-    stats.absorb(&op.stats.borrow());
-    stats.iterations = run.iterations;
-    let status = newton::status(
-        residual_norm,
-        opts.tol_residual,
-        run.termination.as_ref(),
-        run.iterations,
-    );
+    // The inner Newton on ∂H/∂α = 0 along the answer: a sample where it hit its limit
+    // makes the law itself uncertain there.
+    let sys = SteeredSystem {
+        dynamics: scaled.dynamics,
+        om: scaled.om,
+        ac,
+    };
+    let alpha_unconverged = pts
+        .iter()
+        .filter(|(nu, y, _)| !sys.alpha_converged(*nu, y))
+        .count();
+    let status = match run.status {
+        Status::Converged if alpha_unconverged > 0 => Status::NotConverged(format!(
+            "the cone-angle Newton iteration on ∂H/∂α = 0 stopped at its iteration limit at {alpha_unconverged} of {} samples",
+            pts.len()
+        )),
+        s => s,
+    };
     let samples: Vec<SteeredSample> = pts
         .iter()
         .map(|(nu, y, al)| SteeredSample {
@@ -451,7 +451,7 @@ pub fn solve_min_ac(
         .iter()
         .fold(0.0_f64, |m, s| m.max(s.omega_minus_delta_deg.abs()));
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let solver = run.solver;
+    let solver = run.rank;
     Ok(SteeredSolution {
         status,
         dynamics: scaled.dynamics,

@@ -175,6 +175,9 @@ pub struct OptimalAlpha {
     pub alpha: f64,
     /// Newton iterations on `∂H/∂α = 0` (always 0 for `Dynamics::Paper`).
     pub newton_iterations: u32,
+    /// False when Newton stopped at its iteration limit without meeting its step test
+    /// (for `Paper`, where the law is explicit, always true).
+    pub converged: bool,
 }
 
 /// Newton iterations allowed for `Dynamics::Exact` (the tests see at most 3).
@@ -245,6 +248,7 @@ pub fn optimal_alpha_counted(
         Dynamics::Paper => OptimalAlpha {
             alpha: law_at(ac, 0.0),
             newton_iterations: 0,
+            converged: true,
         },
         Dynamics::Exact => {
             let start = law_at(0.0, 0.0);
@@ -275,6 +279,7 @@ fn newton_exact(
     };
     let mut h = ham(alpha);
     let mut iterations = 0;
+    let mut converged = false;
     while iterations < MAX_NEWTON {
         iterations += 1;
         let g = exact::dh_dalpha(nu, x, lam, ac, alpha, mu, om);
@@ -300,6 +305,8 @@ fn newton_exact(
             step *= 0.5;
         }
         let Some((trial, h_trial)) = accepted else {
+            // No step raises H beyond its rounding: a maximum to rounding level.
+            converged = true;
             break;
         };
         let moved = (trial - alpha).abs();
@@ -307,11 +314,13 @@ fn newton_exact(
         h = h_trial;
         // Quadratic convergence: after a step of 1e-10 the error is ~1e-20.
         if (concave && moved <= NEWTON_DONE_STEP) || moved == 0.0 {
+            converged = true;
             break;
         }
     }
     OptimalAlpha {
         alpha,
         newton_iterations: iterations,
+        converged,
     }
 }

@@ -5,6 +5,8 @@ use smartdust::case::{Case, IntegratorKind, ProblemKind};
 use smartdust::model::Dynamics;
 use smartdust::shoot::{solve_with, Solution, SolveOptions, Status};
 
+mod shooting;
+
 fn case(name: &str) -> Case {
     Case::from_path(std::path::Path::new(&format!("cases/{name}.toml"))).unwrap()
 }

@@ -16,17 +16,17 @@
 //! `d`. The answer is then checked against the maximum principle on a fine grid: `τ = 1`
 //! exactly where `S_W > 1`. It is a fallback: used only when the costate shooting fails.
 
-use argmin::core::{Error as ArgminError, Jacobian, Operator};
-use nalgebra::{DMatrix, DVector};
-use std::cell::{Cell, RefCell};
+use nalgebra::DVector;
 
-use super::newton;
-use super::{Solution, SolveOptions, SolveStats, Status, SwitchingLawOut};
+use super::super::problem::{solve_problem, GaussNewton, JacobianKind, ShootingProblem, Shot};
+use super::super::{
+    PmpCheck, ShootError, Solution, SolveOptions, SolveStats, Status, SwitchingLawOut,
+};
 use crate::case::{Case, ProblemKind};
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
 use crate::ode::{Stepper, Stop};
-use crate::propagate::{self, Scaled, SwitchingLaw};
+use crate::propagate::{Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
 
 /// Distance from an end of `[a*/n, a*]` (fraction of its width) below which a failed
@@ -178,6 +178,8 @@ struct Problem<'a> {
     opts: &'a SolveOptions,
     tau0: u8,
     lambda_scale: f64,
+    /// Number of switch angles among the unknowns.
+    n_switches: usize,
 }
 
 /// The shortest segment between consecutive switches (0 and 2π included), at most 1 rad.
@@ -211,9 +213,12 @@ impl Problem<'_> {
         mut probe: Option<(usize, &mut Probe)>,
     ) -> Result<Prescribed, Error> {
         let tau_end = std::f64::consts::TAU;
-        let ordered = switches.windows(2).all(|w| w[0] < w[1]);
-        if !ordered || switches.iter().any(|&s| !(s > 0.0 && s < tau_end)) {
-            return Err(Error::Other("switch angles out of order".into()));
+        let mut prev = 0.0;
+        for (index, &s) in switches.iter().enumerate() {
+            if !(s > prev && s < tau_end) {
+                return Err(ShootError::SwitchOrder { index }.into());
+            }
+            prev = s;
         }
         let mut sys = self.sys;
         let mut tau = self.tau0;
@@ -231,7 +236,13 @@ impl Problem<'_> {
                 match st.step(&sys, target)? {
                     Stop::Reached => break,
                     Stop::Step => {}
-                    Stop::Event(_) => return Err(Error::Other("unexpected event".into())),
+                    Stop::Event(_) => {
+                        return Err(ShootError::UnexpectedStop {
+                            nu_deg: st.t().to_degrees(),
+                            what: "event in a flight with prescribed switches",
+                        }
+                        .into())
+                    }
                 }
                 while let Some(nu) = next.filter(|&nu| nu <= st.t()) {
                     st.interpolate(nu, &mut buf);
@@ -279,59 +290,69 @@ impl Problem<'_> {
     }
 }
 
-/// The switch-time shooting operator for argmin.
-struct SwitchOp<'a> {
-    pb: Problem<'a>,
-    stats: RefCell<SolveStats>,
-    central: Cell<bool>,
-}
+impl ShootingProblem for Problem<'_> {
+    type Flown = ();
 
-impl Operator for SwitchOp<'_> {
-    type Param = DVector<f64>;
-    type Output = DVector<f64>;
-    fn apply(&self, u: &DVector<f64>) -> Result<DVector<f64>, ArgminError> {
-        let (lam0, sw) = self.pb.unpack(u);
-        let p = self
-            .pb
-            .fly(&lam0, &sw, &mut self.stats.borrow_mut(), None)
-            .map_err(|e| ArgminError::msg(e.to_string()))?;
-        Ok(self.pb.residual(&p))
+    fn n_unknowns(&self) -> usize {
+        4 + self.n_switches
     }
-}
 
-impl Jacobian for SwitchOp<'_> {
-    type Param = DVector<f64>;
-    type Jacobian = DMatrix<f64>;
-    fn jacobian(&self, u: &DVector<f64>) -> Result<DMatrix<f64>, ArgminError> {
-        let r0 = self.apply(u)?;
-        // Steps on the switches stay a small part of the thinnest segment, however thin,
-        // so that a difference never makes two switches cross.
-        let (_, sw) = self.pb.unpack(u);
+    fn flight(&self, u: &DVector<f64>, stats: &mut SolveStats) -> Result<Shot<()>, Error> {
+        let (lam0, sw) = self.unpack(u);
+        let p = self.fly(&lam0, &sw, stats, None)?;
+        Ok(Shot {
+            residual: self.residual(&p),
+            structure: 0, // the structure is prescribed
+            flown: (),
+        })
+    }
+
+    /// Steps on the switches stay a small part of the thinnest segment, however thin, so
+    /// that a difference never makes two switches cross.
+    fn fd_steps(&self, u: &DVector<f64>, rel: f64) -> Vec<f64> {
+        let (_, sw) = self.unpack(u);
         let thin = 1e-3 * shortest_segment(&sw);
-        let fd = self.pb.opts.fd_step;
-        let steps: Vec<f64> = u
-            .iter()
+        u.iter()
             .enumerate()
             .map(|(j, x)| {
-                let h = fd * x.abs().max(1.0);
+                let h = rel * x.abs().max(1.0);
                 if j < 4 {
                     h
                 } else {
                     h.min(thin)
                 }
             })
-            .collect();
-        newton::fd_jacobian_steps(|v| self.apply(v), u, &r0, &steps, self.central.get())
+            .collect()
     }
 }
 
-impl newton::Structured for SwitchOp<'_> {
-    fn last_structure(&self) -> usize {
-        0 // the structure is prescribed
-    }
-    fn refine_jacobian(&self) -> bool {
-        !self.central.replace(true)
-    }
+/// The maximum-principle check of a bang-bang law with switches `switches` from
+/// `λ(0) = lam0` (see [`PmpCheck`]).
+pub(crate) fn check_law(
+    sys: PmpSystem,
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    tau0: u8,
+    lam0: &[f64; 4],
+    switches: &[f64],
+    stats: &mut SolveStats,
+) -> Result<PmpCheck, Error> {
+    let pb = Problem {
+        sys,
+        scaled,
+        opts,
+        tau0,
+        lambda_scale: 1.0,
+        n_switches: switches.len(),
+    };
+    let mut probe = Vec::new();
+    pb.fly(lam0, switches, stats, Some((PROBES, &mut probe)))?;
+    Ok(PmpCheck {
+        probes_per_segment: PROBES,
+        sign_tol: SIGN_TOL,
+        worst_violation: worst(violations(&probe, switches))
+            .map(|v| (v.worst.0.to_degrees(), v.worst.1)),
+    })
 }
 
 /// One converged point of the continuation.
@@ -358,7 +379,7 @@ fn distance(a: f64, lo: f64, hi: f64) -> (f64, bool) {
 /// shooting, when `a_pmin` lies within [`END_ZONE`] of an end of the interval. `None` when
 /// it does not, or when no interior anchor converges. The returned solution's status says
 /// whether the switch-time solve converged and passed the maximum-principle check.
-pub(super) fn solve_near_end(
+pub(crate) fn solve_near_end(
     case: &Case,
     opts: &SolveOptions,
     failed: &Solution,
@@ -376,7 +397,7 @@ pub(super) fn solve_near_end(
         return Ok(None);
     }
     let start = std::time::Instant::now();
-    let mut stats = failed.stats;
+    let mut stats = SolveStats::default();
     let at = |d: f64| {
         if top {
             hi - d * (hi - lo)
@@ -410,7 +431,7 @@ pub(super) fn solve_near_end(
         .iter()
         .fold(0.0_f64, |m, l| m.max(l.abs()))
         .max(1.0);
-    let problem_at = |a_pmin: f64, tau0: u8| Problem {
+    let problem_at = |a_pmin: f64, tau0: u8, n_switches: usize| Problem {
         sys: PmpSystem {
             dynamics: scaled.dynamics,
             problem: ProblemKind::MinOnTime,
@@ -423,6 +444,7 @@ pub(super) fn solve_near_end(
         opts,
         tau0,
         lambda_scale,
+        n_switches,
     };
 
     // Continuation in d toward the target, predicting by the secant through the last two
@@ -474,37 +496,27 @@ pub(super) fn solve_near_end(
             }
         };
         let rebirth = guess.switches.len() != here.switches.len() || guess.tau0 != here.tau0;
-        let op = SwitchOp {
-            pb: problem_at(at(guess.d), guess.tau0),
-            stats: RefCell::new(SolveStats::default()),
-            central: Cell::new(false),
-        };
-        let u0 = op.pb.pack(&guess.lam0, &guess.switches);
+        let pb = problem_at(at(guess.d), guess.tau0, guess.switches.len());
+        let u0 = pb.pack(&guess.lam0, &guess.switches);
         // Past the tolerance where that is cheap: a thin arc's position is weakly determined
         // (S_W' at its switches ∝ its width), and every digit of the residual pins it.
         // A guess whose switches cross (an arc predicted to vanish) cannot even be flown:
         // that is a failed step like any other.
-        let run = newton::run(op, u0, 1e-3 * opts.tol_residual, opts.rank_rtol, 12).ok();
-        let good = run.as_ref().is_some_and(|run| {
-            stats.absorb(&run.op.stats.borrow());
-            stats.iterations += run.iterations;
-            run.op
-                .apply(&run.best)
-                .is_ok_and(|r| r.norm() <= opts.tol_residual)
-        });
-        steps += 1;
-        let run = match run {
-            Some(run) if good => Some(run),
-            _ => None,
+        let gn = GaussNewton {
+            tol: 1e-3 * opts.tol_residual,
+            rank_rtol: opts.rank_rtol,
+            max_iterations: 12,
+            jacobian: JacobianKind::Forward,
+            fd_step: opts.fd_step,
         };
+        let run = solve_problem(&pb, u0, &gn, &mut stats).ok();
+        steps += 1;
+        let run = run.filter(|r| r.residual_norm <= opts.tol_residual);
         let probed = run.and_then(|run| {
-            let (lam0, switches) = run.op.pb.unpack(&run.best);
+            let (lam0, switches) = pb.unpack(&run.unknowns);
             let mut probe = Vec::new();
-            let flown = run
-                .op
-                .pb
-                .fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
-            flown.ok().map(|_| (run.solver, lam0, switches, probe))
+            let flown = pb.fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
+            flown.ok().map(|_| (run.rank, lam0, switches, probe))
         });
         let Some((solver, lam0, switches, probe)) = probed else {
             // A shorter step from the last good point (a failed birth too: closer to
@@ -563,7 +575,7 @@ pub(super) fn solve_near_end(
     };
     let reached = last.d <= d_target && failure.is_none();
     let (tau0, lam0, switches) = (last.tau0, last.lam0, last.switches);
-    let pb = problem_at(a, tau0);
+    let pb = problem_at(a, tau0, switches.len());
     let mut probe = Vec::new();
     let flown = pb.fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
     let residual = match &flown {
@@ -582,23 +594,22 @@ pub(super) fn solve_near_end(
             "switch-time shooting: residual norm {residual_norm:.3e} above {:.1e}",
             opts.tol_residual
         ))
-    } else if let Some(v) = worst(violations(&probe, &switches)) {
-        Status::NotConverged(format!(
-            "switch-time solution violates the maximum principle: S_W − 1 = {:.3e} at ν = {:.6} deg against τ there",
-            v.worst.1,
-            v.worst.0.to_degrees()
-        ))
     } else {
         Status::Converged
+    };
+    let check = PmpCheck {
+        probes_per_segment: PROBES,
+        sign_tol: SIGN_TOL,
+        worst_violation: worst(violations(&probe, &switches))
+            .map(|v| (v.worst.0.to_degrees(), v.worst.1)),
     };
     let law = SwitchingLaw {
         tau0,
         switches_rad: switches.clone(),
     };
-    let mut st = opts.stepper()?;
-    let flight = propagate::fly(&mut st, &scaled, Spsd { n, a_pmin: a }, &law)?;
-    stats.add(flight.stats);
-    stats.wall_ms = failed.stats.wall_ms + start.elapsed().as_secs_f64() * 1e3;
+    let flight = super::reflight(&scaled, opts, Spsd { n, a_pmin: a }, &law, &mut stats)?;
+    let status = super::judge(status, &flight, &check, opts);
+    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let on = law.on_fraction();
     Ok(Some(Solution {
         status,
@@ -615,6 +626,7 @@ pub(super) fn solve_near_end(
         j: -on * std::f64::consts::TAU,
         residual: residual.iter().copied().collect(),
         residual_norm,
+        pmp_check: check,
         jacobian_rank: last_solver.as_ref().map_or(0, |s| s.rank),
         jacobian_size: 4 + law.switches_rad.len(),
         singular_values: last_solver.map_or_else(Vec::new, |s| s.singular_values),

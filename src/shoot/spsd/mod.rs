@@ -1,0 +1,274 @@
+//! The SPSD problems of seed 002 (eqs 13–26) as shooting problems, and everything around
+//! them: `a*` and the admissible interval `[a*/n, a*]` of eq (23) ([`a_star`]), the
+//! costate shooting ([`costate`]), and the fallbacks [`solve_with`] tries in order when a
+//! `min_on_time` cold start fails: switch-time shooting near the ends of the interval
+//! ([`switch_time`]) and continuation from a larger `a_pmin`.
+//!
+//! Every bang-bang answer is checked against the maximum principle on probes between its
+//! switches ([`PmpCheck`]) and flown again with the state equations alone; it is
+//! converged only if the shooting residual, the check and the re-flown terminal
+//! conditions all pass.
+
+pub mod costate;
+pub mod switch_time;
+
+use std::time::Instant;
+
+pub use costate::{jacobians_at, sample, Sample};
+
+use super::continuation::{self, Step};
+use super::{Fallback, PmpCheck, Solution, SolveOptions, SolveStats, Status};
+use crate::case::{Case, ProblemKind};
+use crate::error::{CaseError, Error};
+use crate::ocp::pmp::{PmpSystem, DIM};
+use crate::propagate::{self, Flight, Scaled, SwitchingLaw};
+use crate::thrust::Spsd;
+
+use costate::solve_costate;
+
+/// The admissible interval of eq (23) for one `n`.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Admissible {
+    /// `a*` (eq 21) in L/T²: the constant thrust that achieves the precession.
+    pub a_star: f64,
+    /// `|ψ|` of the constant-thrust flight at `a*` (the a and e constraints are met by
+    /// the symmetry of the problem, not by the secant iteration).
+    pub residual_norm: f64,
+    pub secant_iterations: usize,
+}
+
+/// `a*` by the secant method on `ω(2π) − Ω⊕ t(2π)` of constant-thrust flights.
+pub fn a_star(
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    stats: &mut SolveStats,
+) -> Result<Admissible, Error> {
+    let law = SwitchingLaw {
+        tau0: 0,
+        switches_rad: vec![],
+    };
+    let fly = |a: f64, stats: &mut SolveStats| -> Result<Flight, Error> {
+        let mut st = opts.stepper()?;
+        let f = propagate::fly(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
+        stats.add(f.stats);
+        Ok(f)
+    };
+    let psi = |f: &Flight| f.x_f[2] - scaled.om * f.x_f[3];
+    // ω(2π) − Ω⊕ t(2π) is nearly linear in a: the secant starts from a = 0 (ω stays 0,
+    // t = 2π) and from the analytic estimate of eq (39) in canonical units.
+    let e0 = scaled.e0;
+    let a39 = std::f64::consts::TAU * scaled.om * e0
+        / (crate::analytic::g_exact(e0) * (1.0 - e0 * e0).powi(2));
+    let (mut a0, mut f0) = (0.0, -scaled.om * std::f64::consts::TAU);
+    let mut a1 = a39;
+    let mut fl = fly(a1, stats)?;
+    let mut f1 = psi(&fl);
+    let mut it = 1;
+    while it < 12 {
+        let a2 = a1 - f1 * (a1 - a0) / (f1 - f0);
+        if !a2.is_finite() {
+            break;
+        }
+        (a0, f0) = (a1, f1);
+        a1 = a2;
+        fl = fly(a1, stats)?;
+        f1 = psi(&fl);
+        it += 1;
+        // Converged when the update is at the level of the integration error.
+        if (a1 - a0).abs() <= 1e-11 * a1.abs() || f1.abs() < 1e-14 {
+            break;
+        }
+    }
+    Ok(Admissible {
+        a_star: a1,
+        residual_norm: fl.residual_norm,
+        secant_iterations: it,
+    })
+}
+
+/// Solves the case's SPSD problem: costate shooting first; a `min_on_time` solve that does
+/// not converge is retried by every fallback in order — [`switch_time`] shooting within
+/// [`switch_time::END_ZONE`] of an end of `[a*/n, a*]` (where the optimal arcs or gaps
+/// become too thin for costate shooting), then continuation from a slightly larger
+/// `a_pmin` — until one converges. [`Solution::method`] says which answered and what was
+/// tried; [`Solution::stats`] counts the work of every attempt.
+///
+/// # Errors
+/// [`Error::Case`] for invalid options or a case outside the interval; [`Error::Ode`] /
+/// [`Error::Shoot`] when the first attempt cannot be flown at all. A fallback's failure
+/// is reported in `method`, not returned.
+pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
+    opts.validate()?;
+    let start = Instant::now();
+    let first = solve_costate(case, opts)?;
+    if first.status == Status::Converged || first.problem != ProblemKind::MinOnTime {
+        return Ok(first);
+    }
+    let spsd = case
+        .spsd_equivalent()
+        .ok_or_else(|| CaseError::invalid("thrust.model", "a steered_sail has no switching law"))?;
+    let mut work = first.stats;
+    let mut tried = Vec::new();
+    let mut best = first.clone();
+    let attempts: [(&str, Attempt); 2] = [
+        ("switch-time shooting", switch_time::solve_near_end),
+        ("continuation from above", solve_from_above),
+    ];
+    for (name, attempt) in attempts {
+        match attempt(&spsd, opts, &first) {
+            Ok(Some(s)) => {
+                work.absorb(&s.stats);
+                if s.status == Status::Converged {
+                    best = s;
+                    break;
+                }
+                tried.push(format!("{name}: {}", s.status.label()));
+                if s.residual_norm < best.residual_norm {
+                    best = s;
+                }
+            }
+            Ok(None) => tried.push(format!("{name}: not applicable or no start converged")),
+            Err(e) => tried.push(format!("{name}: {e}")),
+        }
+    }
+    if best.status != Status::Converged && !tried.is_empty() {
+        best.method = format!("{}; fallbacks tried: {}", best.method, tried.join("; "));
+    }
+    work.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    best.stats = work;
+    Ok(best)
+}
+
+/// A fallback of [`solve_with`]: `Ok(None)` when it does not apply.
+type Attempt = fn(&Case, &SolveOptions, &Solution) -> Result<Option<Solution>, Error>;
+
+/// Retries a failed `min_on_time` solve inside `[a*/n, a*]` by continuation from a larger
+/// `a_pmin`. Cold starts fail mostly where the switching structure changes, typically
+/// where the two on-arcs are about to merge at apogee; a little higher up the gap between
+/// them is wider, the cold start converges, and warm-started steps back down follow the
+/// gap as it closes (the direction in which shooting can follow a structure change: a gap
+/// that closes, not one that must be born). `None` when no start above converges. The
+/// returned solution's stats are this fallback's own work.
+fn solve_from_above(
+    case: &Case,
+    opts: &SolveOptions,
+    failed: &Solution,
+) -> Result<Option<Solution>, Error> {
+    let (lo, hi) = (failed.a_star / failed.n, failed.a_star);
+    let frac = (failed.a_pmin - lo) / (hi - lo);
+    let units = Scaled::from_case(case).units;
+    let mut base = opts.clone();
+    base.a_star_hint = Some(failed.a_star);
+    let mut stats = SolveStats::default();
+    let at = |f: f64| {
+        let mut c = case.clone();
+        c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(lo + f * (hi - lo)));
+        c
+    };
+    for up in [0.01, 0.03, 0.1] {
+        let start = frac + up;
+        if start > 1.0 - switch_time::END_ZONE {
+            break;
+        }
+        base.warm_start = None;
+        let cold = solve_costate(&at(start), &base)?;
+        stats.absorb(&cold.stats);
+        if cold.status != Status::Converged {
+            continue;
+        }
+        // Steps of at most 1 % of the interval back down to the target.
+        let steps = (up / 0.01).round().max(1.0) as usize;
+        let path = continuation::linear_path(start, start - up, steps);
+        let end = continuation::walk(cold, &path, |prev, step: &Step<f64>| {
+            base.warm_start = Some(prev.warm_start());
+            let c = if step.last {
+                case.clone()
+            } else {
+                at(step.parameter)
+            };
+            let s = solve_costate(&c, &base)?;
+            stats.absorb(&s.stats);
+            Ok(s)
+        })?;
+        if let continuation::Walk::Reached(mut s) = end {
+            s.fallback = Some(Fallback::FromAbove);
+            s.method = format!(
+                "costate shooting continued in {steps} warm-started steps from the cold solution at {:.4} of the interval (the cold start at {frac:.4} failed: {})",
+                start,
+                failed.status.label()
+            );
+            s.stats = stats;
+            return Ok(Some(s));
+        }
+    }
+    Ok(None)
+}
+
+/// The terminal conditions every SPSD problem shares, from the final state–costate vector
+/// `y`: eq (14) (scaled `ψ`) and the transversality `λ_t(ν_f) = −Ω⊕ λ_ω(ν_f)` of eq (20),
+/// divided by the costate scale.
+pub(crate) fn terminal_conditions(scaled: &Scaled, y: &[f64; DIM], lambda_scale: f64) -> Vec<f64> {
+    let psi = scaled.terminal_residual(y);
+    vec![
+        psi[0],
+        psi[1],
+        psi[2],
+        (y[7] + scaled.om * y[6]) / lambda_scale,
+    ]
+}
+
+/// The maximum-principle check of a bang-bang law (see [`PmpCheck`]): the law flown with
+/// its switches prescribed, the switch indicator probed inside every segment.
+pub(crate) fn pmp_check(
+    sys: PmpSystem,
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    tau0: u8,
+    lam0: &[f64; 4],
+    switches: &[f64],
+    stats: &mut SolveStats,
+) -> Result<PmpCheck, Error> {
+    switch_time::check_law(sys, scaled, opts, tau0, lam0, switches, stats)
+}
+
+/// The status of a bang-bang answer: the shooting's own, unless the maximum-principle
+/// check fails or the law flown again with the state equations alone misses the terminal
+/// conditions by more than the residual tolerance (which happens when the integration
+/// tolerance is too loose for it).
+pub(crate) fn judge(
+    shooting: Status,
+    flight: &Flight,
+    check: &PmpCheck,
+    opts: &SolveOptions,
+) -> Status {
+    if shooting != Status::Converged {
+        return shooting;
+    }
+    if let Some((nu_deg, g)) = check.worst_violation {
+        return Status::NotConverged(format!(
+            "the law violates the maximum principle: switch indicator {g:.3e} at ν = {nu_deg:.6} deg has the wrong sign for τ there"
+        ));
+    }
+    let reflown_ok = flight.residual_norm <= opts.tol_residual; // false for NaN too
+    if !reflown_ok {
+        return Status::NotConverged(format!(
+            "the law flown again with the state equations alone misses the terminal conditions: residual norm {:.3e} above the tolerance {:.1e} (integration tolerances rtol = {:e}, atol = {:e} are too loose for it)",
+            flight.residual_norm, opts.tol_residual, opts.ode.rtol, opts.ode.atol
+        ));
+    }
+    Status::Converged
+}
+
+/// The switching law of a solution, flown again with the state alone.
+pub(crate) fn reflight(
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+    stats: &mut SolveStats,
+) -> Result<Flight, Error> {
+    let mut st = opts.stepper()?;
+    let f = propagate::fly(&mut st, scaled, spsd, law)?;
+    stats.add(f.stats);
+    Ok(f)
+}

@@ -1,0 +1,207 @@
+//! Exact shooting Jacobians from the variational equations, with the saltation terms at
+//! the switches (or any other event) of a piecewise-smooth flight.
+//!
+//! A flight `y' = F_k(t, y, p)` on segments `k = 0, 1, …` separated by switches at `t_k`,
+//! where `g_k(t, y, p) = 0`, with an optional jump `y⁺ = h_k(y⁻)` there. For unknowns `z`
+//! with `y(t₀) = y₀(z)` and parameters `p(z)`, the sensitivity `Φ = ∂y/∂z` obeys
+//!
+//! `Φ' = ∂F/∂y Φ + ∂F/∂p P` (`P = ∂p/∂z`) on each segment, and at a switch
+//! `Φ⁺ = H (Φ⁻ + F⁻ ∂t_k/∂z) − F⁺ ∂t_k/∂z`, `∂t_k/∂z = −(g_y Φ⁻ + g_p P) / (g_t + g_y F⁻)`
+//!
+//! (`H = ∂h/∂y`, the identity without a jump): the saltation matrix of a transversal
+//! crossing. The switch times are those of the flight being differentiated; the augmented
+//! system is integrated to each of them exactly, so no event is located twice.
+
+use std::cell::RefCell;
+
+use super::ShootError;
+use crate::error::Error;
+use crate::ode::{AnyStepper, OdeSystem, Stats, Stepper, Stop};
+
+/// Piecewise-smooth dynamics with the derivatives the variational equations need.
+pub trait Flow {
+    /// State dimension.
+    fn dim(&self) -> usize;
+    /// Number of parameters `p` the right-hand side depends on.
+    fn n_params(&self) -> usize;
+    /// Selects segment `k` (after `k` switches).
+    fn set_segment(&mut self, k: usize);
+    /// `F(t, y)` of the current segment and its Jacobians `∂F/∂y` (row-major, `dim × dim`)
+    /// and `∂F/∂p` (row-major, `dim × n_params`).
+    fn rhs_jacobian(&self, t: f64, y: &[f64], f: &mut [f64], jy: &mut [f64], jp: &mut [f64]);
+    /// The switching function ending segment `k` at `(t, y)`: `(∂g/∂y, ∂g/∂p, ∂g/∂t)`.
+    fn switch_gradient(&self, k: usize, t: f64, y: &[f64]) -> (Vec<f64>, Vec<f64>, f64);
+    /// The jump at switch `k`: applies `y⁺ = h(y⁻)` to `y` and returns `∂h/∂y` (row-major),
+    /// or `None` for no jump (the state is continuous; only the right-hand side changes).
+    fn jump(&self, _k: usize, _t: f64, _y: &mut [f64]) -> Option<Vec<f64>> {
+        None
+    }
+}
+
+/// The flow's state and sensitivities `[y, Φ]` (`Φ` row-major, `dim × m`) as one system.
+struct Augmented<'f, F: Flow> {
+    flow: &'f F,
+    m: usize,
+    /// `P = ∂p/∂z`, row-major `n_params × m`.
+    dp: &'f [f64],
+    scratch: RefCell<(Vec<f64>, Vec<f64>)>,
+}
+
+impl<F: Flow> OdeSystem for Augmented<'_, F> {
+    fn dim(&self) -> usize {
+        self.flow.dim() * (1 + self.m)
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let (d, m, np) = (self.flow.dim(), self.m, self.flow.n_params());
+        let mut sc = self.scratch.borrow_mut();
+        let (jy, jp) = &mut *sc;
+        let (ys, phi) = y.split_at(d);
+        let (dys, dphi) = dy.split_at_mut(d);
+        self.flow.rhs_jacobian(t, ys, dys, jy, jp);
+        for i in 0..d {
+            let row = &mut dphi[i * m..(i + 1) * m];
+            row.iter_mut().for_each(|v| *v = 0.0);
+            for k in 0..d {
+                let a = jy[i * d + k];
+                if a != 0.0 {
+                    for (r, p) in row.iter_mut().zip(&phi[k * m..(k + 1) * m]) {
+                        *r += a * p;
+                    }
+                }
+            }
+            for q in 0..np {
+                let a = jp[i * np + q];
+                if a != 0.0 {
+                    for (r, p) in row.iter_mut().zip(&self.dp[q * m..(q + 1) * m]) {
+                        *r += a * p;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The end of a variational flight: `y(t_end)`, `Φ(t_end)` (row-major `dim × m`) and the
+/// integration work.
+#[derive(Debug, Clone)]
+pub struct Sensitivities {
+    pub y: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub stats: Stats,
+}
+
+/// Integrates `flow` and its sensitivities from `(t0, y0, Φ0)` over the segments ended by
+/// `switches` (increasing, inside `(t0, t_end)`) to `t_end`, applying the saltation at
+/// each switch. `phi0` is `dim × m`, `dp` is `n_params × m` (both row-major).
+///
+/// # Errors
+/// [`Error::Ode`] if an integration fails; [`ShootError::Singular`] if a switch is not
+/// transversal (`g_t + g_y F⁻ = 0`); [`ShootError::Shape`] on inconsistent sizes.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate<F: Flow>(
+    flow: &mut F,
+    stepper: &mut AnyStepper,
+    t0: f64,
+    y0: &[f64],
+    phi0: &[f64],
+    dp: &[f64],
+    switches: &[f64],
+    t_end: f64,
+) -> Result<Sensitivities, Error> {
+    let (d, np) = (flow.dim(), flow.n_params());
+    if y0.len() != d || !phi0.len().is_multiple_of(d) || dp.len() != np * (phi0.len() / d) {
+        return Err(ShootError::Shape {
+            what: "variational start",
+            expected: d,
+            found: y0.len(),
+        }
+        .into());
+    }
+    let m = phi0.len() / d;
+    let mut w = Vec::with_capacity(d * (1 + m));
+    w.extend_from_slice(y0);
+    w.extend_from_slice(phi0);
+    let mut t = t0;
+    let (mut f_minus, mut f_plus) = (vec![0.0; d], vec![0.0; d]);
+    let (mut jy, mut jp) = (vec![0.0; d * d], vec![0.0; d * np]);
+    let before = stepper.stats();
+    for (k, &target) in switches.iter().chain([t_end].iter()).enumerate() {
+        flow.set_segment(k);
+        {
+            let sys = Augmented {
+                flow: &*flow,
+                m,
+                dp,
+                scratch: RefCell::new((vec![0.0; d * d], vec![0.0; d * np])),
+            };
+            stepper.restart(&sys, t, &w)?;
+            match stepper.advance(&sys, target)? {
+                Stop::Reached => {}
+                _ => {
+                    return Err(ShootError::UnexpectedStop {
+                        nu_deg: stepper.t().to_degrees(),
+                        what: "variational flight stopped before its switch",
+                    }
+                    .into())
+                }
+            }
+        }
+        t = target;
+        w.copy_from_slice(stepper.y());
+        if k == switches.len() {
+            break;
+        }
+        // Saltation at switch k.
+        let (ys, phi) = w.split_at_mut(d);
+        flow.rhs_jacobian(t, ys, &mut f_minus, &mut jy, &mut jp);
+        let (gy, gp, gt) = flow.switch_gradient(k, t, ys);
+        let rate = gt + gy.iter().zip(&f_minus).map(|(a, b)| a * b).sum::<f64>();
+        if !(rate.is_finite() && rate != 0.0) {
+            return Err(ShootError::Singular {
+                what: "saltation at a tangential switch",
+            }
+            .into());
+        }
+        // ∂t_k/∂z = −(g_y Φ⁻ + g_p P) / rate.
+        let dtdz: Vec<f64> = (0..m)
+            .map(|j| {
+                let a: f64 = (0..d).map(|i| gy[i] * phi[i * m + j]).sum();
+                let b: f64 = (0..np).map(|q| gp[q] * dp[q * m + j]).sum();
+                -(a + b) / rate
+            })
+            .collect();
+        flow.set_segment(k + 1);
+        let h = flow.jump(k, t, ys);
+        flow.rhs_jacobian(t, ys, &mut f_plus, &mut jy, &mut jp);
+        // Φ⁺ = H (Φ⁻ + F⁻ ∂t/∂z) − F⁺ ∂t/∂z.
+        for i in 0..d {
+            for j in 0..m {
+                phi[i * m + j] += f_minus[i] * dtdz[j];
+            }
+        }
+        if let Some(h) = h {
+            let old = phi.to_vec();
+            for i in 0..d {
+                for j in 0..m {
+                    phi[i * m + j] = (0..d).map(|k| h[i * d + k] * old[k * m + j]).sum();
+                }
+            }
+        }
+        for i in 0..d {
+            for j in 0..m {
+                phi[i * m + j] -= f_plus[i] * dtdz[j];
+            }
+        }
+    }
+    let phi = w.split_off(d);
+    let after = stepper.stats();
+    let stats = Stats {
+        rhs_evals: after.rhs_evals - before.rhs_evals,
+        accepted_steps: after.accepted_steps - before.accepted_steps,
+        rejected_steps: after.rejected_steps - before.rejected_steps,
+        events_located: after.events_located - before.events_located,
+        restarts: after.restarts - before.restarts,
+        max_order_used: after.max_order_used,
+    };
+    Ok(Sensitivities { y: w, phi, stats })
+}
