@@ -8,6 +8,7 @@ pub mod direct;
 pub mod error;
 pub mod force;
 pub mod model;
+pub mod numerics;
 pub mod ocp;
 pub mod ode;
 pub mod plot;
