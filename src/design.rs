@@ -5,8 +5,9 @@
 //! `a*(r_a)/n ≤ a_pmin ≤ a*(r_a)` (eq 23), where `a*(r_a)` is the optimum of the
 //! max a_pmin TPBVP on that orbit. `a*` grows with `r_a`, so the admissible apogees form
 //! an interval `[r_a,min, r_a,max]`: `a*(r_a,min) = a_pmin` and `a*(r_a,max) = n·a_pmin`.
-//! Each end is found by bracketing on a scan and refining with the Illinois method on
-//! solved TPBVPs, and reported with the scientific-phase time `Δt_sp` of eqs (43)–(45).
+//! Each end is found by bracketing on a scan and refining with the Illinois method
+//! ([`crate::numerics::roots::illinois_from`]) on solved TPBVPs, accepted only when
+//! `|a* − target| ≤ F_TOL_REL · target`, and reported with the scientific-phase time `Δt_sp` of eqs (43)–(45).
 
 use crate::analytic;
 use std::cell::Cell;
@@ -14,6 +15,7 @@ use std::cell::Cell;
 use crate::case::bounds::{ACCEL_MM_S2_MAX, RADIUS_RE_MAX};
 use crate::case::{Case, Orbit, ProblemKind};
 use crate::error::{kind_of_exit_code, CaseError, Error, Shown};
+use crate::numerics::roots::{illinois_from, RootTolerance};
 use crate::shoot::{self, SolveOptions, Status};
 
 /// Beyond this apogee (lunar distance, ≈ 60.3 R⊕) lunisolar gravity is no longer
@@ -176,9 +178,10 @@ fn a_star_mm_s2(base: &Case, rp_re: f64, ra_re: f64, n: f64) -> Result<f64, Erro
     let s = shoot::solve_with(&c, &SolveOptions::from_settings(&c.solver))?;
     match s.status {
         Status::Converged => Ok(s.a_pmin_mm_s2),
-        Status::NotConverged(why) => Err(Error::Other(format!(
-            "max a_pmin TPBVP at r_a = {ra_re} R⊕ did not converge: {why}"
-        ))),
+        Status::NotConverged(why) => Err(Error::NotConverged(crate::shoot::NotConverged {
+            reason: format!("max a_pmin TPBVP at r_a = {ra_re} R⊕ did not converge: {why}"),
+            residual_norm: s.residual_norm,
+        })),
     }
 }
 
@@ -192,6 +195,7 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
         solves.set(solves.get() + 1);
         a_star_mm_s2(base, rp_re, ra_re, n)
     };
+    let solves_now = || solves.get();
     let n_scan = 9;
     let mut scan = Vec::with_capacity(n_scan);
     // Where the scan had to stop: a TPBVP that did not converge (far out, typically).
@@ -262,41 +266,37 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
             };
             return Ok(null_end(reason, solves, kind));
         };
-        // Illinois on f(r_a) = a*(r_a) − target.
-        let (mut x0, mut f0) = (scan[k][0], scan[k][1] - target);
-        let (mut x1, mut f1) = (scan[k + 1][0], scan[k + 1][1] - target);
-        let mut iterations = 0;
-        for _ in 0..MAX_ILLINOIS_ITERATIONS {
-            if f1 == 0.0 || (x1 - x0).abs() < 1e-9 * x1.abs() {
-                break;
+        // Illinois on f(r_a) = a*(r_a) − target (crate::numerics), stopping early at
+        // F_TOL_REL_EARLY and accepted at F_TOL_REL.
+        let tol = RootTolerance::new(F_TOL_REL_EARLY * target, 1e-9, MAX_ILLINOIS_ITERATIONS)
+            .map_err(|e| Error::Other(e.to_string()))?;
+        let before = solves_now();
+        let found = illinois_from(
+            |x| match a_star_mm_s2(base, q.rp_re, x, q.n) {
+                Ok(a) => Ok(a - target),
+                Err(e) => Err((x, e)),
+            },
+            (scan[k][0], scan[k][1] - target),
+            (scan[k + 1][0], scan[k + 1][1] - target),
+            &tol,
+        );
+        solves += solves_now() - before;
+        let root = match found {
+            Ok(r) => r,
+            Err((x, e)) => {
+                let why = format!("refining the {which} end near r_a = {x:.3} R⊕: {e}");
+                let kind = kind_of_exit_code(e.exit_code().max(3));
+                return Ok(null_end(why, solves, Some(kind)));
             }
-            let x = x1 - f1 * (x1 - x0) / (f1 - f0);
-            let f = match a_star_mm_s2(base, q.rp_re, x, q.n) {
-                Ok(a) => a - target,
-                Err(e) => {
-                    let why = format!("refining the {which} end near r_a = {x:.3} R⊕: {e}");
-                    let kind = kind_of_exit_code(e.exit_code().max(3));
-                    return Ok(null_end(why, solves + 1, Some(kind)));
-                }
-            };
-            solves += 1;
-            iterations += 1;
-            if f * f1 < 0.0 {
-                (x0, f0) = (x1, f1);
-            } else {
-                // The same end is kept again: halve its value (the Illinois step).
-                f0 *= 0.5;
-            }
-            (x1, f1) = (x, f);
-            if f.abs() < F_TOL_REL_EARLY * target {
-                break;
-            }
-        }
-        if f1.abs() > F_TOL_REL * target {
+        };
+        let (x1, f1) = (root.x, root.f);
+        if !(f1.abs() <= F_TOL_REL * target) {
             let why = format!(
-                "the {which} end did not converge: |a* − {}| = {} mm/s² at r_a = {x1:.6} R⊕ after {iterations} Illinois iterations (tolerance {} mm/s²)",
+                "the {which} end did not converge: |a* − {}| = {} mm/s² at r_a = {x1:.6} R⊕ after {} Illinois iterations ({:?}; tolerance {} mm/s²)",
                 Shown(target),
                 Shown(f1.abs()),
+                root.iterations,
+                root.status,
                 Shown(F_TOL_REL * target)
             );
             return Ok(null_end(why, solves, Some("not_converged")));

@@ -149,7 +149,10 @@ fn with_problem(case: &Case, kind: ProblemKind, n: f64) -> Case {
 fn require_converged(s: &Solution, what: &str) -> Result<(), Error> {
     match &s.status {
         Status::Converged => Ok(()),
-        Status::NotConverged(why) => Err(Error::Other(format!("pilot {what} solve: {why}"))),
+        Status::NotConverged(why) => Err(Error::NotConverged(crate::shoot::NotConverged {
+            reason: format!("pilot {what} solve: {why}"),
+            residual_norm: s.residual_norm,
+        })),
     }
 }
 

@@ -2,6 +2,7 @@
 //! reference (analytic solutions, automatic differentiation, the seed papers).
 
 mod analytic;
+mod astro;
 mod case;
 mod cli;
 mod costates;
@@ -13,4 +14,5 @@ mod property;
 mod sails;
 mod solve;
 mod steered;
+mod steering;
 mod sweep;
