@@ -36,8 +36,11 @@
 //!
 //! Arrays of coefficients are indexed from 1, as in the recurrences; slot 0 is unused.
 
-use super::events::{crossing, locate_root, mask_width, EVENT_SUBINTERVALS};
-use super::{EventHit, OdeError, OdeSystem, Options, Stats, Stepper, Stop};
+use super::dense::{adams_intrp, DenseOutput};
+use super::events::{crossing, extremum_candidates, locate_root, mask_width, EVENT_SUBINTERVALS};
+use super::{
+    EventHit, OdeError, OdeSystem, Options, Roundoff, RoundoffLimit, Stats, Stepper, Stop,
+};
 
 const EPS: f64 = f64::EPSILON;
 /// Highest order `k` of the predictor (the corrector has order `k + 1`).
@@ -163,6 +166,11 @@ pub struct Adams {
     mask_t: Option<f64>,
     log: Vec<EventHit>,
 
+    /// Factor applied to the tolerances by [`Roundoff::Raise`] (1 otherwise).
+    tol_scale: f64,
+    /// Round-off test record (STEP block 0).
+    roundoff: Option<RoundoffLimit>,
+
     stats: Stats,
 }
 
@@ -242,6 +250,8 @@ impl Adams {
             hits: Vec::new(),
             mask_t: None,
             log: Vec::new(),
+            tol_scale: 1.0,
+            roundoff: None,
             stats: Stats::default(),
         };
         s.g[1] = 1.0;
@@ -265,11 +275,70 @@ impl Adams {
         }
     }
 
-    /// Error weights `(atol + rtol·|y_n|)·LOCAL_TOL_FRACTION` of the next step.
+    /// Error weights `(atol_l + rtol·|y_n|)·LOCAL_TOL_FRACTION` of the next step (times
+    /// the factor of [`Roundoff::Raise`], if it fired).
     fn set_weights(&mut self) {
-        let (atol, rtol) = (self.opts.atol, self.opts.rtol);
-        for (w, y) in self.wt.iter_mut().zip(&self.y_base) {
-            *w = (atol + rtol * y.abs()) * LOCAL_TOL_FRACTION;
+        let rtol = self.opts.rtol;
+        match &self.opts.atol_vec {
+            None => {
+                let atol = self.opts.atol;
+                for (w, y) in self.wt.iter_mut().zip(&self.y_base) {
+                    *w = (atol + rtol * y.abs()) * LOCAL_TOL_FRACTION;
+                }
+            }
+            Some(av) => {
+                for ((w, y), a) in self.wt.iter_mut().zip(&self.y_base).zip(av) {
+                    *w = (a + rtol * y.abs()) * LOCAL_TOL_FRACTION;
+                }
+            }
+        }
+        if self.tol_scale != 1.0 {
+            let f = self.tol_scale;
+            self.wt.iter_mut().for_each(|w| *w *= f);
+        }
+    }
+
+    /// STEP block 0's round-off test on the current weights: `2u·‖y_n/w‖₂ > 1/2` means
+    /// the tolerance is below what double precision can deliver at `y_n`. Records it and
+    /// applies the [`Roundoff`] policy.
+    fn check_roundoff(&mut self) -> Result<(), OdeError> {
+        const U: f64 = 0.5 * EPS;
+        let sum: f64 = self
+            .y_base
+            .iter()
+            .zip(&self.wt)
+            .map(|(y, w)| (y / w) * (y / w))
+            .sum();
+        let round = 2.0 * U * sum.sqrt();
+        if round <= 0.5 {
+            return Ok(());
+        }
+        let factor = 2.0 * round * (1.0 + 4.0 * U);
+        let total = factor * self.tol_scale;
+        let rtol_min = self.opts.rtol * total;
+        let rec = self.roundoff.get_or_insert(RoundoffLimit {
+            t_first: self.t_base,
+            count: 0,
+            factor: total,
+            rtol_min,
+        });
+        rec.count += 1;
+        if total > rec.factor {
+            rec.factor = total;
+            rec.rtol_min = rtol_min;
+        }
+        match self.opts.roundoff {
+            Roundoff::Report => Ok(()),
+            Roundoff::Raise => {
+                self.tol_scale = total;
+                self.set_weights();
+                Ok(())
+            }
+            Roundoff::Fail => Err(OdeError::ToleranceBelowRoundoff {
+                t: self.t_base,
+                rtol: self.opts.rtol,
+                rtol_min,
+            }),
         }
     }
 
@@ -618,40 +687,16 @@ impl Adams {
 
     /// Dense output on the last step (S&G INTRP) into `out`.
     fn intrp(&self, t: f64, out: &mut [f64]) {
-        let dim = self.dim;
-        let hi = t - self.t_base;
-        let ki = self.kold + 1;
-        let mut g = [0.0; NC + 1];
-        let mut w = [0.0; NC + 1];
-        let mut rho = [0.0; NC + 1];
-        g[1] = 1.0;
-        rho[1] = 1.0;
-        for (i, wi) in w.iter_mut().enumerate().take(ki + 1).skip(1) {
-            *wi = 1.0 / i as f64;
-        }
-        let mut term = 0.0;
-        for j in 2..=ki {
-            let psijm1 = self.psi[j - 1];
-            let gamma = (hi + term) / psijm1;
-            let eta = hi / psijm1;
-            for i in 1..=ki + 1 - j {
-                w[i] = gamma * w[i] - eta * w[i + 1];
-            }
-            g[j] = w[1];
-            rho[j] = gamma * rho[j - 1];
-            term = psijm1;
-        }
-        out[..dim].iter_mut().for_each(|v| *v = 0.0);
-        for i in (1..=ki).rev() {
-            let gi = g[i];
-            let c = &self.phi[(i - 1) * dim..i * dim];
-            for (o, ph) in out.iter_mut().zip(c) {
-                *o += gi * ph;
-            }
-        }
-        for (o, y) in out.iter_mut().zip(&self.y_base) {
-            *o = y + hi * *o;
-        }
+        adams_intrp(
+            self.dim,
+            self.t_base,
+            &self.y_base,
+            &self.psi,
+            &self.phi,
+            self.kold + 1,
+            t,
+            out,
+        );
     }
 
     /// Event detection on the step just accepted, `[t_prev, t_base]`: the event functions
@@ -766,38 +811,12 @@ impl Adams {
             }
             let g1 = sys.event(i, t1, &self.y_base);
             let m1 = gr1 * h;
-            // p(s) = Hermite cubic; p'(s) = a s² + b s + c.
-            let a = 6.0 * g0 + 3.0 * m0 - 6.0 * g1 + 3.0 * m1;
-            let b = -6.0 * g0 - 4.0 * m0 + 6.0 * g1 - 2.0 * m1;
-            let c = m0;
-            let mut roots = [f64::NAN; 2];
-            if a.abs() > 1e-300 {
-                let disc = b * b - 4.0 * a * c;
-                if disc >= 0.0 {
-                    let q = -0.5 * (b + b.signum() * disc.sqrt());
-                    roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
-                }
-            } else if b.abs() > 1e-300 {
-                roots[0] = -c / b;
-            }
-            let scale = g0.abs().min(g1.abs());
-            for sx in roots {
-                if !(sx > 0.0 && sx < 1.0) {
-                    continue;
-                }
-                let (s2, s3) = (sx * sx, sx * sx * sx);
-                let p = (2.0 * s3 - 3.0 * s2 + 1.0) * g0
-                    + (s3 - 2.0 * s2 + sx) * m0
-                    + (-2.0 * s3 + 3.0 * s2) * g1
-                    + (s3 - s2) * m1;
-                // The model extremum heads toward zero: check it on the interpolant.
-                if p * g0 <= 0.0 || p.abs() < 0.25 * scale {
-                    let te = t0 + sx * h;
-                    self.intrp(te, buf);
-                    let ge = sys.event(i, te, buf);
-                    if ge * g0 <= 0.0 || ge * g1 <= 0.0 {
-                        self.sample_t.push(te);
-                    }
+            for sx in extremum_candidates(g0, m0, g1, m1).into_iter().flatten() {
+                let te = t0 + sx * h;
+                self.intrp(te, buf);
+                let ge = sys.event(i, te, buf);
+                if ge * g0 <= 0.0 || ge * g1 <= 0.0 {
+                    self.sample_t.push(te);
                 }
             }
         }
@@ -822,6 +841,9 @@ impl Adams {
             self.h_unset = false;
         }
         self.set_weights();
+        if self.opts.fixed.is_none() {
+            self.check_roundoff()?;
+        }
         let stretch = if self.opts.fixed.is_some() {
             1.0
         } else {
@@ -900,6 +922,7 @@ impl Stepper for Adams {
                 what: format!("state has length {}, system dimension is {dim}", y.len()),
             });
         }
+        self.opts.check_dim(dim)?;
         if !t.is_finite() || !y.iter().all(|v| v.is_finite()) {
             return Err(OdeError::NonFinite { t, h: 0.0 });
         }
@@ -1028,5 +1051,23 @@ impl Stepper for Adams {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    /// The INTRP data of the last step (base point, `ψ`, `φ_1 … φ_{k+1}`).
+    fn push_dense(&self, out: &mut DenseOutput) {
+        let ki = self.kold + 1;
+        out.push_adams(
+            self.t_prev,
+            self.t_base,
+            self.t_base,
+            ki,
+            &self.y_base,
+            &self.psi,
+            &self.phi,
+        );
+    }
+
+    fn roundoff_limit(&self) -> Option<RoundoffLimit> {
+        self.roundoff
     }
 }

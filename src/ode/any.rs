@@ -1,6 +1,9 @@
 //! Either stepper behind one concrete type, chosen at run time.
 
-use super::{Adams, Dop853, EventHit, OdeError, OdeSystem, Options, Stats, Stepper, Stop};
+use super::{
+    Adams, DenseOutput, Dop853, EventHit, OdeError, OdeSystem, Options, RoundoffLimit, Stats,
+    Stepper, Stop,
+};
 
 /// [`Adams`] or [`Dop853`], dispatched by `match` (the [`Stepper`] trait is generic, so it
 /// is not object safe).
@@ -60,5 +63,22 @@ impl Stepper for AnyStepper {
     }
     fn stats(&self) -> Stats {
         dispatch!(self, st => st.stats())
+    }
+    fn push_dense(&self, out: &mut DenseOutput) {
+        dispatch!(self, st => st.push_dense(out))
+    }
+    fn state_in_step<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<(), OdeError> {
+        dispatch!(self, st => st.state_in_step(sys, t, out))
+    }
+    fn limit_lookahead(&mut self, steps: Option<usize>) {
+        dispatch!(self, st => st.limit_lookahead(steps))
+    }
+    fn roundoff_limit(&self) -> Option<RoundoffLimit> {
+        dispatch!(self, st => st.roundoff_limit())
     }
 }

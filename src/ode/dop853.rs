@@ -17,6 +17,7 @@ use std::cell::RefCell;
 use nalgebra::DVector;
 use ode_solvers::dop_shared::{IntegrationError, OutputType, System};
 
+use super::dense::{hermite, DenseOutput};
 use super::events::{crossing, locate_root, mask_width, EVENT_SUBINTERVALS};
 use super::{EventHit, OdeError, OdeSystem, Options, Stats, Stepper, Stop};
 
@@ -32,6 +33,11 @@ struct Recorder {
     f_out: Vec<f64>,
     /// Event values at the last accepted point (main runs only).
     g_last: Vec<f64>,
+    /// Accepted steps of this run, and the cap after which `solout` ends it early.
+    accepted: usize,
+    lookahead: Option<usize>,
+    /// Unscaled state (vector `atol` only).
+    y_tmp: Vec<f64>,
 }
 
 /// `(y, t)' = (f(t, y), 1)`, counting evaluations; in a main run `solout` records the
@@ -41,16 +47,33 @@ struct Autonomised<'a, S> {
     n: usize,
     rec: &'a RefCell<Recorder>,
     main_run: bool,
+    /// Vector `atol`: `ode_solvers` integrates `z_l = y_l / atol_l` with unit `atol`, so
+    /// its scalar-`atol` norm is the per-component one of `y`.
+    inv_atol: Option<&'a [f64]>,
 }
 
 impl<S: OdeSystem> System<f64, DVector<f64>> for Autonomised<'_, S> {
     fn system(&self, _x: f64, z: &DVector<f64>, dz: &mut DVector<f64>) {
         let n = self.n;
         let t = z[n];
-        self.sys
-            .rhs(t, &z.as_slice()[..n], &mut dz.as_mut_slice()[..n]);
-        dz[n] = 1.0;
         let mut r = self.rec.borrow_mut();
+        match self.inv_atol {
+            None => self
+                .sys
+                .rhs(t, &z.as_slice()[..n], &mut dz.as_mut_slice()[..n]),
+            Some(c) => {
+                let mut y = std::mem::take(&mut r.y_tmp);
+                for l in 0..n {
+                    y[l] = z[l] / c[l];
+                }
+                self.sys.rhs(t, &y, &mut dz.as_mut_slice()[..n]);
+                for l in 0..n {
+                    dz[l] *= c[l];
+                }
+                r.y_tmp = y;
+            }
+        }
+        dz[n] = 1.0;
         r.rhs_evals += 1;
         if r.non_finite.is_none() && !dz.iter().all(|v| v.is_finite()) {
             r.non_finite = Some(t);
@@ -66,16 +89,32 @@ impl<S: OdeSystem> System<f64, DVector<f64>> for Autonomised<'_, S> {
             return false;
         }
         let n = self.n;
-        r.f_out.extend_from_slice(&dz.as_slice()[..n]);
-        let y = &z.as_slice()[..n];
+        let mut y = std::mem::take(&mut r.y_tmp);
+        match self.inv_atol {
+            None => {
+                r.f_out.extend_from_slice(&dz.as_slice()[..n]);
+                y.copy_from_slice(&z.as_slice()[..n]);
+            }
+            Some(c) => {
+                for l in 0..n {
+                    r.f_out.push(dz[l] / c[l]);
+                    y[l] = z[l] / c[l];
+                }
+            }
+        }
         let mut stop = false;
         for i in 0..r.g_last.len() {
-            let g = self.sys.event(i, x, y);
+            let g = self.sys.event(i, x, &y);
             let spec = self.sys.event_spec(i);
             if spec.terminal && crossing(spec.direction, r.g_last[i], g) {
                 stop = true;
             }
             r.g_last[i] = g;
+        }
+        r.y_tmp = y;
+        r.accepted += 1;
+        if r.lookahead.is_some_and(|m| r.accepted >= m) {
+            stop = true;
         }
         stop
     }
@@ -149,6 +188,10 @@ pub struct Dop853 {
     mask_t: Option<f64>,
     log: Vec<EventHit>,
     scratch: Vec<f64>,
+    /// `1/atol_l` for a vector `atol` (see [`Autonomised`]).
+    inv_atol: Option<Vec<f64>>,
+    /// Cap on the accepted steps of one main run (see [`Stepper::limit_lookahead`]).
+    lookahead: Option<usize>,
     stats: Stats,
 }
 
@@ -185,6 +228,8 @@ impl Dop853 {
             mask_t: None,
             log: Vec::new(),
             scratch: Vec::new(),
+            inv_atol: None,
+            lookahead: None,
             stats: Stats::default(),
         })
     }
@@ -193,7 +238,24 @@ impl Dop853 {
     fn scaled_tols(&self) -> (f64, f64) {
         let n = self.dim.max(1) as f64;
         let s = (n / (n + 1.0)).sqrt();
-        (self.opts.rtol * s, self.opts.atol * s)
+        let atol = match (&self.inv_atol, &self.opts.atol_vec) {
+            (Some(_), _) => 1.0,
+            (None, Some(v)) => v.first().copied().unwrap_or(self.opts.atol),
+            (None, None) => self.opts.atol,
+        };
+        (self.opts.rtol * s, atol * s)
+    }
+
+    /// The state `y` from `ode_solvers`' (possibly scaled) `z`.
+    fn unscale(&self, z: &[f64], y: &mut [f64]) {
+        match &self.inv_atol {
+            None => y.copy_from_slice(&z[..self.dim]),
+            Some(c) => {
+                for l in 0..self.dim {
+                    y[l] = z[l] / c[l];
+                }
+            }
+        }
     }
 
     fn backend_error(e: IntegrationError, max_steps: usize) -> OdeError {
@@ -243,15 +305,26 @@ impl Dop853 {
             } else {
                 Vec::new()
             },
+            accepted: 0,
+            lookahead: if main_run { self.lookahead } else { None },
+            y_tmp: vec![0.0; n],
         });
         let auto = Autonomised {
             sys,
             n,
             rec: &rec,
             main_run,
+            inv_atol: self.inv_atol.as_deref(),
         };
         let mut z0 = DVector::zeros(n + 1);
-        z0.as_mut_slice()[..n].copy_from_slice(y0);
+        match &self.inv_atol {
+            None => z0.as_mut_slice()[..n].copy_from_slice(y0),
+            Some(c) => {
+                for l in 0..n {
+                    z0[l] = y0[l] * c[l];
+                }
+            }
+        }
         z0[n] = t0;
         let span = t1 - t0;
         let h_max = self.opts.h_max.min(span.abs());
@@ -325,7 +398,7 @@ impl Dop853 {
             t,
             what: "ode_solvers returned no point".into(),
         })?;
-        out.copy_from_slice(&z.as_slice()[..self.dim]);
+        self.unscale(z.as_slice(), out);
         Ok(())
     }
 
@@ -352,9 +425,12 @@ impl Dop853 {
         self.buf_t.clear();
         self.buf_y.clear();
         self.buf_t.extend_from_slice(&ts[1..]);
-        for z in &ys[1..] {
-            self.buf_y.extend_from_slice(&z.as_slice()[..n]);
+        self.buf_y.resize((ts.len() - 1) * n, 0.0);
+        let mut buf_y = std::mem::take(&mut self.buf_y);
+        for (j, z) in ys[1..].iter().enumerate() {
+            self.unscale(z.as_slice(), &mut buf_y[j * n..(j + 1) * n]);
         }
+        self.buf_y = buf_y;
         self.buf_f = rec.f_out;
         self.buf_next = 0;
         self.buf_t_end = t_end;
@@ -371,22 +447,16 @@ impl Dop853 {
 
     /// Cubic Hermite interpolant of the last step.
     fn hermite(&self, t: f64, out: &mut [f64]) {
-        let h = self.t_base - self.t_prev;
-        if h == 0.0 {
-            out.copy_from_slice(&self.y_base);
-            return;
-        }
-        let s = (t - self.t_prev) / h;
-        let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
-        let h10 = s * (1.0 - s) * (1.0 - s);
-        let h01 = s * s * (3.0 - 2.0 * s);
-        let h11 = s * s * (s - 1.0);
-        for (l, o) in out.iter_mut().enumerate().take(self.dim) {
-            *o = h00 * self.y_prev[l]
-                + h * h10 * self.f_prev[l]
-                + h01 * self.y_base[l]
-                + h * h11 * self.f_base[l];
-        }
+        hermite(
+            self.t_prev,
+            &self.y_prev,
+            &self.f_prev,
+            self.t_base,
+            &self.y_base,
+            &self.f_base,
+            t,
+            &mut out[..self.dim],
+        );
     }
 
     fn sample_time(&self, s: usize) -> f64 {
@@ -560,6 +630,14 @@ impl Stepper for Dop853 {
                 what: format!("state has length {}, system dimension is {dim}", y.len()),
             });
         }
+        self.opts.check_dim(dim)?;
+        // Equal entries are the scalar tolerance: keep the scalar path, bit for bit.
+        self.inv_atol = self
+            .opts
+            .atol_vec
+            .as_ref()
+            .filter(|v| v.iter().any(|a| *a != v[0]))
+            .map(|v| v.iter().map(|a| 1.0 / a).collect());
         if !t.is_finite() || !y.iter().all(|v| v.is_finite()) {
             return Err(OdeError::NonFinite { t, h: f64::NAN });
         }
@@ -685,5 +763,34 @@ impl Stepper for Dop853 {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    /// The cubic Hermite interpolant of the last step (values and derivatives at its ends).
+    fn push_dense(&self, out: &mut DenseOutput) {
+        out.push_hermite(
+            self.t_prev,
+            &self.y_prev,
+            &self.f_prev,
+            self.t_base,
+            &self.y_base,
+            &self.f_base,
+        );
+    }
+
+    /// Re-integration from the start of the last step (accurate to the tolerance).
+    fn state_in_step<S: OdeSystem>(
+        &mut self,
+        sys: &S,
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<(), OdeError> {
+        self.reintegrate(sys, t, out)
+    }
+
+    /// Caps the accepted steps of one `ode_solvers` run: the run ends early at an accepted
+    /// point (no step is cut) and the next [`Stepper::step`] continues from there with the
+    /// last step size.
+    fn limit_lookahead(&mut self, steps: Option<usize>) {
+        self.lookahead = steps.map(|m| m.max(1));
     }
 }

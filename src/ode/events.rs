@@ -36,6 +36,41 @@ pub(crate) fn mask_width(t0: f64, h: f64) -> f64 {
     16.0 * f64::EPSILON * t0.abs().max(h.abs())
 }
 
+/// Interior extrema of the cubic Hermite model of an event function over one step that
+/// head toward zero, as fractions `s ∈ (0, 1)` of the step.
+///
+/// `g0, g1` are the values at the step ends, `m0, m1` the rates times the step (`h·dg/dt`).
+/// The model `p(s)` has `p'(s) = a s² + b s + c`; an extremum counts when the model says it
+/// crosses zero or comes within a quarter of the smaller end value. The caller checks each
+/// candidate on the real interpolant.
+pub(crate) fn extremum_candidates(g0: f64, m0: f64, g1: f64, m1: f64) -> [Option<f64>; 2] {
+    let a = 6.0 * g0 + 3.0 * m0 - 6.0 * g1 + 3.0 * m1;
+    let b = -6.0 * g0 - 4.0 * m0 + 6.0 * g1 - 2.0 * m1;
+    let c = m0;
+    let mut roots = [f64::NAN; 2];
+    if a.abs() > 1e-300 {
+        let disc = b * b - 4.0 * a * c;
+        if disc >= 0.0 {
+            let q = -0.5 * (b + b.signum() * disc.sqrt());
+            roots = [q / a, if q != 0.0 { c / q } else { f64::NAN }];
+        }
+    } else if b.abs() > 1e-300 {
+        roots[0] = -c / b;
+    }
+    let scale = g0.abs().min(g1.abs());
+    roots.map(|sx| {
+        if !(sx > 0.0 && sx < 1.0) {
+            return None;
+        }
+        let (s2, s3) = (sx * sx, sx * sx * sx);
+        let p = (2.0 * s3 - 3.0 * s2 + 1.0) * g0
+            + (s3 - 2.0 * s2 + sx) * m0
+            + (-2.0 * s3 + 3.0 * s2) * g1
+            + (s3 - s2) * m1;
+        (p * g0 <= 0.0 || p.abs() < 0.25 * scale).then_some(sx)
+    })
+}
+
 /// Stopping width of the bracket `[a, b]`: a few ulps of the larger endpoint.
 fn bracket_tol(a: f64, b: f64) -> f64 {
     4.0 * f64::EPSILON * a.abs().max(b.abs())

@@ -17,12 +17,16 @@
 
 mod adams;
 mod any;
+mod dense;
 mod dop853;
+mod driver;
 mod events;
 
 pub use adams::Adams;
 pub use any::AnyStepper;
+pub use dense::DenseOutput;
 pub use dop853::Dop853;
+pub use driver::{solve_dense, solve_dense_with, Action, EventRecord, Termination, Trajectory};
 
 use thiserror::Error;
 
@@ -70,6 +74,14 @@ pub trait OdeSystem {
     fn event_rate(&self, _i: usize, _t: f64, _y: &[f64], _dy: &[f64]) -> Option<f64> {
         None
     }
+    /// Largest interval in `t` between two samples of event function `i` (Orekit's
+    /// `maxCheckInterval`): the [trajectory driver](solve_dense) samples `g_i` at least this
+    /// often inside every step, so a sign change pair narrower than a step but wider than
+    /// this interval is not missed. Must be `> 0`; `f64::INFINITY` (the default) means
+    /// only the fixed sub-sampling of each step.
+    fn event_max_check(&self, _i: usize) -> f64 {
+        f64::INFINITY
+    }
     /// Direction and terminal flag of event function `i`.
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {
@@ -97,6 +109,48 @@ pub struct Options {
     /// Fixed step magnitude and fixed order, for convergence-order studies only
     /// (Adams only; error control is off).
     pub fixed: Option<(f64, usize)>,
+    /// Per-component absolute tolerance; when `Some`, it replaces [`Options::atol`]
+    /// (weight of component `l`: `atol_vec[l] + rtol·|y_l|`). Its length must equal the
+    /// system dimension (checked at [`Stepper::restart`]). `None` (the default) keeps the
+    /// scalar `atol` for every component, bit for bit.
+    pub atol_vec: Option<Vec<f64>>,
+    /// What [`Adams`] does when the requested tolerance is below what double precision can
+    /// deliver at the current solution (Shampine & Gordon's STEP block 0 test; see
+    /// [`Roundoff`]). [`Dop853`] ignores it.
+    pub roundoff: Roundoff,
+}
+
+/// Policy for a tolerance below round-off (Shampine & Gordon 1975, STEP block 0).
+///
+/// With weights `w_l = (atol_l + rtol·|y_l|)/32` (the Adams local target), the test is
+/// `2u·‖y/w‖₂ > 1/2` with `u = 2⁻⁵³`: the solution cannot be represented to that
+/// accuracy, and the step size would shrink toward round-off ("grinding"). The smallest
+/// feasible tolerance is the requested one times `factor = 4u·‖y/w‖₂·(1 + 4u)`
+/// (S&G's `eps = 2·round·(1 + 4u)`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Roundoff {
+    /// Integrate with the requested tolerance anyway and record the event
+    /// ([`Stepper::roundoff_limit`]). The default: existing results are unchanged.
+    #[default]
+    Report,
+    /// As DE does: raise the tolerances (both `rtol` and `atol`) by `factor`, record the
+    /// event and continue.
+    Raise,
+    /// Return [`OdeError::ToleranceBelowRoundoff`] carrying the smallest feasible `rtol`.
+    Fail,
+}
+
+/// A tolerance found below round-off (see [`Roundoff`]): the largest factor seen.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RoundoffLimit {
+    /// First `t` at which the test fired.
+    pub t_first: f64,
+    /// Number of step attempts at which it fired.
+    pub count: usize,
+    /// Largest factor by which the tolerances had to be raised (`> 1`).
+    pub factor: f64,
+    /// Requested `rtol` times `factor`: the smallest feasible relative tolerance.
+    pub rtol_min: f64,
 }
 
 impl Default for Options {
@@ -109,6 +163,8 @@ impl Default for Options {
             max_steps: 200_000,
             max_order: 12,
             fixed: None,
+            atol_vec: None,
+            roundoff: Roundoff::Report,
         }
     }
 }
@@ -147,6 +203,11 @@ impl Options {
         if self.max_steps == 0 {
             return bad("max_steps", ">= 1", 0.0);
         }
+        if let Some(v) = &self.atol_vec {
+            if let Some(&a) = v.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+                return bad("atol_vec[_]", "> 0 and finite", a);
+            }
+        }
         if let Some(h) = self.h_init {
             if !(h.is_finite() && h > 0.0) {
                 return bad("h_init", "> 0 and finite", h);
@@ -161,6 +222,30 @@ impl Options {
             }
         }
         Ok(())
+    }
+
+    /// Checks that [`Options::atol_vec`] (if any) has one entry per state component.
+    ///
+    /// # Errors
+    /// [`OdeError::BadOption`] with field `atol_vec.len()`.
+    pub fn check_dim(&self, dim: usize) -> Result<(), OdeError> {
+        match &self.atol_vec {
+            Some(v) if v.len() != dim => Err(OdeError::BadOption {
+                field: "atol_vec.len()",
+                bound: "equal to the system dimension",
+                value: v.len() as f64,
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// Absolute tolerance of component `l`: `atol_vec[l]`, or `atol`.
+    #[inline]
+    pub fn atol_of(&self, l: usize) -> f64 {
+        match &self.atol_vec {
+            Some(v) => v[l],
+            None => self.atol,
+        }
     }
 }
 
@@ -223,6 +308,12 @@ pub enum OdeError {
         bound: &'static str,
         value: f64,
     },
+    /// The requested tolerance is below round-off at `t` (only with [`Roundoff::Fail`]).
+    #[error("tolerance rtol = {rtol:e} is below round-off at t = {t:e}: the smallest feasible rtol is {rtol_min:e}")]
+    ToleranceBelowRoundoff { t: f64, rtol: f64, rtol_min: f64 },
+    /// [`Trajectory::eval`] outside the integrated span.
+    #[error("t = {t:e} is outside the integrated span [{t0:e}, {t1:e}]")]
+    OutsideSpan { t: f64, t0: f64, t1: f64 },
     #[error("integrator failure at t = {t:e}: {what}")]
     Backend { t: f64, what: String },
 }
@@ -264,4 +355,35 @@ pub trait Stepper {
     fn clear_event_log(&mut self);
     /// Work counts.
     fn stats(&self) -> Stats;
+
+    /// Appends the dense output of the last accepted step `[t_prev, t]` to `out` (the
+    /// data [`Stepper::interpolate`] uses, copied so it stays valid after later steps).
+    fn push_dense(&self, out: &mut DenseOutput);
+
+    /// The state at `t` inside the last step, as accurately as the stepper can: the
+    /// interpolant for [`Adams`] (of the method's order), re-integration for [`Dop853`].
+    /// Used to locate event roots.
+    ///
+    /// # Errors
+    /// What a re-integration may return.
+    fn state_in_step<S: OdeSystem>(
+        &mut self,
+        _sys: &S,
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<(), OdeError> {
+        self.interpolate(t, out);
+        Ok(())
+    }
+
+    /// Limits how many steps a stepper that integrates ahead of [`Stepper::step`] (as
+    /// [`Dop853`] does) computes before handing them out, so that a terminal event or a
+    /// jump found by the [driver](solve_dense) wastes at most that many. `None` restores the
+    /// default (one run to `t_end`). A no-op for [`Adams`].
+    fn limit_lookahead(&mut self, _steps: Option<usize>) {}
+
+    /// Whether (and how far) the requested tolerance was found below round-off.
+    fn roundoff_limit(&self) -> Option<RoundoffLimit> {
+        None
+    }
 }

@@ -1,0 +1,613 @@
+//! The trajectory driver: integrate `t0 → t_end` with either stepper, keep the dense output
+//! of every accepted step, locate events on it and apply their actions (continue, stop, or
+//! jump the state and restart).
+//!
+//! # Method
+//!
+//! The stepper integrates the system with its event functions hidden, so it never cuts a
+//! step at an event; after each accepted step `[t_a, t_b]` the driver
+//!
+//! 1. stores the step's dense output ([`Stepper::push_dense`]);
+//! 2. samples every event function `g_i` on it at `max(4, ⌈|t_b − t_a| / Δ_i⌉)` equal
+//!    sub-intervals, `Δ_i` = [`OdeSystem::event_max_check`] (Orekit's `maxCheckInterval`),
+//!    plus the interior extrema that a cubic Hermite model of `g_i` flags when the system
+//!    supplies [`OdeSystem::event_rate`];
+//! 3. locates each bracketed root by Illinois iteration on [`Stepper::state_in_step`] (the
+//!    interpolant for Adams, re-integration for DOP853), reported at the bracket end past
+//!    the crossing so `g` already has its new sign there;
+//! 4. hands the roots, in the order of integration, to the event handler, which returns an
+//!    [`Action`]. On [`Action::Jump`] the step is truncated at the root, the handler's
+//!    modified state becomes the initial state of a restart (multistep history cleared),
+//!    and roots within a few ulps of the restart point are masked, so the root just
+//!    handled is never triggered again.
+//!
+//! Requested output points are then read from the [`Trajectory`] by interpolation
+//! ([`Trajectory::at`]) instead of cutting a step at each (integrate past, interpolate
+//! back, as DE and `ode113` do).
+
+use super::dense::DenseOutput;
+use super::events::{crossing, extremum_candidates, locate_root, mask_width, EVENT_SUBINTERVALS};
+use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
+
+/// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
+/// beyond an event before the driver sees it.
+const LOOKAHEAD_STEPS: usize = 32;
+/// Cap on the events of one solve (a jump map that re-triggers forever is an error).
+const MAX_EVENTS: usize = 10_000_000;
+
+/// What the driver does after an event root.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Action {
+    /// Record the root and go on (the state and the system are unchanged).
+    Continue,
+    /// Record the root and end the integration there.
+    Stop,
+    /// The handler changed the state in place (a jump map, e.g. costate jumps) and/or the
+    /// system (e.g. a control mode): truncate the step at the root and restart the stepper
+    /// there from the handler's state, with its history cleared.
+    Jump,
+}
+
+/// One located event root and what was done with it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct EventRecord {
+    /// Index of the event function.
+    pub index: usize,
+    /// Location of the root (the bracket end past the crossing).
+    pub t: f64,
+    /// State at the root, before any jump.
+    pub y: Vec<f64>,
+    /// State after the jump (`Some` only for [`Action::Jump`]).
+    pub y_after: Option<Vec<f64>>,
+    /// The handler's decision.
+    pub action: Action,
+}
+
+impl EventRecord {
+    /// Whether a jump (state change and restart) was applied at this root.
+    pub fn jumped(&self) -> bool {
+        self.action == Action::Jump
+    }
+}
+
+/// Why a [`Trajectory`] ends where it does.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Termination {
+    /// `t_end` was reached.
+    Reached,
+    /// Event function `index` returned [`Action::Stop`] at `t` (the last record of
+    /// [`Trajectory::events`]).
+    Event { index: usize, t: f64 },
+}
+
+/// The result of [`solve_dense`]: dense output over the whole span, event records, work
+/// counts and the reason it ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Initial point.
+    pub t0: f64,
+    pub y0: Vec<f64>,
+    /// Final point: `t_end`, or the root of a stopping event.
+    pub t_final: f64,
+    pub y_final: Vec<f64>,
+    /// One polynomial piece per accepted step (see [`DenseOutput`]).
+    pub dense: DenseOutput,
+    /// Every located root, in the order of integration.
+    pub events: Vec<EventRecord>,
+    /// Work of this solve alone: the stepper's counts over the solve (evaluations of any
+    /// look-ahead included), `events_located` = roots located, `restarts` = restarts after
+    /// jumps, `max_order_used` = highest order of an accepted step of this solve; plus the
+    /// driver's own evaluations (one `f` per (re)start when an event supplies rates).
+    pub stats: Stats,
+    /// Why it ended.
+    pub termination: Termination,
+    /// The stepper's round-off report (see [`Roundoff`](super::Roundoff)), if it fired.
+    pub roundoff: Option<RoundoffLimit>,
+}
+
+impl Trajectory {
+    /// State dimension.
+    pub fn dim(&self) -> usize {
+        self.y0.len()
+    }
+
+    /// Writes the state at `t` into `out`: the stepper's dense output of the step holding
+    /// `t` (at a jump, the state after it), `y0` and `y_final` exactly at the ends.
+    ///
+    /// # Errors
+    /// [`OdeError::OutsideSpan`] when `t` is not in `[t0, t_final]` (either order).
+    pub fn eval(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
+        if t == self.t_final {
+            out.copy_from_slice(&self.y_final);
+            return Ok(());
+        }
+        if t == self.t0 && self.dense.is_empty() {
+            out.copy_from_slice(&self.y0);
+            return Ok(());
+        }
+        let (lo, hi) = if self.t0 <= self.t_final {
+            (self.t0, self.t_final)
+        } else {
+            (self.t_final, self.t0)
+        };
+        if (lo..=hi).contains(&t) && self.dense.eval(t, out) {
+            Ok(())
+        } else {
+            Err(OdeError::OutsideSpan {
+                t,
+                t0: self.t0,
+                t1: self.t_final,
+            })
+        }
+    }
+
+    /// The states at the times `ts` (any order), one `Vec` each.
+    ///
+    /// # Errors
+    /// [`OdeError::OutsideSpan`] at the first time outside the span.
+    pub fn at(&self, ts: &[f64]) -> Result<Vec<Vec<f64>>, OdeError> {
+        ts.iter()
+            .map(|&t| {
+                let mut y = vec![0.0; self.dim()];
+                self.eval(t, &mut y).map(|()| y)
+            })
+            .collect()
+    }
+}
+
+/// The system with its event functions hidden from the stepper.
+struct Hidden<'a, S>(&'a S);
+
+impl<S: OdeSystem> OdeSystem for Hidden<'_, S> {
+    #[inline]
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, dy)
+    }
+}
+
+/// A shared system seen through the mutable-system interface of [`solve_dense_with`].
+struct Shared<'a, S>(&'a S);
+
+impl<S: OdeSystem> OdeSystem for Shared<'_, S> {
+    #[inline]
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, dy)
+    }
+    fn n_events(&self) -> usize {
+        self.0.n_events()
+    }
+    fn event(&self, i: usize, t: f64, y: &[f64]) -> f64 {
+        self.0.event(i, t, y)
+    }
+    fn event_rate(&self, i: usize, t: f64, y: &[f64], dy: &[f64]) -> Option<f64> {
+        self.0.event_rate(i, t, y, dy)
+    }
+    fn event_spec(&self, i: usize) -> EventSpec {
+        self.0.event_spec(i)
+    }
+    fn event_max_check(&self, i: usize) -> f64 {
+        self.0.event_max_check(i)
+    }
+}
+
+/// Integrates `sys` from `(t0, y0)` to `t_end` (forward or backward) with `stepper` and
+/// returns the [`Trajectory`]. Each event root is handled by its [`EventSpec::terminal`]
+/// flag: terminal → [`Action::Stop`], otherwise [`Action::Continue`].
+///
+/// The stepper is restarted at `t0`; afterwards it stands at the end of the last step
+/// taken (past a stopping root: read the final state from the trajectory). Its
+/// `Options::max_steps` caps the step attempts between restarts.
+///
+/// # Errors
+/// The stepper's [`OdeError`]s, with the time where it failed;
+/// [`OdeError::BadOption`] for a non-positive or NaN [`OdeSystem::event_max_check`].
+///
+/// # Example
+/// ```
+/// use smartdust::ode::{solve_dense, Adams, OdeSystem, Options, Termination};
+/// struct Decay;
+/// impl OdeSystem for Decay {
+///     fn dim(&self) -> usize { 1 }
+///     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) { dy[0] = -y[0]; }
+/// }
+/// let mut st = Adams::new(Options::with_tol(1e-10)).unwrap();
+/// let tr = solve_dense(&mut st, &Decay, 0.0, &[1.0], 2.0).unwrap();
+/// assert_eq!(tr.termination, Termination::Reached);
+/// let mid = tr.at(&[0.5, 1.5]).unwrap();
+/// assert!((mid[0][0] - (-0.5f64).exp()).abs() < 1e-9);
+/// ```
+pub fn solve_dense<St: Stepper, S: OdeSystem>(
+    stepper: &mut St,
+    sys: &S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+) -> Result<Trajectory, OdeError> {
+    let mut shared = Shared(sys);
+    solve_dense_with(stepper, &mut shared, t0, y0, t_end, |s, i, _, _| {
+        if s.0.event_spec(i).terminal {
+            Action::Stop
+        } else {
+            Action::Continue
+        }
+    })
+}
+
+/// [`solve_dense`] with an event handler `handler(sys, index, t, y)`, called at every
+/// root in the order of integration with the state at the root in `y`. It may modify `y`
+/// and `sys` (a jump map, a control-mode switch) and must then return [`Action::Jump`];
+/// changes under [`Action::Continue`] or [`Action::Stop`] are discarded (`y`) or take
+/// effect without a restart (`sys`; do not change the right-hand side that way).
+///
+/// # Errors
+/// As [`solve_dense`], and [`OdeError::Backend`] after 10⁷ events (a jump map that
+/// re-triggers without end).
+pub fn solve_dense_with<St, S, H>(
+    stepper: &mut St,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    handler: H,
+) -> Result<Trajectory, OdeError>
+where
+    St: Stepper,
+    S: OdeSystem,
+    H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+{
+    let n_ev = sys.n_events();
+    for i in 0..n_ev {
+        let d = sys.event_max_check(i);
+        if d.is_nan() || d <= 0.0 {
+            return Err(OdeError::BadOption {
+                field: "event_max_check",
+                bound: "> 0",
+                value: d,
+            });
+        }
+    }
+    if n_ev > 0 {
+        stepper.limit_lookahead(Some(LOOKAHEAD_STEPS));
+    }
+    let r = Driver::new(stepper, sys, n_ev).run(t0, y0, t_end, handler);
+    if n_ev > 0 {
+        stepper.limit_lookahead(None);
+    }
+    r
+}
+
+/// Running state of one solve.
+struct Driver<'a, St, S> {
+    st: &'a mut St,
+    sys: &'a mut S,
+    n_ev: usize,
+    dim: usize,
+    /// Event values and rates at the start of the current step.
+    g_prev: Vec<f64>,
+    g_next: Vec<f64>,
+    gr_prev: Vec<f64>,
+    /// Restart point whose roots are masked in the first step after it.
+    mask_t: Option<f64>,
+    sample_t: Vec<f64>,
+    hits: Vec<(f64, usize)>,
+    y_s: Vec<f64>,
+    y_root: Vec<f64>,
+    f: Vec<f64>,
+    events: Vec<EventRecord>,
+    extra_evals: usize,
+}
+
+/// The first root the handler did not continue through.
+struct Handled {
+    t: f64,
+    action: Action,
+    index: usize,
+    y: Vec<f64>,
+}
+
+impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
+    fn new(st: &'a mut St, sys: &'a mut S, n_ev: usize) -> Self {
+        let dim = sys.dim();
+        Self {
+            st,
+            sys,
+            n_ev,
+            dim,
+            g_prev: vec![0.0; n_ev],
+            g_next: vec![0.0; n_ev],
+            gr_prev: vec![f64::NAN; n_ev],
+            mask_t: None,
+            sample_t: Vec::new(),
+            hits: Vec::new(),
+            y_s: vec![0.0; dim],
+            y_root: vec![0.0; dim],
+            f: vec![0.0; dim],
+            events: Vec::new(),
+            extra_evals: 0,
+        }
+    }
+
+    /// (Re)starts the stepper at `(t, y)` and the event bookkeeping with it.
+    fn start(&mut self, t: f64, y: &[f64]) -> Result<(), OdeError> {
+        self.st.restart(&Hidden(&*self.sys), t, y)?;
+        if self.n_ev == 0 {
+            return Ok(());
+        }
+        for i in 0..self.n_ev {
+            self.g_prev[i] = self.sys.event(i, t, y);
+        }
+        // Rates need f(t, y): one evaluation, only if the system supplies rates.
+        let mut have_rates = false;
+        for i in 0..self.n_ev {
+            self.gr_prev[i] = f64::NAN;
+            if !have_rates && self.sys.event_rate(i, t, y, &self.f).is_some() {
+                self.sys.rhs(t, y, &mut self.f);
+                self.extra_evals += 1;
+                have_rates = true;
+            }
+            if have_rates {
+                self.gr_prev[i] = self.sys.event_rate(i, t, y, &self.f).unwrap_or(f64::NAN);
+            }
+        }
+        self.mask_t = Some(t);
+        Ok(())
+    }
+
+    fn run<H>(
+        mut self,
+        t0: f64,
+        y0: &[f64],
+        t_end: f64,
+        mut handler: H,
+    ) -> Result<Trajectory, OdeError>
+    where
+        H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+    {
+        if !t_end.is_finite() {
+            return Err(OdeError::Backend {
+                t: t0,
+                what: format!("t_end = {t_end} is not finite"),
+            });
+        }
+        let mut before = self.st.stats();
+        self.start(t0, y0)?;
+        // The initial restart is not a restart of this solve.
+        before.restarts = self.st.stats().restarts;
+        let mut dense = DenseOutput::new(self.dim);
+        dense.mark_start(y0);
+        let (mut t_final, mut y_final) = (t0, y0.to_vec());
+        let mut termination = Termination::Reached;
+        while t_final != t_end {
+            let stop = self.st.step(&Hidden(&*self.sys), t_end)?;
+            self.st.push_dense(&mut dense);
+            let handled = if self.n_ev > 0 {
+                self.scan(&dense, &mut handler)?
+            } else {
+                None
+            };
+            match handled {
+                None => {
+                    t_final = self.st.t();
+                    y_final.copy_from_slice(self.st.y());
+                    if stop == Stop::Reached {
+                        t_final = t_end;
+                    }
+                }
+                Some(h) => {
+                    dense.truncate_last(h.t);
+                    t_final = h.t;
+                    y_final.copy_from_slice(&h.y);
+                    if h.action == Action::Stop {
+                        termination = Termination::Event {
+                            index: h.index,
+                            t: h.t,
+                        };
+                        break;
+                    }
+                    self.start(h.t, &h.y)?;
+                    dense.mark_start(&h.y);
+                }
+            }
+        }
+        let after = self.st.stats();
+        let max_order = dense.piece_orders().max().map_or(0, |ki| {
+            if ki == 3 && after.max_order_used > 3 {
+                after.max_order_used // Hermite pieces of DOP853 (order 8)
+            } else {
+                ki - 1
+            }
+        });
+        let stats = Stats {
+            rhs_evals: after.rhs_evals - before.rhs_evals + self.extra_evals,
+            accepted_steps: after.accepted_steps - before.accepted_steps,
+            rejected_steps: after.rejected_steps - before.rejected_steps,
+            events_located: self.events.len(),
+            restarts: after.restarts - before.restarts,
+            max_order_used: max_order,
+        };
+        Ok(Trajectory {
+            t0,
+            y0: y0.to_vec(),
+            t_final,
+            y_final,
+            dense,
+            events: self.events,
+            stats,
+            termination,
+            roundoff: self.st.roundoff_limit(),
+        })
+    }
+
+    /// Sample times of the last step `[ta, tb]` (see the module docs), in the order of
+    /// integration, ending at `tb`.
+    fn sample_times(&mut self, dense: &DenseOutput, ta: f64, tb: f64, y_b: &[f64]) {
+        let h = tb - ta;
+        let mut n_sub = EVENT_SUBINTERVALS;
+        for i in 0..self.n_ev {
+            let d = self.sys.event_max_check(i);
+            if d.is_finite() {
+                let n = (h.abs() / d).ceil();
+                if n > n_sub as f64 {
+                    n_sub = n.min(1e9) as usize;
+                }
+            }
+        }
+        self.sample_t.clear();
+        for s in 1..n_sub {
+            self.sample_t.push(ta + h * (s as f64 / n_sub as f64));
+        }
+        self.sample_t.push(tb);
+        // Extrema flagged by the Hermite model of g (rates at both ends).
+        let f_b = dense.last_end_derivative().unwrap_or(&[]);
+        let have_f = f_b.len() == self.dim;
+        for i in 0..self.n_ev {
+            let gr1 = if have_f {
+                self.sys.event_rate(i, tb, y_b, f_b).unwrap_or(f64::NAN)
+            } else {
+                f64::NAN
+            };
+            let m0 = self.gr_prev[i] * h;
+            self.gr_prev[i] = gr1;
+            if !(m0.is_finite() && gr1.is_finite()) {
+                continue;
+            }
+            let (g0, g1) = (self.g_prev[i], self.sys.event(i, tb, y_b));
+            for sx in extremum_candidates(g0, m0, g1, gr1 * h)
+                .into_iter()
+                .flatten()
+            {
+                let te = ta + sx * h;
+                dense.eval_last(te, &mut self.y_s);
+                let ge = self.sys.event(i, te, &self.y_s);
+                if ge * g0 <= 0.0 || ge * g1 <= 0.0 {
+                    self.sample_t.push(te);
+                }
+            }
+        }
+        let forward = h >= 0.0;
+        self.sample_t.sort_by(|x, y| {
+            if forward {
+                x.total_cmp(y)
+            } else {
+                y.total_cmp(x)
+            }
+        });
+        self.sample_t.dedup();
+    }
+
+    /// Event detection on the last accepted step; returns the first root the handler did
+    /// not continue through (the step must then be truncated there).
+    fn scan<H>(&mut self, dense: &DenseOutput, handler: &mut H) -> Result<Option<Handled>, OdeError>
+    where
+        H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+    {
+        let (ta0, tb0) = (self.st.t_prev(), self.st.t());
+        let hstep = tb0 - ta0;
+        let y_b = self.st.y().to_vec();
+        self.sample_times(dense, ta0, tb0, &y_b);
+        let mask = self.mask_t.take().map(|tm| (tm, mask_width(tm, hstep)));
+        let forward = hstep >= 0.0;
+        let mut ta = ta0;
+        let sample_t = std::mem::take(&mut self.sample_t);
+        let mut result = None;
+        'sub: for &tb in &sample_t {
+            if tb == tb0 {
+                self.y_s.copy_from_slice(&y_b);
+            } else {
+                dense.eval_last(tb, &mut self.y_s);
+            }
+            for i in 0..self.n_ev {
+                self.g_next[i] = self.sys.event(i, tb, &self.y_s);
+            }
+            self.hits.clear();
+            for i in 0..self.n_ev {
+                let (ga, gb) = (self.g_prev[i], self.g_next[i]);
+                let spec: EventSpec = self.sys.event_spec(i);
+                if !crossing(spec.direction, ga, gb) {
+                    continue;
+                }
+                let (st, sys, y_root) = (&mut *self.st, &*self.sys, &mut self.y_root);
+                let tr = locate_root(
+                    |t| {
+                        st.state_in_step(&Hidden(sys), t, y_root)?;
+                        Ok(sys.event(i, t, y_root))
+                    },
+                    ta,
+                    ga,
+                    tb,
+                    gb,
+                )?;
+                if let Some((tm, width)) = mask {
+                    if (tr - tm).abs() <= width {
+                        continue;
+                    }
+                }
+                self.hits.push((tr, i));
+            }
+            self.hits.sort_by(|a, b| {
+                if forward {
+                    a.0.total_cmp(&b.0)
+                } else {
+                    b.0.total_cmp(&a.0)
+                }
+            });
+            for n in 0..self.hits.len() {
+                let (tr, i) = self.hits[n];
+                if tr == tb0 {
+                    self.y_root.copy_from_slice(&y_b);
+                } else {
+                    self.st
+                        .state_in_step(&Hidden(&*self.sys), tr, &mut self.y_root)?;
+                }
+                if self.events.len() >= MAX_EVENTS {
+                    return Err(OdeError::Backend {
+                        t: tr,
+                        what: format!("more than {MAX_EVENTS} events in one solve"),
+                    });
+                }
+                let mut y_new = self.y_root.clone();
+                let action = handler(self.sys, i, tr, &mut y_new);
+                self.events.push(EventRecord {
+                    index: i,
+                    t: tr,
+                    y: self.y_root.clone(),
+                    y_after: (action == Action::Jump).then(|| y_new.clone()),
+                    action,
+                });
+                match action {
+                    Action::Continue => {}
+                    Action::Stop => {
+                        result = Some(Handled {
+                            t: tr,
+                            action,
+                            index: i,
+                            y: self.y_root.clone(),
+                        });
+                        break 'sub;
+                    }
+                    Action::Jump => {
+                        result = Some(Handled {
+                            t: tr,
+                            action,
+                            index: i,
+                            y: y_new,
+                        });
+                        break 'sub;
+                    }
+                }
+            }
+            std::mem::swap(&mut self.g_prev, &mut self.g_next);
+            ta = tb;
+        }
+        self.sample_t = sample_t;
+        Ok(result)
+    }
+}
