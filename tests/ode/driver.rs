@@ -223,7 +223,7 @@ fn analytic_driver_jump_map_bouncing_ball() {
         let mut st = AnyStepper::new(dop, Options::with_tol(1e-12)).unwrap();
         let mut sys = Ball;
         let tr = solve_dense_with(&mut st, &mut sys, 0.0, &[1.0, 0.0], t_end, |_, _, _, y| {
-            y[1] = -c * y[1];
+            y[1] *= -c;
             Action::Jump
         })
         .unwrap();
