@@ -290,7 +290,7 @@ pub fn design(base: &Case, q: &DesignQuery) -> Result<Design, Error> {
             }
         };
         let (x1, f1) = (root.x, root.f);
-        if !(f1.abs() <= F_TOL_REL * target) {
+        if f1.is_nan() || f1.abs() > F_TOL_REL * target {
             let why = format!(
                 "the {which} end did not converge: |a* − {}| = {} mm/s² at r_a = {x1:.6} R⊕ after {} Illinois iterations ({:?}; tolerance {} mm/s²)",
                 Shown(target),
