@@ -17,7 +17,7 @@
 use nalgebra::Vector3;
 
 use super::frames::{ecliptic_j2000_to_eme2000, ecliptic_of_date_to_eme2000};
-use super::moon::moon_ecliptic_of_date;
+use super::moon::{moon_ecliptic_of_date, moon_ecliptic_of_date_coarse};
 use super::sun::{sun_ecliptic_of_date, two_body_ecliptic_j2000, SUN_J2000_ELEMENTS};
 use super::time::{tdb_centuries_since_j2000, tt_centuries_since_j2000, Epoch};
 
@@ -37,6 +37,11 @@ pub const MU_SUN_KM3_S2: f64 = 1.327_124_400_41e11;
 /// Source: JPL DE421, GM⊕ + GM☾ = 403 503.235 5 km³/s².
 pub const MU_EARTH_MOON_KM3_S2: f64 = 403_503.235_5;
 
+/// Earth/Moon mass ratio of DE421, EMRAT = GM⊕ / GM☾ = 81.30056.
+///
+/// Source: Folkner et al. 2008 (IPN PR 42-178), Table 4.
+pub const EARTH_MOON_MASS_RATIO: f64 = 81.300_56;
+
 /// Spherical (ecliptic) coordinates to a Cartesian vector: `r (cos β cos λ, cos β sin λ, sin β)`.
 fn spherical(lon: f64, lat: f64, r: f64) -> Vector3<f64> {
     let (sl, cl) = lon.sin_cos();
@@ -55,9 +60,20 @@ fn spherical(lon: f64, lat: f64, r: f64) -> Vector3<f64> {
 /// // On the equator of date; the J2000 equator is 18 years of precession (≈ 0.1°) away.
 /// assert!((s.z / s.norm()).asin().to_degrees().abs() < 0.15);
 /// ```
+///
+/// Meeus' ellipse is the motion of the Earth–Moon barycentre; the Earth's offset from it,
+/// `r☾/(1 + EMRAT)`, is added from a 12-term Moon ([`super::moon::moon_ecliptic_of_date_coarse`],
+/// whose ≈ 0.1° error moves the Sun by < 0.01″).
 pub fn sun_eme2000_km(e: Epoch) -> Vector3<f64> {
-    let (lon, r_au) = sun_ecliptic_of_date(tt_centuries_since_j2000(e));
-    ecliptic_of_date_to_eme2000(e) * spherical(lon, 0.0, r_au * AU_KM)
+    let t = tt_centuries_since_j2000(e);
+    let (lon, r_au) = sun_ecliptic_of_date(t);
+    let m = moon_ecliptic_of_date_coarse(t);
+    let earth_offset = spherical(
+        m.lon_rad,
+        m.lat_rad,
+        m.distance_km / (1.0 + EARTH_MOON_MASS_RATIO),
+    );
+    ecliptic_of_date_to_eme2000(e) * (spherical(lon, 0.0, r_au * AU_KM) + earth_offset)
 }
 
 /// Geocentric position of the Moon in EME2000, km (Meeus ch. 47, precessed to J2000).
@@ -72,10 +88,10 @@ pub fn sun_moon_eme2000_km(e: Epoch) -> (Vector3<f64>, Vector3<f64>) {
     let rot = ecliptic_of_date_to_eme2000(e);
     let (lon, r_au) = sun_ecliptic_of_date(t);
     let m = moon_ecliptic_of_date(t);
-    (
-        rot * spherical(lon, 0.0, r_au * AU_KM),
-        rot * spherical(m.lon_rad, m.lat_rad, m.distance_km),
-    )
+    let moon = spherical(m.lon_rad, m.lat_rad, m.distance_km);
+    // The full Moon here, where `sun_eme2000_km` uses the coarse one: they differ by < 0.01″.
+    let sun = spherical(lon, 0.0, r_au * AU_KM) + moon / (1.0 + EARTH_MOON_MASS_RATIO);
+    (rot * sun, rot * moon)
 }
 
 /// Geocentric Sun on a fixed two-body ellipse, in EME2000, km: seed 003's model, offered as

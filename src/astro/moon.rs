@@ -188,6 +188,26 @@ pub struct MoonOfDate {
 /// Σb += −2235 sin L′ + 382 sin A₃ + 175 sin(A₁ − F) + 175 sin(A₁ + F)
 ///  + 127 sin(L′ − M′) − 115 sin(L′ + M′).
 pub fn moon_ecliptic_of_date(t: f64) -> MoonOfDate {
+    series(t, &TABLE_47A, &TABLE_47B, true)
+}
+
+/// Number of leading terms of each table in [`moon_ecliptic_of_date_coarse`].
+pub const COARSE_TERMS: usize = 12;
+
+/// The Moon from the first [`COARSE_TERMS`] terms of Tables 47.A and 47.B only (no
+/// additive terms): ≈ 0.1° and 1000 km. Enough where only 1/82 of the Moon's position
+/// matters — the Earth's offset from the Earth–Moon barycentre in the Sun's position.
+pub fn moon_ecliptic_of_date_coarse(t: f64) -> MoonOfDate {
+    series(
+        t,
+        &TABLE_47A[..COARSE_TERMS],
+        &TABLE_47B[..COARSE_TERMS],
+        false,
+    )
+}
+
+/// Meeus ch. 47 with the given leading parts of the tables.
+fn series(t: f64, table_a: &[LrTerm], table_b: &[BTerm], additive: bool) -> MoonOfDate {
     let quartic =
         |c: [f64; 5]| (c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * c[4])))).rem_euclid(360.0);
     let lp = quartic([
@@ -239,21 +259,23 @@ pub fn moon_ecliptic_of_date(t: f64) -> MoonOfDate {
         f64::from(kd) * dr + f64::from(km) * mr + f64::from(kmp) * mpr + f64::from(kf) * fr
     };
     let (mut sum_l, mut sum_r, mut sum_b) = (0.0, 0.0, 0.0);
-    for &(kd, km, kmp, kf, cl, cr) in &TABLE_47A {
+    for &(kd, km, kmp, kf, cl, cr) in table_a {
         let (s, c) = arg(kd, km, kmp, kf).sin_cos();
         sum_l += cl * ecc(km) * s;
         sum_r += cr * ecc(km) * c;
     }
-    for &(kd, km, kmp, kf, cb) in &TABLE_47B {
+    for &(kd, km, kmp, kf, cb) in table_b {
         sum_b += cb * ecc(km) * arg(kd, km, kmp, kf).sin();
     }
-    sum_l += 3958.0 * a1.sin() + 1962.0 * (lpr - fr).sin() + 318.0 * a2.sin();
-    sum_b += -2235.0 * lpr.sin()
-        + 382.0 * a3.sin()
-        + 175.0 * (a1 - fr).sin()
-        + 175.0 * (a1 + fr).sin()
-        + 127.0 * (lpr - mpr).sin()
-        - 115.0 * (lpr + mpr).sin();
+    if additive {
+        sum_l += 3958.0 * a1.sin() + 1962.0 * (lpr - fr).sin() + 318.0 * a2.sin();
+        sum_b += -2235.0 * lpr.sin()
+            + 382.0 * a3.sin()
+            + 175.0 * (a1 - fr).sin()
+            + 175.0 * (a1 + fr).sin()
+            + 127.0 * (lpr - mpr).sin()
+            - 115.0 * (lpr + mpr).sin();
+    }
     MoonOfDate {
         mean_lon_deg: lp,
         d_deg: d,

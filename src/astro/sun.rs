@@ -7,6 +7,12 @@
 //! moves with them (L₀ − M advances 1.72°/century): this is what keeps it within 0.01°,
 //! where Montenbruck & Gill's low-precision Sun, printed with a fixed perihelion, drifts
 //! (spec, misprint 0).
+//!
+//! The series' elliptic motion is that of the Earth–Moon barycentre (it has no monthly
+//! term); the geocentric Sun adds the Earth's offset from the barycentre, `r☾ / (1 +
+//! EMRAT)`, up to 4670 km or 6.4″ ([`super::ephem::sun_eme2000_km`]). Measured against
+//! DE421 this lowers the largest error over 2000–2035 from 0.0095° to 0.0079° in direction
+//! and from 8.0e-5 to 4.9e-5 in relative distance.
 
 use std::f64::consts::TAU;
 

@@ -6,6 +6,7 @@
 
 pub mod analytic;
 pub mod design;
+pub mod ephem;
 pub mod failure;
 pub mod propagate;
 pub mod region;

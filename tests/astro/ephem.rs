@@ -2,9 +2,9 @@
 
 use nalgebra::Vector3;
 use smartdust::astro::ephem::{
-    moon_eme2000_km, sun_eme2000_km, sun_moon_eme2000_km, sun_two_body_eme2000_km, AU_KM,
+    moon_eme2000_km, sun_eme2000_km, sun_moon_eme2000_km, sun_two_body_eme2000_km,
 };
-use smartdust::astro::frames::{ecliptic_of_date_to_eme2000, mean_obliquity_of_date_rad};
+use smartdust::astro::frames::mean_obliquity_of_date_rad;
 use smartdust::astro::moon::moon_ecliptic_of_date;
 use smartdust::astro::sun::sun_ecliptic_of_date;
 use smartdust::astro::time::{tt_centuries_since_j2000, Epoch};
@@ -57,6 +57,11 @@ fn paper_meeus_example_25b_vsop87_sun_1992_10_13() {
     // i.e. the geometric Sun ☉ = 199.907347° (mean equinox of date). The low-accuracy series
     // must stay within its stated 0.01° and within the spec's 1e-4 relative distance.
     let (lon, r) = sun_ecliptic_of_date(tt_centuries_since_j2000(jde(2448908.5)));
+    println!(
+        "Example 25.b: ☉ error {:.5}°, R error {:.2e}",
+        lon / DEG - 199.907347,
+        r / 0.99760775 - 1.0
+    );
     assert!((lon / DEG - 199.907347).abs() < 0.01, "☉ = {}", lon / DEG);
     assert!((r / 0.99760775 - 1.0).abs() < 1e-4, "R = {r}");
 }
@@ -142,6 +147,11 @@ fn analytic_sun_against_de421_2000_2035() {
     // Spec targets: direction ≤ 0.01°, distance ≤ 1e-4 relative.
     assert!(amax <= 0.01, "Sun direction error {amax}°");
     assert!(dmax <= 1e-4, "Sun distance error {dmax}");
+    // The README's measured figures (0.0079°, 4.9e-5), with 10 % headroom.
+    assert!(
+        amax <= 0.0087 && dmax <= 5.5e-5,
+        "README figures out of date: {amax}°, {dmax}"
+    );
 }
 
 #[test]
@@ -152,13 +162,25 @@ fn analytic_moon_against_de421_2000_2035() {
     // Spec targets: direction ≤ 0.05°, distance ≤ 1e-3 relative.
     assert!(amax <= 0.05, "Moon direction error {amax}°");
     assert!(dmax <= 1e-3, "Moon distance error {dmax}");
+    // The README's measured figures (0.0043°, 2.8e-5), with 10 % headroom.
+    assert!(
+        amax <= 0.0048 && dmax <= 3.1e-5,
+        "README figures out of date: {amax}°, {dmax}"
+    );
 }
 
 #[test]
-fn analytic_two_body_sun_against_de421() {
+fn regress_two_body_sun_against_de421() {
     let rows = de421();
     let [amax, arms, dmax, drms] = errors(&rows, sun_two_body_eme2000_km, |r| r.sun);
     println!("two-body Sun vs DE421: direction max {amax:.4}° rms {arms:.4}°, distance max {dmax:.2e} rms {drms:.2e}");
+    // Seed 003's fixed ellipse misses the 0.01° target (perihelion and equinox frozen at
+    // J2000, no barycentre term): measured 0.0255° and 9.6e-5, pinned with 10 % headroom.
+    assert!(
+        amax > 0.01 && amax <= 0.028,
+        "two-body Sun direction error {amax}°"
+    );
+    assert!(dmax <= 1.05e-4, "two-body Sun distance error {dmax}");
 }
 
 #[test]
@@ -166,8 +188,12 @@ fn analytic_sun_moon_together_equals_separate() {
     for jd in [2451545.0, 2458198.177, 2464000.3] {
         let e = jde(jd);
         let (s, m) = sun_moon_eme2000_km(e);
-        assert!((s - sun_eme2000_km(e)).norm() < 1e-6);
+        // The Sun's barycentre offset uses the coarse Moon alone: < 0.01″ · 1 AU ≈ 7 km.
+        assert!(
+            (s - sun_eme2000_km(e)).norm() < 10.0,
+            "{}",
+            (s - sun_eme2000_km(e)).norm()
+        );
         assert!((m - moon_eme2000_km(e)).norm() < 1e-9);
     }
-    let _ = (AU_KM, ecliptic_of_date_to_eme2000(jde(2451545.0)));
 }

@@ -7,6 +7,7 @@
 mod analytic;
 mod common;
 mod design;
+mod ephem;
 mod merge;
 mod plot;
 mod propagate;
@@ -50,6 +51,8 @@ enum Command {
     Solve(solve::Args),
     /// Fly a given switching law for one revolution and report the terminal residuals.
     Propagate(propagate::Args),
+    /// Geocentric Sun and Moon (analytic series) at ISO-8601 UTC epochs.
+    Ephem(ephem::Args),
 }
 
 impl Command {
@@ -62,6 +65,7 @@ impl Command {
             Command::Merge(_) => "merge",
             Command::Solve(_) => "solve",
             Command::Propagate(_) => "propagate",
+            Command::Ephem(_) => "ephem",
         }
     }
 
@@ -73,6 +77,7 @@ impl Command {
             Command::Design(a) => a.json,
             Command::Solve(a) => a.json,
             Command::Propagate(a) => a.json,
+            Command::Ephem(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -86,6 +91,7 @@ impl Command {
             Command::Merge(a) => merge::run(a),
             Command::Solve(a) => solve::run(a),
             Command::Propagate(a) => propagate::run(a),
+            Command::Ephem(a) => ephem::run(a),
         }
     }
 }
