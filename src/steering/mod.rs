@@ -16,8 +16,14 @@
 //! * [`sep`]: 003's solar-electric thrust and mass flow (eqs 18–20);
 //! * [`names`]: the `[control]` names of a case (`attitude`, `primer`, `drag_regime`).
 
+pub mod blending;
 pub mod cone;
+pub mod drag_aware;
+pub mod full_optimum;
 pub mod names;
+pub mod point;
+pub mod primers;
+pub mod sep;
 pub(crate) mod v3;
 
 use thiserror::Error;

@@ -9,7 +9,6 @@ pub(crate) fn dot(a: &V3, b: &V3) -> f64 {
 }
 
 #[inline]
-#[allow(dead_code)] // used by the full-dynamics laws
 pub(crate) fn cross(a: &V3, b: &V3) -> V3 {
     [
         a[1] * b[2] - a[2] * b[1],
@@ -61,7 +60,6 @@ pub(crate) fn any_perpendicular(u: &V3) -> V3 {
 
 /// Angle in `[0, π]` between two unit vectors, accurate near 0 and π (atan2 form).
 #[inline]
-#[allow(dead_code)] // used by the full-dynamics laws
 pub(crate) fn angle(a: &V3, b: &V3) -> f64 {
     norm(&cross(a, b)).atan2(dot(a, b))
 }

@@ -2,9 +2,13 @@
 //! checked against closed forms (`analytic_*`), brute force, and central differences
 //! (`fd_*`). Random geometry comes from a fixed-seed generator so every run is the same.
 
+mod blending;
 mod cone;
 mod names;
+mod optimum;
 mod plate;
+mod point;
+mod primers;
 
 /// xorshift64* on a fixed seed: reproducible random geometry without a dependency.
 pub struct Rng(u64);
