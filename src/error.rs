@@ -3,6 +3,7 @@
 use thiserror::Error;
 
 use crate::ode::OdeError;
+pub use crate::shoot::error::{NotConverged, ShootError};
 
 /// A case (or command-line input) that cannot be used, naming the field and the bound.
 #[derive(Debug, Clone, Error, PartialEq)]
@@ -59,6 +60,12 @@ pub enum Error {
     Case(#[from] CaseError),
     #[error("integration failed: {0}")]
     Ode(#[from] OdeError),
+    /// A shooting step could not be carried out (exit 4).
+    #[error(transparent)]
+    Shoot(#[from] ShootError),
+    /// A solve ran but did not converge (exit 3).
+    #[error(transparent)]
+    NotConverged(#[from] NotConverged),
     #[error("{0}")]
     Other(String),
 }
@@ -74,12 +81,13 @@ impl CaseError {
 }
 
 impl Error {
-    /// The CLI's exit code for this error: 2 bad input, 4 integrator failure, 1 anything
-    /// else.
+    /// The CLI's exit code for this error: 2 bad input, 3 not converged, 4 integrator or
+    /// numerical failure, 1 anything else.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Case(_) => 2,
-            Error::Ode(_) => 4,
+            Error::NotConverged(_) => 3,
+            Error::Ode(_) | Error::Shoot(_) => 4,
             Error::Other(_) => 1,
         }
     }

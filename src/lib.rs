@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod analytic;
+pub mod astro;
 pub mod case;
 pub mod constants;
 pub mod design;
@@ -8,6 +9,7 @@ pub mod direct;
 pub mod error;
 pub mod force;
 pub mod model;
+pub mod numerics;
 pub mod ocp;
 pub mod ode;
 pub mod plot;
