@@ -15,3 +15,5 @@ pub mod region;
 pub mod shoot;
 pub mod sweep;
 pub mod thrust;
+pub mod force;
+pub mod engine;

@@ -7,6 +7,7 @@ mod cli;
 mod costates;
 mod direct;
 mod dynamics;
+mod engine;
 mod ode;
 mod plots;
 mod property;

@@ -4,3 +4,6 @@ pub mod gauss;
 
 pub use gauss::{rates, rates_rt, sun_pointing_components, Dynamics};
 pub mod cartesian;
+pub mod kepler;
+pub mod meoe;
+pub mod vec3;
