@@ -1,18 +1,23 @@
 #![doc = include_str!("../README.md")]
 
 pub mod analytic;
+pub mod astro;
 pub mod case;
 pub mod constants;
 pub mod design;
 pub mod direct;
 pub mod error;
+pub mod force;
 pub mod model;
+pub mod numerics;
 pub mod ocp;
 pub mod ode;
 pub mod plot;
 pub mod propagate;
 pub mod region;
+pub mod report;
 pub mod shoot;
+pub mod steering;
 pub mod sweep;
 pub mod thrust;
 pub mod force;

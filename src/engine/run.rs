@@ -247,6 +247,8 @@ pub fn run<S: Stepper>(
     loop {
         let natural = x_cap.min(segment_end);
         let x_prev = stepper.t();
+        // Stops of a re-flown step already passed (an event restarted beyond them).
+        forced.retain(|&x| x > x_prev);
         y_prev.clear();
         y_prev.extend_from_slice(stepper.y());
         let target = forced.first().copied().unwrap_or(natural).min(natural);

@@ -9,54 +9,10 @@
 //! with the Earth.
 
 use super::{Environment, ForceTerm};
-use crate::model::vec3::{cross, dot, norm, scale, sub, V3};
+use crate::model::vec3::{cross, sub, V3};
 
-/// Flat-plate accommodation model of 000 eqs (13)–(14).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlateAero {
-    pub sigma_n: f64,
-    pub sigma_t: f64,
-    /// Ratio of the mean thermal speed of the particles to the spacecraft speed.
-    pub v_r: f64,
-}
-
-impl PlateAero {
-    /// `(C_D, C_L)` at `cos ζ` (eqs 13–14), `ζ ∈ [0, π]`.
-    #[inline]
-    pub fn coefficients(&self, cos_zeta: f64) -> (f64, f64) {
-        let c = cos_zeta.clamp(-1.0, 1.0);
-        let ac = c.abs();
-        let s = (1.0 - c * c).max(0.0).sqrt();
-        let rest = 2.0 - self.sigma_n - self.sigma_t;
-        let cd = 2.0 * (self.sigma_t + self.sigma_n * self.v_r * ac + rest * c * c) * ac;
-        let cl = 2.0 * (self.sigma_n * self.v_r + rest * ac) * ac * s;
-        (cd, cl)
-    }
-
-    /// Aerodynamic acceleration (km/s²) for normal `n`, relative velocity `v_rel` (km/s),
-    /// density `rho` (kg/m³) and area-to-mass ratio (m²/kg), eq (12).
-    #[inline]
-    pub fn acceleration_km_s2(&self, n: &V3, v_rel: &V3, rho: f64, area_to_mass_m2_kg: f64) -> V3 {
-        let v = norm(v_rel);
-        if v == 0.0 || rho == 0.0 {
-            return [0.0; 3];
-        }
-        let vh = scale(1.0 / v, v_rel);
-        let c = dot(n, &vh);
-        let (cd, cl) = self.coefficients(c);
-        // ½ ρ v² A/m in m/s² (v in m/s), then km/s².
-        let q = 0.5 * rho * (v * 1e3) * (v * 1e3) * area_to_mass_m2_kg * 1e-3;
-        let perp = sub(n, &scale(c, &vh));
-        let pn = norm(&perp);
-        let mut a = scale(-q * cd, &vh);
-        if pn > 1e-15 && cl != 0.0 {
-            let sgn = if c >= 0.0 { 1.0 } else { -1.0 };
-            let lift = scale(-sgn * q * cl / pn, &perp);
-            a = [a[0] + lift[0], a[1] + lift[1], a[2] + lift[2]];
-        }
-        a
-    }
-}
+/// Flat-plate accommodation model of 000 eqs (13)–(14): the laws' [`super::plate`] one.
+pub use super::plate::FreeMolecular as PlateAero;
 
 /// One layer of the exponential model: base altitude (km), density there (kg/m³), scale
 /// height (km).
@@ -280,23 +236,7 @@ impl ForceTerm for Drag {
             .density_override_kg_m3
             .unwrap_or_else(|| self.density_kg_m3(env.t_s, r));
         let vrel = self.relative_velocity(r, v);
-        self.plate
-            .acceleration_km_s2(&env.normal, &vrel, rho, self.area_to_mass_m2_kg)
+        super::plate::aero_flat(&self.plate, &env.normal, &vrel, rho, self.area_to_mass_m2_kg)
     }
 }
 
-impl PlateAero {
-    /// `(dC_D/dζ, dC_L/dζ)` for `ζ ∈ (0, π/2)`, differentiated by hand from eqs (13)–(14)
-    /// (used by steering laws that look for `ψ_max`, and checked against central
-    /// differences).
-    pub fn coefficient_derivatives(&self, zeta: f64) -> (f64, f64) {
-        let (s, c) = zeta.sin_cos();
-        let rest = 2.0 - self.sigma_n - self.sigma_t;
-        // C_D = 2 (σ_T c + σ_N V_R c² + rest c³)
-        let dcd = 2.0 * (self.sigma_t + 2.0 * self.sigma_n * self.v_r * c + 3.0 * rest * c * c) * (-s);
-        // C_L = 2 (σ_N V_R c s + rest c² s)
-        let dcl = 2.0
-            * (self.sigma_n * self.v_r * (c * c - s * s) + rest * (2.0 * c * (-s) * s + c * c * c));
-        (dcd, dcl)
-    }
-}

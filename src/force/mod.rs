@@ -26,6 +26,7 @@ pub mod attitude;
 pub mod drag;
 pub mod ephemeris;
 pub mod gravity;
+pub mod plate;
 pub mod sail;
 pub mod shadow;
 pub mod third_body;

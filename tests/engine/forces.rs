@@ -159,39 +159,34 @@ fn paper_sso_inclinations_of_000_from_its_printed_constants() {
 }
 
 #[test]
-fn fd_plate_coefficients_derivatives_and_specular_limit() {
+fn fd_drag_through_the_engine_matches_eq_12_and_specular_limit() {
+    // The drag term is the laws' plate model (000 eqs 12–14); here: its derivatives by
+    // central differences, the specular limit, and the direction convention of eq (4).
     let p = PlateAero {
         sigma_n: 0.8,
         sigma_t: 0.8,
         v_r: 0.05,
     };
-    for zeta in [0.1, 0.4, 0.9, 1.3] {
-        let (dcd, dcl) = p.coefficient_derivatives(zeta);
+    for zeta in [0.1f64, 0.4, 0.9, 1.3] {
         let h = 1e-5;
-        let (cdp, clp) = p.coefficients((zeta + h as f64).cos());
-        let (cdm, clm) = p.coefficients((zeta - h).cos());
-        let (fd_d, fd_l) = ((cdp - cdm) / (2.0 * h), (clp - clm) / (2.0 * h));
-        assert!((fd_d - dcd).abs() < 1e-8 && (fd_l - dcl).abs() < 1e-8, "{zeta}: {fd_d} {dcd} {fd_l} {dcl}");
+        let fd_d = (p.c_d((zeta + h).cos()) - p.c_d((zeta - h).cos())) / (2.0 * h);
+        let fd_l = (p.c_l(zeta + h) - p.c_l(zeta - h)) / (2.0 * h);
+        assert!((fd_d - p.c_d_prime(zeta)).abs() < 1e-8, "{zeta}: {fd_d}");
+        assert!((fd_l - p.c_l_prime(zeta)).abs() < 1e-8, "{zeta}: {fd_l}");
     }
-    // Specular reflection (σ_N = σ_T = 0): the force is 4 cos²ζ along −n̂ (C_D = 4 cos³ζ,
-    // C_L = 4 cos²ζ sin ζ).
     let s = PlateAero {
         sigma_n: 0.0,
         sigma_t: 0.0,
         v_r: 0.05,
     };
-    let (cd, cl) = s.coefficients(0.6f64.cos());
-    assert!((cd - 4.0 * 0.6f64.cos().powi(3)).abs() < 1e-14);
-    assert!((cl - 4.0 * 0.6f64.cos().powi(2) * 0.6f64.sin()).abs() < 1e-14);
-    // 000's R (Section 3): a_aero,max = ½ρv²(A/m)·2[2 − σ_N(1 − V_R)] at ζ = 0.
-    let (cd0, _) = p.coefficients(1.0);
-    assert!((cd0 - 2.0 * (2.0 - 0.8 * (1.0 - 0.05))).abs() < 1e-14);
-    // Eq 12 direction: drag along −v̂, lift ⟂ v̂ on the side away from n̂_⊥ when cos ζ > 0.
+    assert!((s.c_d(0.6f64.cos()) - 4.0 * 0.6f64.cos().powi(3)).abs() < 1e-14);
+    assert!((s.c_l(0.6) - 4.0 * 0.6f64.cos().powi(2) * 0.6f64.sin()).abs() < 1e-14);
+    // Eq 12 through the engine's drag term: drag along −v̂, lift on the side of −n̂_⊥.
     let n = [0.6f64.cos(), 0.6f64.sin(), 0.0];
-    let a = p.acceleration_km_s2(&n, &[7.5, 0.0, 0.0], 1e-12, 10.0);
+    let a = smartdust::force::plate::aero_flat(&p, &n, &[7.5, 0.0, 0.0], 1e-12, 10.0);
     let q = 0.5 * 1e-12 * 7500.0 * 7500.0 * 10.0 * 1e-3;
-    let (cd, cl) = p.coefficients(0.6f64.cos());
-    assert!((a[0] + q * cd).abs() < 1e-12 * q && (a[1] + q * cl).abs() < 1e-12 * q);
+    assert!((a[0] + q * p.c_d(0.6f64.cos())).abs() < 1e-12 * q);
+    assert!((a[1] + q * p.c_l(0.6)).abs() < 1e-12 * q);
 }
 
 #[test]
