@@ -250,9 +250,7 @@ impl EngineSystem {
             EventKind::Reentry => {
                 norm(&s.r_km) - self.r_earth_km - self.terminal.reentry_altitude_km.unwrap_or(0.0)
             }
-            EventKind::Escape => {
-                0.5 * dot(&s.v_km_s, &s.v_km_s) - self.mu_km3_s2 / norm(&s.r_km)
-            }
+            EventKind::Escape => 0.5 * dot(&s.v_km_s, &s.v_km_s) - self.mu_km3_s2 / norm(&s.r_km),
             EventKind::TargetA => {
                 // 1/a − 1/a_target keeps its sign continuous through escape (a → ∞).
                 let inv_a = 2.0 / norm(&s.r_km) - dot(&s.v_km_s, &s.v_km_s) / self.mu_km3_s2;

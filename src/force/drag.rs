@@ -236,7 +236,12 @@ impl ForceTerm for Drag {
             .density_override_kg_m3
             .unwrap_or_else(|| self.density_kg_m3(env.t_s, r));
         let vrel = self.relative_velocity(r, v);
-        super::plate::aero_flat(&self.plate, &env.normal, &vrel, rho, self.area_to_mass_m2_kg)
+        super::plate::aero_flat(
+            &self.plate,
+            &env.normal,
+            &vrel,
+            rho,
+            self.area_to_mass_m2_kg,
+        )
     }
 }
-

@@ -32,10 +32,16 @@ impl UniformCircular {
 
 impl Ephemeris for UniformCircular {
     fn sun_km(&self, t_s: f64) -> V3 {
-        self.at(self.sun_distance_km, self.sun_lon0_rad + self.sun_rate_rad_s * t_s)
+        self.at(
+            self.sun_distance_km,
+            self.sun_lon0_rad + self.sun_rate_rad_s * t_s,
+        )
     }
     fn moon_km(&self, t_s: f64) -> V3 {
-        self.at(self.moon_distance_km, self.moon_lon0_rad + self.moon_rate_rad_s * t_s)
+        self.at(
+            self.moon_distance_km,
+            self.moon_lon0_rad + self.moon_rate_rad_s * t_s,
+        )
     }
     fn name(&self) -> &'static str {
         "uniform_circular"

@@ -55,7 +55,10 @@ impl ForceTerm for IdealSail {
             return [0.0; 3];
         }
         let (s_hat, d) = sunlight(env, r, self.parallel_rays);
-        scale(env.shadow_factor, &self.unshadowed(&unit(&env.normal), &s_hat, d))
+        scale(
+            env.shadow_factor,
+            &self.unshadowed(&unit(&env.normal), &s_hat, d),
+        )
     }
 }
 

@@ -92,7 +92,8 @@ pub fn visible_fraction(a: f64, b: f64, c: f64) -> f64 {
     }
     let x = (c * c + a * a - b * b) / (2.0 * c);
     let y = (a * a - x * x).max(0.0).sqrt();
-    let area = a * a * (x / a).clamp(-1.0, 1.0).acos() + b * b * ((c - x) / b).clamp(-1.0, 1.0).acos()
+    let area = a * a * (x / a).clamp(-1.0, 1.0).acos()
+        + b * b * ((c - x) / b).clamp(-1.0, 1.0).acos()
         - c * y;
     (1.0 - area / (std::f64::consts::PI * a * a)).clamp(0.0, 1.0)
 }

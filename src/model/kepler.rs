@@ -118,7 +118,11 @@ pub fn from_cartesian(r: &V3, v: &V3, mu: f64) -> Keplerian {
             let raan = wrap_tau(nv[1].atan2(nv[0]));
             (raan, 0.0, angle_about_h(&nv, r))
         }
-        (true, false) => (0.0, angle_about_h(&[1.0, 0.0, 0.0], &ev), angle_about_h(&ev, r)),
+        (true, false) => (
+            0.0,
+            angle_about_h(&[1.0, 0.0, 0.0], &ev),
+            angle_about_h(&ev, r),
+        ),
         (true, true) => (0.0, 0.0, angle_about_h(&[1.0, 0.0, 0.0], r)),
     };
     Keplerian {

@@ -5,8 +5,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use smartdust::force::drag::{exponential_density_kg_m3, exponential_layers, PlateAero};
 use smartdust::force::gravity::{
-    j2_nodal_rate_rad_s, sun_synchronous_inclination_rad, Degree2, Zonal,
-    SIDEREAL_YEAR_RATE_RAD_S,
+    j2_nodal_rate_rad_s, sun_synchronous_inclination_rad, Degree2, Zonal, SIDEREAL_YEAR_RATE_RAD_S,
 };
 use smartdust::force::third_body::{battin, direct};
 use smartdust::model::kepler::{self, Keplerian};
@@ -56,7 +55,10 @@ fn analytic_third_body_battin_equals_direct_difference() {
         )
         .unwrap();
     let w = worst.get();
-    println!("worst relative difference: Sun {:.2e}, Moon {:.2e}", w[0], w[1]);
+    println!(
+        "worst relative difference: Sun {:.2e}, Moon {:.2e}",
+        w[0], w[1]
+    );
 }
 
 #[test]
@@ -70,7 +72,10 @@ fn fd_degree2_acceleration_is_the_gradient_of_its_potential() {
         theta0_rad: 1.1,
         omega_earth_rad_s: 7.292115e-5,
     };
-    for (r, t) in [([42164.0, 100.0, 50.0], 0.0), ([3000.0, -6000.0, 2500.0], 5000.0)] {
+    for (r, t) in [
+        ([42164.0, 100.0, 50.0], 0.0),
+        ([3000.0, -6000.0, 2500.0], 5000.0),
+    ] {
         let a = f.accel(t, &r);
         for k in 0..3 {
             let h = 1e-2;
@@ -79,7 +84,11 @@ fn fd_degree2_acceleration_is_the_gradient_of_its_potential() {
             rp[k] += h;
             rm[k] -= h;
             let g = (f.potential(t, &rp) - f.potential(t, &rm)) / (2.0 * h);
-            assert!((g - a[k]).abs() < 1e-7 * norm(&a), "{k}: {g:e} vs {:e}", a[k]);
+            assert!(
+                (g - a[k]).abs() < 1e-7 * norm(&a),
+                "{k}: {g:e} vs {:e}",
+                a[k]
+            );
         }
     }
     // With C22 = S22 = 0 it is the J2 term.
@@ -137,7 +146,11 @@ fn analytic_j2_secular_nodal_rate_matches_theory() {
     }
     let theory = j2_nodal_rate_rad_s(k0.a_km, k0.e, k0.i_rad, MU, RE, j2) * days * 86400.0;
     let err = (draan - theory).abs() / theory.abs();
-    println!("ΔΩ over 10 d: {:.6}° vs theory {:.6}° ({err:.2e} relative)", draan.to_degrees(), theory.to_degrees());
+    println!(
+        "ΔΩ over 10 d: {:.6}° vs theory {:.6}° ({err:.2e} relative)",
+        draan.to_degrees(),
+        theory.to_degrees()
+    );
     // Short-period J2 terms in the osculating Ω at the end and the mean-vs-osculating
     // semi-major axis make the comparison good to O(J2) of the total, not better.
     assert!(err < 5e-3);
@@ -148,8 +161,17 @@ fn paper_sso_inclinations_of_000_from_its_printed_constants() {
     let mu = 398600.4415;
     let re = 6378.1363;
     let j2 = 1.082626925639e-3;
-    for (h, printed) in [(714.9999, 98.2489), (530.0, 97.5158), (580.0, 97.7090), (750.0, 98.3933)] {
-        let a = if h > 714.0 && h < 716.0 { 7093.1363 } else { re + h };
+    for (h, printed) in [
+        (714.9999, 98.2489),
+        (530.0, 97.5158),
+        (580.0, 97.7090),
+        (750.0, 98.3933),
+    ] {
+        let a = if h > 714.0 && h < 716.0 {
+            7093.1363
+        } else {
+            re + h
+        };
         let i = sun_synchronous_inclination_rad(a, 0.0, mu, re, j2, SIDEREAL_YEAR_RATE_RAD_S)
             .unwrap()
             .to_degrees();
@@ -195,7 +217,12 @@ fn analytic_exponential_atmosphere_is_continuous_across_its_layers() {
     for w in layers.windows(2) {
         let below = w[0].1 * (-(w[1].0 - w[0].0) / w[0].2).exp();
         let rel = (below / w[1].1 - 1.0).abs();
-        assert!(rel < 0.02, "layer at {} km: {below:e} vs {:e}", w[1].0, w[1].1);
+        assert!(
+            rel < 0.02,
+            "layer at {} km: {below:e} vs {:e}",
+            w[1].0,
+            w[1].1
+        );
     }
     assert!((exponential_density_kg_m3(400.0) - 3.725e-12).abs() < 1e-20);
 }

@@ -19,11 +19,18 @@ fn rel(a: &V3, b: &V3) -> f64 {
 fn analytic_kepler_cartesian_roundtrip_with_singular_cases() {
     let cases = [
         (7000.0, 0.01, 0.9, 1.0, 2.0, 3.0),
-        (42164.0, 0.0, 0.1, 1.0, 0.0, 4.0),  // circular
-        (42164.0, 0.2, 0.0, 0.0, 1.0, 5.0),  // equatorial
-        (42164.0, 0.0, 0.0, 0.0, 0.0, 6.0),  // circular equatorial
-        (26000.0, 0.7, 2.0, 5.0, 4.0, 0.3),  // retrograde
-        (7093.1363, 0.0, 98.2489f64.to_radians(), 10.5029f64.to_radians(), 0.0, 0.0),
+        (42164.0, 0.0, 0.1, 1.0, 0.0, 4.0), // circular
+        (42164.0, 0.2, 0.0, 0.0, 1.0, 5.0), // equatorial
+        (42164.0, 0.0, 0.0, 0.0, 0.0, 6.0), // circular equatorial
+        (26000.0, 0.7, 2.0, 5.0, 4.0, 0.3), // retrograde
+        (
+            7093.1363,
+            0.0,
+            98.2489f64.to_radians(),
+            10.5029f64.to_radians(),
+            0.0,
+            0.0,
+        ),
     ];
     for (a, e, i, raan, argp, nu) in cases {
         let k = Keplerian {
@@ -37,7 +44,10 @@ fn analytic_kepler_cartesian_roundtrip_with_singular_cases() {
         let (r, v) = kepler::to_cartesian(&k, MU);
         let k2 = kepler::from_cartesian(&r, &v, MU);
         let (r2, v2) = kepler::to_cartesian(&k2, MU);
-        assert!(rel(&r2, &r) < 1e-12 && rel(&v2, &v) < 1e-12, "{k:?} -> {k2:?}");
+        assert!(
+            rel(&r2, &r) < 1e-12 && rel(&v2, &v) < 1e-12,
+            "{k:?} -> {k2:?}"
+        );
         assert!((k2.a_km - a).abs() < 1e-8 * a);
         if e > 0.0 && i > 0.0 {
             assert!((k2.raan_rad - raan).abs() < 1e-10 && (k2.argp_rad - argp).abs() < 1e-9);
@@ -90,21 +100,45 @@ fn leo() -> (V3, V3) {
 #[test]
 fn analytic_unforced_meoe_changes_only_l_and_two_body_invariants() {
     let (r0, v0) = geo();
-    let eph = || Box::new(Fixed { sun: [1.5e8, 0.0, 0.0], moon: [4e5, 0.0, 0.0] });
-    let mut m = system(StateForm::MeoeTime, vec![], eph(), Attitude::SunPointing, ShadowModel::None);
+    let eph = || {
+        Box::new(Fixed {
+            sun: [1.5e8, 0.0, 0.0],
+            moon: [4e5, 0.0, 0.0],
+        })
+    };
+    let mut m = system(
+        StateForm::MeoeTime,
+        vec![],
+        eph(),
+        Attitude::SunPointing,
+        ShadowModel::None,
+    );
     let res = fly(&mut m, &r0, &v0, 10.0, 1e-12, false);
     let m0 = meoe::from_cartesian(&r0, &v0, MU, 0.0);
     let m1 = meoe::from_cartesian(&res.last.r_km, &res.last.v_km_s, MU, m0.l_rad);
     for (x0, x1) in m0.to_array()[..5].iter().zip(&m1.to_array()[..5]) {
-        assert!((x0 - x1).abs() <= 1e-12 * x0.abs().max(1e-3), "{x0} -> {x1}");
+        assert!(
+            (x0 - x1).abs() <= 1e-12 * x0.abs().max(1e-3),
+            "{x0} -> {x1}"
+        );
     }
-    let mut c = system(StateForm::Cartesian, vec![], eph(), Attitude::SunPointing, ShadowModel::None);
+    let mut c = system(
+        StateForm::Cartesian,
+        vec![],
+        eph(),
+        Attitude::SunPointing,
+        ShadowModel::None,
+    );
     let res = fly(&mut c, &r0, &v0, 10.0, 1e-12, false);
     let e0 = smartdust::engine::run::energy(&res.initial, MU);
     let e1 = smartdust::engine::run::energy(&res.last, MU);
     let h0 = cross(&r0, &v0);
     let h1 = cross(&res.last.r_km, &res.last.v_km_s);
-    println!("energy drift {:e}, h drift {:e}", (e1 / e0 - 1.0).abs(), rel(&h1, &h0));
+    println!(
+        "energy drift {:e}, h drift {:e}",
+        (e1 / e0 - 1.0).abs(),
+        rel(&h1, &h0)
+    );
     assert!((e1 / e0 - 1.0).abs() < 1e-10);
     assert!(rel(&h1, &h0) < 1e-10);
     // And both agree with Kepler's solution.
@@ -116,7 +150,10 @@ fn analytic_unforced_meoe_changes_only_l_and_two_body_invariants() {
         ..k0
     };
     let (rk, _) = kepler::to_cartesian(&k1, MU);
-    println!("Cartesian vs Kepler after 10 d: {:e}", rel(&res.last.r_km, &rk));
+    println!(
+        "Cartesian vs Kepler after 10 d: {:e}",
+        rel(&res.last.r_km, &rk)
+    );
     assert!(rel(&res.last.r_km, &rk) < 1e-9);
     let _ = dot(&r0, &v0);
 }
@@ -194,10 +231,38 @@ fn all_forces(form: StateForm) -> EngineSystem {
 }
 
 fn compare_forms(r0: &V3, v0: &V3, days: f64, label: &str) {
-    let c = fly(&mut all_forces(StateForm::Cartesian), r0, v0, days, 1e-13, false);
-    let mt = fly(&mut all_forces(StateForm::MeoeTime), r0, v0, days, 1e-13, false);
-    let ml = fly(&mut all_forces(StateForm::MeoeLongitude), r0, v0, days, 1e-13, false);
-    let d = fly(&mut all_forces(StateForm::Cartesian), r0, v0, days, 1e-13, true);
+    let c = fly(
+        &mut all_forces(StateForm::Cartesian),
+        r0,
+        v0,
+        days,
+        1e-13,
+        false,
+    );
+    let mt = fly(
+        &mut all_forces(StateForm::MeoeTime),
+        r0,
+        v0,
+        days,
+        1e-13,
+        false,
+    );
+    let ml = fly(
+        &mut all_forces(StateForm::MeoeLongitude),
+        r0,
+        v0,
+        days,
+        1e-13,
+        false,
+    );
+    let d = fly(
+        &mut all_forces(StateForm::Cartesian),
+        r0,
+        v0,
+        days,
+        1e-13,
+        true,
+    );
     let e_t = rel(&mt.last.r_km, &c.last.r_km);
     let e_l = rel(&ml.last.r_km, &c.last.r_km);
     let e_d = rel(&d.last.r_km, &c.last.r_km);
@@ -212,7 +277,15 @@ fn compare_forms(r0: &V3, v0: &V3, days: f64, label: &str) {
         ml.stats.rhs_evals,
         d.stats.rhs_evals
     );
-    println!("reflown {} {} {} {}; eclipses {:?} vs {:?}", c.reflown_steps, mt.reflown_steps, ml.reflown_steps, d.reflown_steps, c.eclipses, d.eclipses);
+    println!(
+        "reflown {} {} {} {}; eclipses {:?} vs {:?}",
+        c.reflown_steps,
+        mt.reflown_steps,
+        ml.reflown_steps,
+        d.reflown_steps,
+        c.eclipses,
+        d.eclipses
+    );
     assert!((ml.last.t_s - c.last.t_s).abs() < 1e-6);
     assert!(e_t < 1e-9 && e_l < 1e-9 && e_d < 1e-9);
     assert_eq!(c.eclipses.len(), mt.eclipses.len());

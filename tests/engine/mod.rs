@@ -78,12 +78,32 @@ pub fn fly(sys: &mut EngineSystem, r0: &V3, v0: &V3, days: f64, tol: f64, dop: b
         rtol: tol,
         atol: tol * 1e-3,
         max_steps: 5_000_000,
-        h_max: if dop && sys.form != StateForm::MeoeLongitude { max_check_s } else { f64::INFINITY },
+        h_max: if dop && sys.form != StateForm::MeoeLongitude {
+            max_check_s
+        } else {
+            f64::INFINITY
+        },
         ..Options::default()
     };
     if dop {
-        run(&mut Dop853::new(opts).unwrap(), sys, r0, v0, &settings, &mut |_| {}).unwrap()
+        run(
+            &mut Dop853::new(opts).unwrap(),
+            sys,
+            r0,
+            v0,
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap()
     } else {
-        run(&mut Adams::new(opts).unwrap(), sys, r0, v0, &settings, &mut |_| {}).unwrap()
+        run(
+            &mut Adams::new(opts).unwrap(),
+            sys,
+            r0,
+            v0,
+            &settings,
+            &mut |_| {},
+        )
+        .unwrap()
     }
 }

@@ -64,8 +64,18 @@ fn analytic_engine_reproduces_the_planar_exact_nu_form_revolution_of_seed_002() 
     };
     let (r_ecl, v_ecl) = kepler::to_cartesian(&k0, MU);
     let (r0, v0) = (rot_x(eps, &r_ecl), rot_x(eps, &v_ecl));
-    for form in [StateForm::Cartesian, StateForm::MeoeTime, StateForm::MeoeLongitude] {
-        let mut sys = system(form, vec![Box::new(thrust)], Box::new(eph), Attitude::SunPointing, ShadowModel::None);
+    for form in [
+        StateForm::Cartesian,
+        StateForm::MeoeTime,
+        StateForm::MeoeLongitude,
+    ] {
+        let mut sys = system(
+            form,
+            vec![Box::new(thrust)],
+            Box::new(eph),
+            Attitude::SunPointing,
+            ShadowModel::None,
+        );
         sys.parallel_rays = true;
         let res = fly(&mut sys, &r0, &v0, t_f_s / 86400.0, 1e-13, false);
         let (r1, v1) = (rot_x(-eps, &res.last.r_km), rot_x(-eps, &res.last.v_km_s));

@@ -63,13 +63,26 @@ fn analytic_longest_geo_eclipse_matches_closed_form_for_every_model() {
         assert!(res.eclipses.len() >= 2);
         for e in &res.eclipses {
             let dur = e.exit_s.unwrap() - e.entry_s;
-            println!("{}: {:.6} s vs closed form {:.6} s", model.name(), dur, theory);
-            assert!((dur - theory).abs() < 1e-3, "{} {dur} {theory}", model.name());
+            println!(
+                "{}: {:.6} s vs closed form {:.6} s",
+                model.name(),
+                dur,
+                theory
+            );
+            assert!(
+                (dur - theory).abs() < 1e-3,
+                "{} {dur} {theory}",
+                model.name()
+            );
         }
         if umbra_too {
             let th_u = boundary_angle(model, true, r);
             let th_p = boundary_angle(model, false, r);
-            println!("conical: umbra {:.3} s, penumbra {:.3} s", 2.0 * th_u / n, (th_p - th_u) / n);
+            println!(
+                "conical: umbra {:.3} s, penumbra {:.3} s",
+                2.0 * th_u / n,
+                (th_p - th_u) / n
+            );
             assert!(sys.radii.sun_km > 0.0 && th_u < th_p);
         }
     }
@@ -87,7 +100,11 @@ fn analytic_entry_exit_located_within_a_millisecond_of_the_exact_root() {
         let (s, c) = (n * t).sin_cos();
         [r * c, r * s * inc.cos(), r * s * inc.sin()]
     };
-    for model in [ShadowModel::Conical, ShadowModel::Cylindrical, ShadowModel::Segment] {
+    for model in [
+        ShadowModel::Conical,
+        ShadowModel::Cylindrical,
+        ShadowModel::Segment,
+    ] {
         for dop in [false, true] {
             let mut sys = system(
                 StateForm::MeoeTime,
@@ -121,7 +138,12 @@ fn analytic_entry_exit_located_within_a_millisecond_of_the_exact_root() {
                     worst = worst.max((0.5 * (a + b) - t).abs());
                 }
             }
-            println!("{} ({}): worst entry/exit error {:.2e} s", model.name(), if dop { "DOP853" } else { "Adams" }, worst);
+            println!(
+                "{} ({}): worst entry/exit error {:.2e} s",
+                model.name(),
+                if dop { "DOP853" } else { "Adams" },
+                worst
+            );
             assert!(worst < 1e-3);
         }
     }
