@@ -26,9 +26,9 @@ fn analytic_third_body_battin_equals_direct_difference() {
             &(
                 6600.0..450_000.0f64,
                 -1.0..1.0f64,
-                0.0..6.283f64,
+                0.0..std::f64::consts::TAU,
                 -1.0..1.0f64,
-                0.0..6.283f64,
+                0.0..std::f64::consts::TAU,
                 0usize..2,
             ),
             |(r, cz, lon, dz, dlon, body)| {
