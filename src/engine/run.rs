@@ -159,7 +159,7 @@ fn scan_shadow<S: Stepper>(
         stepper.interpolate(x, buf);
         for k in 0..nf {
             let g = sys.event(k, x, buf);
-            if sys.inside[k] != (g < 0.0) {
+            if (sys.inside[k] && g > 0.0) || (!sys.inside[k] && g < 0.0) {
                 return Some((prev, x));
             }
         }
@@ -252,7 +252,7 @@ pub fn run<S: Stepper>(
         y_prev.clear();
         y_prev.extend_from_slice(stepper.y());
         let target = forced.first().copied().unwrap_or(natural).min(natural);
-        let stop = stepper.step(&*sys, target)?;
+        let mut stop = stepper.step(&*sys, target)?;
         let shadow_stop = matches!(&stop, Stop::Event(h) if matches!(sys.event_kind(h.index), EventKind::Shadow(_)));
         if let Some((x_before, x_after)) =
             scan_shadow(&*stepper, sys, x_prev, stepper.t(), max_check, &mut buf)
@@ -271,8 +271,40 @@ pub fn run<S: Stepper>(
                 forced.push(x_after);
                 continue;
             }
+            if !(shadow_stop && x_after == stepper.t()) {
+                // Flown again and still not reported (a root the event search masks, at a
+                // restart point): locate it on this step's dense output by bisection.
+                let wrong = |k: usize, x: f64, buf: &mut [f64]| {
+                    stepper.interpolate(x, buf);
+                    let g = sys.event(k, x, buf);
+                    (sys.inside[k] && g > 0.0) || (!sys.inside[k] && g < 0.0)
+                };
+                if let Some(k) =
+                    (0..sys.shadow.n_functions()).find(|&k| wrong(k, x_after, &mut buf))
+                {
+                    let (mut lo, mut hi) = (x_before, x_after);
+                    for _ in 0..200 {
+                        let mid = 0.5 * (lo + hi);
+                        if mid <= lo || mid >= hi {
+                            break;
+                        }
+                        if wrong(k, mid, &mut buf) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    let mut y = vec![0.0; 6];
+                    stepper.interpolate(hi, &mut y);
+                    forced.clear();
+                    stop = Stop::Event(crate::ode::EventHit { index: k, t: hi, y });
+                }
+            }
         }
-        let x_now = stepper.t();
+        let x_now = match &stop {
+            Stop::Event(hit) => hit.t,
+            _ => stepper.t(),
+        };
         while next_sample <= x_now {
             stepper.interpolate(next_sample, &mut buf);
             samples.push(sample(sys, next_sample, &buf));
@@ -301,7 +333,8 @@ pub fn run<S: Stepper>(
             }
             Stop::Event(hit) => match sys.event_kind(hit.index) {
                 EventKind::Shadow(k) => {
-                    if sys.inside[k] == (sys.event(hit.index, hit.t, &hit.y) < 0.0) {
+                    let g = sys.event(hit.index, hit.t, &hit.y);
+                    if (sys.inside[k] && g < 0.0) || (!sys.inside[k] && g > 0.0) {
                         // A touch, not a crossing: nothing changes.
                         stepper.restart(&*sys, hit.t, &hit.y)?;
                         continue;
