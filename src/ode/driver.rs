@@ -84,11 +84,13 @@ pub enum Termination {
 /// counts and the reason it ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// Initial point.
+    /// Initial time.
     pub t0: f64,
+    /// Initial state.
     pub y0: Vec<f64>,
-    /// Final point: `t_end`, or the root of a stopping event.
+    /// Final time: `t_end`, or the root of a stopping event.
     pub t_final: f64,
+    /// Final state (the state the stepper accepted at `t_end`, or the state at the root).
     pub y_final: Vec<f64>,
     /// One polynomial piece per accepted step (see [`DenseOutput`]).
     pub dense: DenseOutput,

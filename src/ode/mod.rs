@@ -1,19 +1,62 @@
-//! Initial-value integrators with event location and restart.
+//! Initial-value integrators with event location, restart and a trajectory driver.
 //!
-//! This module knows nothing of sails: the independent variable is `t`, the state `y`.
-//! Two steppers share one interface ([`Stepper`]):
+//! This module knows nothing of sails or orbits: the independent variable is `t`, the
+//! state `y`. Two steppers share one interface ([`Stepper`]):
 //!
 //! - [`Adams`]: variable-order (1–12), variable-step Adams–Bashforth–Moulton PECE with
 //!   local extrapolation in divided-difference form, after Shampine & Gordon's DE/STEP/INTRP
 //!   (Shampine & Gordon 1975, ch. 10; MATLAB `ode113`), with dense output at the method's
-//!   order, event location on the interpolant and cheap restart.
+//!   order, event location on the interpolant, cheap restart, and STEP block 0's test for a
+//!   tolerance below round-off ([`Roundoff`]).
 //! - [`Dop853`]: `ode_solvers`' DOP853 behind the same interface, as a cross-check. It is
 //!   handed the autonomised system (the independent variable carried as an extra state)
 //!   because ode_solvers 0.6.2 evaluates stage 12 at `x` instead of `x + h`.
 //!
-//! A driving loop calls [`Stepper::advance`] (or [`Stepper::step`]) and decides what to do
-//! with the returned [`Stop`]: on a terminal event it may change the right-hand side (a
-//! bang-bang switch) and call [`Stepper::restart`], which clears the multistep history.
+//! Tolerances are `rtol` and a scalar `atol`, or a per-component [`Options::atol_vec`]:
+//! the error of component `l` is measured against `atol_l + rtol·|y_l|`.
+//!
+//! Two ways to drive a stepper:
+//!
+//! - **The trajectory driver** [`solve_dense`] / [`solve_dense_with`] (new code should use
+//!   it): integrates `t0 → t_end` once and returns a [`Trajectory`] that owns the dense
+//!   output of every accepted step ([`DenseOutput`]; [`Trajectory::eval`],
+//!   [`Trajectory::at`]), the [`EventRecord`]s, the work [`Stats`] of that solve and the
+//!   [`Termination`]. Events are located by the driver on the dense output, sampled at
+//!   least every [`OdeSystem::event_max_check`]; a handler decides per root whether to
+//!   continue, stop, or apply a jump map to the state (or switch the system's mode) and
+//!   restart ([`Action`]). Output at requested times is read back by interpolation, so
+//!   output points cost no steps.
+//! - **The stepping loop**: call [`Stepper::advance`] (or [`Stepper::step`]) and decide
+//!   what to do with the returned [`Stop`]: on a terminal event change the right-hand side
+//!   (a bang-bang switch) and call [`Stepper::restart`], which clears the multistep
+//!   history. `advance` lands exactly on its `t_end`, cutting the last step there.
+//!
+//! # Example
+//! ```
+//! use smartdust::ode::{solve_dense_with, Action, Adams, Direction, EventSpec, OdeSystem, Options};
+//! /// A ball under unit gravity; it bounces (v → −0.8 v) when its height h falls to 0.
+//! struct Ball;
+//! impl OdeSystem for Ball {
+//!     fn dim(&self) -> usize { 2 }
+//!     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) { dy[0] = y[1]; dy[1] = -1.0; }
+//!     fn n_events(&self) -> usize { 1 }
+//!     fn event(&self, _i: usize, _t: f64, y: &[f64]) -> f64 { y[0] }
+//!     fn event_spec(&self, _i: usize) -> EventSpec {
+//!         EventSpec { direction: Direction::Falling, terminal: false }
+//!     }
+//! }
+//! let mut st = Adams::new(Options::with_tol(1e-12)).unwrap();
+//! let tr = solve_dense_with(&mut st, &mut Ball, 0.0, &[1.0, 0.0], 4.0, |_, _, _, y| {
+//!     y[1] *= -0.8;
+//!     Action::Jump
+//! })
+//! .unwrap();
+//! assert_eq!(tr.events.len(), 2); // at √2 and √2 + 1.6·√2
+//! assert!((tr.events[0].t - 2f64.sqrt()).abs() < 1e-12);
+//! let mut y = [0.0; 2];
+//! tr.eval(1.0, &mut y).unwrap();
+//! assert!((y[0] - 0.5).abs() < 1e-12);
+//! ```
 
 mod adams;
 mod any;
@@ -45,6 +88,7 @@ pub enum Direction {
 /// integration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EventSpec {
+    /// Which sign changes count.
     pub direction: Direction,
     /// A terminal event stops [`Stepper::advance`]; the stepper is left at the root.
     pub terminal: bool,
@@ -252,11 +296,17 @@ impl Options {
 /// Work counts of an integration, summed over every call since construction.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Stats {
+    /// Evaluations of the right-hand side `f`.
     pub rhs_evals: usize,
+    /// Steps accepted by the error test.
     pub accepted_steps: usize,
+    /// Step attempts rejected by the error test.
     pub rejected_steps: usize,
+    /// Event roots located.
     pub events_located: usize,
+    /// Restarts (history cleared) after the first start.
     pub restarts: usize,
+    /// Highest order of an accepted step (8 for DOP853).
     pub max_order_used: usize,
 }
 
@@ -274,8 +324,11 @@ impl std::ops::AddAssign for Stats {
 /// A located root of event function `index`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventHit {
+    /// Index of the event function.
     pub index: usize,
+    /// Location of the root.
     pub t: f64,
+    /// State at the root.
     pub y: Vec<f64>,
 }
 

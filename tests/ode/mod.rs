@@ -7,6 +7,8 @@ use smartdust::ode::{
 use std::cell::Cell;
 use std::f64::consts::PI;
 
+mod detest;
+mod detest_problems;
 mod driver;
 
 /// `y' = y cos t`, `y(0) = 1`: `y = exp(sin t)`.
