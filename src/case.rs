@@ -32,6 +32,8 @@ use serde::Deserialize;
 use crate::constants;
 use crate::error::CaseError;
 use crate::model::Dynamics;
+pub use crate::ocp::ProblemKind;
+pub use crate::units::Units;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -99,42 +101,19 @@ struct RawSolver {
     max_iterations: Option<i64>,
 }
 
-/// The optimal-control problem a case asks for (seed 002, Sections 2.2–2.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ProblemKind {
-    /// Eqs (13)–(20): the smallest `a_pmin` that achieves the precession.
-    MinAPmin,
-    /// Eq (22): the largest `a_pmin` (H minimised).
-    MaxAPmin,
-    /// Eqs (24)–(26): `a_pmin` fixed, least ECS on-time.
-    MinOnTime,
-    /// Sails: the least characteristic acceleration `a_c` that achieves the precession.
-    MinAC,
-}
-
-impl ProblemKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ProblemKind::MinAPmin => "min_a_pmin",
-            ProblemKind::MaxAPmin => "max_a_pmin",
-            ProblemKind::MinOnTime => "min_on_time",
-            ProblemKind::MinAC => "min_a_c",
-        }
-    }
-    fn parse(s: &str) -> Result<Self, CaseError> {
-        match s {
-            "min_a_pmin" => Ok(ProblemKind::MinAPmin),
-            "max_a_pmin" => Ok(ProblemKind::MaxAPmin),
-            "min_on_time" => Ok(ProblemKind::MinOnTime),
-            "min_a_c" => Ok(ProblemKind::MinAC),
-            other => Err(CaseError::invalid(
-                "problem.kind",
-                format!(
-                    "unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time, min_a_c"
-                ),
-            )),
-        }
+/// How a case names its problem (`[problem] kind`).
+fn parse_problem(s: &str) -> Result<ProblemKind, CaseError> {
+    match s {
+        "min_a_pmin" => Ok(ProblemKind::MinAPmin),
+        "max_a_pmin" => Ok(ProblemKind::MaxAPmin),
+        "min_on_time" => Ok(ProblemKind::MinOnTime),
+        "min_a_c" => Ok(ProblemKind::MinAC),
+        other => Err(CaseError::invalid(
+            "problem.kind",
+            format!(
+                "unknown value {other:?}: must be one of min_a_pmin, max_a_pmin, min_on_time, min_a_c"
+            ),
+        )),
     }
 }
 
@@ -338,7 +317,7 @@ impl Case {
         let orbit = validate_orbit(&raw.orbit, &constants)?;
         let (model, thrust) = validate_thrust(&raw.thrust)?;
         let problem = match raw.problem {
-            Some(p) => ProblemKind::parse(&p.kind)?,
+            Some(p) => parse_problem(&p.kind)?,
             None if matches!(model, ThrustKind::Spsd) => ProblemKind::MinOnTime,
             None => ProblemKind::MinAC,
         };
@@ -387,40 +366,6 @@ impl Case {
         self.thrust
             .a_pmin_mm_s2
             .ok_or_else(|| CaseError::invalid(field, "missing: required for this command"))
-    }
-}
-
-/// Canonical units of one design orbit.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Units {
-    /// Length unit in km (`a0`).
-    pub l_km: f64,
-    /// Time unit in s (`sqrt(a0³/μ)`).
-    pub t_s: f64,
-}
-
-impl Units {
-    pub fn new(a0_km: f64, mu_km3_s2: f64) -> Self {
-        Self {
-            l_km: a0_km,
-            t_s: (a0_km.powi(3) / mu_km3_s2).sqrt(),
-        }
-    }
-    /// mm/s² → L/T².
-    pub fn accel_from_mm_s2(&self, a: f64) -> f64 {
-        a * 1e-6 / (self.l_km / (self.t_s * self.t_s))
-    }
-    /// L/T² → mm/s².
-    pub fn accel_to_mm_s2(&self, a: f64) -> f64 {
-        a * (self.l_km / (self.t_s * self.t_s)) * 1e6
-    }
-    /// rad/s → rad/T.
-    pub fn rate_from_rad_s(&self, w: f64) -> f64 {
-        w * self.t_s
-    }
-    /// T → days.
-    pub fn time_to_days(&self, t: f64, day_s: f64) -> f64 {
-        t * self.t_s / day_s
     }
 }
 

@@ -19,3 +19,4 @@ pub mod shoot;
 pub mod steering;
 pub mod sweep;
 pub mod thrust;
+pub mod units;

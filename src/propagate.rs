@@ -6,46 +6,12 @@
 //! there. `max |ω − δ|` is found from the roots of `d(ω − δ)/dν` located as events on the
 //! dense output, plus the values at the switches and the ends (where `ω − δ` has kinks).
 
-use crate::case::{Case, IntegratorKind, SolverSettings, Units};
+use crate::case::{IntegratorKind, SolverSettings};
 use crate::error::{CaseError, Error};
 use crate::model::{cartesian, rates, Dynamics};
 use crate::ode::{Adams, Direction, Dop853, EventSpec, OdeSystem, Options, Stats, Stepper, Stop};
 use crate::thrust::Spsd;
-
-/// A design orbit and environment in canonical units (`a0 = 1`, `μ = 1`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scaled {
-    pub dynamics: Dynamics,
-    /// Design eccentricity `e0`.
-    pub e0: f64,
-    /// `Ω⊕` in rad per time unit.
-    pub om: f64,
-    pub units: Units,
-    pub day_s: f64,
-}
-
-impl Scaled {
-    pub fn from_case(case: &Case) -> Self {
-        let units = case.units();
-        Self {
-            dynamics: case.dynamics,
-            e0: case.orbit.e0,
-            om: units.rate_from_rad_s(case.constants.omega_sun_rad_s()),
-            units,
-            day_s: case.constants.day_s,
-        }
-    }
-
-    /// Initial state of eq (12): perigee, `a = a0`, `e = e0`, `ω = 0`, `t = 0`.
-    pub fn x0(&self) -> [f64; 4] {
-        [1.0, self.e0, 0.0, 0.0]
-    }
-
-    /// Terminal residuals of eq (14): `[a/a0 − 1, e − e0, ω − Ω⊕ t]` (the last in rad).
-    pub fn terminal_residual(&self, x: &[f64]) -> [f64; 3] {
-        [x[0] - 1.0, x[1] - self.e0, x[2] - self.om * x[3]]
-    }
-}
+pub use crate::units::Scaled;
 
 /// An ECS switching law: the state at `ν = 0` and the switch angles in `(0, 2π)`.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,4 +6,7 @@
 
 pub mod generated;
 pub mod pmp;
+pub mod problem;
 pub mod steered_generated;
+
+pub use problem::ProblemKind;

@@ -4,9 +4,9 @@
 //! Canonical units (`a0 = 1`, `μ = 1`). The integrated vector is
 //! `y = [a, e, ω, t, λ_a, λ_e, λ_ω, λ_t, λ_ap]` (λ_ap only matters for min/max a_pmin).
 
-use crate::case::ProblemKind;
 use crate::model::Dynamics;
 use crate::ocp::generated::{exact, paper};
+use crate::ocp::ProblemKind;
 use crate::ode::{Direction, EventSpec, OdeSystem};
 
 /// Length of the integrated state–costate vector.

@@ -20,10 +20,10 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::ShootError;
-use crate::case::ProblemKind;
 use crate::error::Error;
 use crate::model::Dynamics;
 use crate::ocp::pmp::{costate_rhs, df_damag, state_rhs};
+use crate::ocp::ProblemKind;
 use crate::ode::{OdeSystem, Stats, Stepper, Stop};
 
 /// State plus three adjoint vectors along a constant-thrust reference.

@@ -14,10 +14,13 @@
 //!   clustering of local optima);
 //! * [`blending`]: 003's AⁿD blended primer and its piecewise a/e alternation;
 //! * [`sep`]: 003's solar-electric thrust and mass flow (eqs 18–20);
+//! * [`sail_planar`]: the planar steered sail's signed cone angle and the optimal `α` of
+//!   its Hamiltonian (seed 002 geometry; used by `shoot::steered`);
 //! * [`names`]: the `[control]` names of a case (`attitude`, `primer`, `drag_regime`).
 
 pub mod cone;
 pub mod names;
+pub mod sail_planar;
 pub(crate) mod v3;
 
 use thiserror::Error;

@@ -17,9 +17,12 @@ use std::time::Instant;
 pub use costate::{jacobians_at, sample, Sample};
 
 use super::continuation::{self, Step};
-use super::{Fallback, PmpCheck, Solution, SolveOptions, SolveStats, Status};
+use super::{
+    Fallback, NotConverged, PmpCheck, ShootError, Solution, SolveOptions, SolveStats, Status,
+};
 use crate::case::{Case, ProblemKind};
 use crate::error::{CaseError, Error};
+use crate::numerics::roots::{self, RootStatus, RootTolerance};
 use crate::ocp::pmp::{PmpSystem, DIM};
 use crate::propagate::{self, Flight, Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
@@ -34,7 +37,10 @@ pub struct Admissible {
     /// `|ψ|` of the constant-thrust flight at `a*` (the a and e constraints are met by
     /// the symmetry of the problem, not by the secant iteration).
     pub residual_norm: f64,
+    /// Secant updates (flights: one more).
     pub secant_iterations: usize,
+    /// Why the secant iteration stopped (converged on `|ψ|` or on the step).
+    pub status: RootStatus,
 }
 
 /// `a*` by the secant method on `ω(2π) − Ω⊕ t(2π)` of constant-thrust flights.
@@ -59,30 +65,43 @@ pub fn a_star(
     let e0 = scaled.e0;
     let a39 = std::f64::consts::TAU * scaled.om * e0
         / (crate::analytic::g_exact(e0) * (1.0 - e0 * e0).powi(2));
-    let (mut a0, mut f0) = (0.0, -scaled.om * std::f64::consts::TAU);
-    let mut a1 = a39;
-    let mut fl = fly(a1, stats)?;
-    let mut f1 = psi(&fl);
-    let mut it = 1;
-    while it < 12 {
-        let a2 = a1 - f1 * (a1 - a0) / (f1 - f0);
-        if !a2.is_finite() {
-            break;
+    // Stops when the update is at the level of the integration error (1e-11 relative)
+    // or |ψ| ≤ 1e-14; at most 11 updates.
+    let tol =
+        RootTolerance::new(1e-14, 1e-11, 11).map_err(|e| ShootError::Solver(e.to_string()))?;
+    let mut last: Option<Flight> = None;
+    let f0 = -scaled.om * std::f64::consts::TAU;
+    let root = roots::secant_from(
+        |a: f64| -> Result<f64, Error> {
+            let f = fly(a, stats)?;
+            let v = psi(&f);
+            last = Some(f);
+            Ok(v)
+        },
+        (0.0, f0),
+        a39,
+        &tol,
+    )?;
+    // Stopping on the step is the normal end: |ψ| then is at the integration error.
+    if !matches!(
+        root.status,
+        RootStatus::Converged | RootStatus::StepBelowTolerance
+    ) {
+        return Err(NotConverged {
+            reason: format!(
+                "the secant iteration for a* (eq 21) stopped ({:?}) at a = {:e} after {} updates",
+                root.status, root.x, root.iterations
+            ),
+            residual_norm: root.f.abs(),
         }
-        (a0, f0) = (a1, f1);
-        a1 = a2;
-        fl = fly(a1, stats)?;
-        f1 = psi(&fl);
-        it += 1;
-        // Converged when the update is at the level of the integration error.
-        if (a1 - a0).abs() <= 1e-11 * a1.abs() || f1.abs() < 1e-14 {
-            break;
-        }
+        .into());
     }
+    let fl = last.ok_or(ShootError::Solver("a*: no flight".into()))?;
     Ok(Admissible {
-        a_star: a1,
+        a_star: root.x,
         residual_norm: fl.residual_norm,
-        secant_iterations: it,
+        secant_iterations: root.iterations,
+        status: root.status,
     })
 }
 
