@@ -245,7 +245,9 @@ pub fn solve_linear(
     } else {
         0.0
     };
-    let residual_and_jac = |u: &[f64], eps: f64| -> (DVector<f64>, DMatrix<f64>) {
+    // The residual and (with `with_jac`) its Jacobian; line-search trials need only the
+    // residual, which is computed by the same arithmetic either way.
+    let residual_and_jac = |u: &[f64], eps: f64, with_jac: bool| -> (DVector<f64>, DMatrix<f64>) {
         let mu = [u[0], u[1], u[2]];
         let a = if with_a { u[3] } else { a_pmin };
         let gc = gcoef(a);
@@ -268,6 +270,9 @@ pub fn solve_linear(
             let w = wq[j];
             for k in 0..3 {
                 f[k] += w * v[k] * (amag - sens.a_ref);
+                if !with_jac {
+                    continue;
+                }
                 for i in 0..3 {
                     jac[(k, i)] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
                 }
@@ -277,6 +282,9 @@ pub fn solve_linear(
             }
             if with_a {
                 f[3] += w * mv * (1.0 + tau * (n - 1.0));
+                if !with_jac {
+                    continue;
+                }
                 for i in 0..3 {
                     jac[(3, i)] +=
                         w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
@@ -303,7 +311,7 @@ pub fn solve_linear(
     loop {
         // Newton at this ε.
         for _ in 0..30 {
-            let (f, jac) = residual_and_jac(&u, eps);
+            let (f, jac) = residual_and_jac(&u, eps, true);
             let fnorm = f.norm();
             res = fnorm;
             if fnorm < 1e-13 {
@@ -320,7 +328,7 @@ pub fn solve_linear(
             let mut accepted = false;
             for _ in 0..30 {
                 let trial: Vec<f64> = u.iter().zip(step.iter()).map(|(a, b)| a + t * b).collect();
-                let (ft, _) = residual_and_jac(&trial, eps);
+                let (ft, _) = residual_and_jac(&trial, eps, false);
                 if ft.norm() < (1.0 - 1e-4 * t) * fnorm {
                     u = trial;
                     accepted = true;

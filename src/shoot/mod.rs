@@ -52,6 +52,12 @@ pub struct SolveOptions {
     /// How the shooting Jacobian is obtained (exact by default; finite differences are
     /// the cross-check).
     pub jacobian: JacobianKind,
+    /// Integration tolerance (`rtol = atol`) of the variational equations, at least the
+    /// case's own. The Jacobian only steers the Gauss–Newton steps — every residual and
+    /// the convergence test come from flights at the case's tolerance — and a relative
+    /// error `ε` in it adds a term `ε·‖r‖` to the next residual: at `1e-9` Newton keeps
+    /// its quadratic convergence to the residual tolerance.
+    pub variational_tol: f64,
     /// Cap on the number of switches in one revolution (chattering guard).
     pub max_switches: usize,
     /// Start the shooting from these costates (continuation) instead of the cold start.
@@ -59,6 +65,9 @@ pub struct SolveOptions {
     /// `a*` in L/T² if already known for this orbit (it does not depend on `n`).
     pub a_star_hint: Option<f64>,
 }
+
+/// Default [`SolveOptions::variational_tol`].
+pub const VARIATIONAL_TOL: f64 = 1e-9;
 
 /// Initial costates and `a_pmin` (L/T²) from a neighbouring solution.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -78,6 +87,7 @@ impl SolveOptions {
             n_grid: 721,
             fd_step: 1e-7,
             jacobian: JacobianKind::Variational,
+            variational_tol: VARIATIONAL_TOL,
             max_switches: 40,
             warm_start: None,
             a_star_hint: None,
@@ -102,6 +112,7 @@ impl SolveOptions {
         positive("tol_residual", self.tol_residual, 1.0)?;
         positive("rank_rtol", self.rank_rtol, 1.0)?;
         positive("fd_step", self.fd_step, 1.0)?;
+        positive("variational_tol", self.variational_tol, 1e-3)?;
         if !(1..=100_000).contains(&self.max_iterations) {
             return Err(CaseError::bounds(
                 "max_iterations",
@@ -144,6 +155,18 @@ impl SolveOptions {
             jacobian: self.jacobian,
             fd_step: self.fd_step,
         }
+    }
+
+    /// A stepper for the variational equations: the case's tolerances, loosened to
+    /// [`SolveOptions::variational_tol`] if that is looser.
+    fn variational_stepper(&self) -> Result<AnyStepper, Error> {
+        let mut o = self.ode.clone();
+        o.rtol = o.rtol.max(self.variational_tol);
+        o.atol = o.atol.max(self.variational_tol);
+        Ok(AnyStepper::new(
+            self.integrator == IntegratorKind::Dop853,
+            o,
+        )?)
     }
 
     fn stepper(&self) -> Result<AnyStepper, Error> {

@@ -29,9 +29,12 @@ fn fd_variational_jacobian_matches_central_differences() {
         "nominal_max_a_pmin",
     ] {
         let c = case(name);
-        let opts = SolveOptions::from_settings(&c.solver);
+        let mut opts = SolveOptions::from_settings(&c.solver);
         let s = solve_with(&c, &opts).unwrap();
         assert_eq!(s.status, Status::Converged, "{name}");
+        // The variational equations at the case's own tolerance, to see the mathematics
+        // (the solver integrates them more loosely: they only steer Newton's steps).
+        opts.variational_tol = c.solver.rtol;
         for (k, f) in [(0, 1.0), (1, 1.02)] {
             let lam = s.lambda0.map(|l| l * f);
             let (exact, fd) = jacobians_at(&c, &opts, lam, s.a_pmin).unwrap();

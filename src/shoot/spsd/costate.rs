@@ -329,7 +329,7 @@ impl ShootingProblem for CostateProblem<'_> {
             if self.with_a() {
                 dp[4] = self.scale[4];
             }
-            let mut st = self.opts.stepper()?;
+            let mut st = self.opts.variational_stepper()?;
             let s = variational::integrate(
                 &mut flow,
                 &mut st,
