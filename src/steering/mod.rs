@@ -18,9 +18,15 @@
 //!   its Hamiltonian (seed 002 geometry; used by `shoot::steered`);
 //! * [`names`]: the `[control]` names of a case (`attitude`, `primer`, `drag_regime`).
 
+pub mod blending;
 pub mod cone;
+pub mod drag_aware;
+pub mod full_optimum;
 pub mod names;
+pub mod point;
+pub mod primers;
 pub mod sail_planar;
+pub mod sep;
 pub(crate) mod v3;
 
 use thiserror::Error;
