@@ -21,3 +21,4 @@ pub mod shoot;
 pub mod steering;
 pub mod sweep;
 pub mod thrust;
+pub mod units;
