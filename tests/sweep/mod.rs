@@ -97,6 +97,7 @@ fn opts(out: Option<&Path>, shard: Option<&str>, threads: Option<usize>) -> Swee
         out_csv: out.map(Path::to_path_buf),
         progress: false,
         threads,
+        description: String::new(),
     }
 }
 
@@ -610,4 +611,111 @@ fn regress_interrupted_chain_resumes_from_its_journalled_links() {
             && err.to_string().contains("chains of 4"),
         "{err}"
     );
+}
+
+#[test]
+fn regress_resume_refuses_a_changed_sweep_definition() {
+    // Same points and shard, another definition (in `region`: another case, dynamics or
+    // n range). Before the fix the rerun returned the first sweep's rows unchanged.
+    let dir = TempDir::new("definition");
+    let out = dir.path("r.csv");
+    let with = |d: &str| SweepOptions {
+        description: d.to_string(),
+        ..opts(Some(&out), None, Some(1))
+    };
+    let first = run(&grid(), &with("dynamics paper"), solve).expect("first run");
+    assert!(dir.path("r.csv.sweep").exists());
+    // The same definition resumes from the complete CSV, bit for bit.
+    let again = run(&grid(), &with("dynamics paper"), |_, _| -> Row {
+        panic!("a complete CSV of the same sweep is not re-evaluated")
+    })
+    .expect("resume");
+    assert!(first
+        .iter()
+        .zip(&again)
+        .all(|((i, a), (j, b))| i == j && same(a, b)));
+    // Another definition is refused, from the CSV ...
+    let err = run(&grid(), &with("dynamics exact"), solve).expect_err("other definition");
+    assert!(
+        matches!(err, SweepError::DefinitionMismatch { .. }),
+        "{err}"
+    );
+    assert_eq!(err.exit_code(), 2);
+    assert!(!err.to_string().contains('\n'), "{err}");
+    // ... and from a journal of an interrupted run.
+    std::fs::remove_file(&out).expect("remove csv");
+    std::fs::remove_file(dir.path("r.csv.sweep")).expect("remove definition");
+    let calls = AtomicUsize::new(0);
+    let interrupted = catch_unwind(AssertUnwindSafe(|| {
+        run(&grid(), &with("dynamics paper"), |k, p| {
+            if calls.fetch_add(1, Ordering::SeqCst) == 3 {
+                panic!("interrupted");
+            }
+            solve(k, p)
+        })
+    }));
+    assert!(interrupted.is_err());
+    assert!(dir.path("r.csv.journal").exists());
+    let err = run(&grid(), &with("dynamics exact"), solve).expect_err("journal of another sweep");
+    assert!(matches!(err, SweepError::JournalMismatch { .. }), "{err}");
+    assert_eq!(err.exit_code(), 2);
+}
+
+#[test]
+fn regress_merge_of_a_huge_index_is_bounded() {
+    // Before: the missing-index list was materialised, ~8 bytes per index up to
+    // 99999999999 (the process was killed). Now the count is exact and the list is cut.
+    let dir = TempDir::new("huge-index");
+    let a = dir.path("a.csv");
+    std::fs::write(&a, "index,n\n0,1.0\n99999999999,2.0\n").expect("write");
+    let report = merge(&[a], &dir.path("m.csv")).expect("merge");
+    assert_eq!(report.rows, 2);
+    assert_eq!(report.missing_count, 99_999_999_998);
+    assert_eq!(report.missing.len(), smartdust::sweep::MISSING_LISTED);
+    assert_eq!(report.missing[..3], [1, 2, 3]);
+}
+
+#[cfg(unix)]
+#[test]
+fn regress_merge_out_refuses_special_files() {
+    // Before: the atomic rename replaced a symlink (or FIFO, device) by a regular file.
+    let dir = TempDir::new("special");
+    let a = dir.path("a.csv");
+    std::fs::write(&a, "index,n\n0,1.0\n").expect("write");
+    let target = dir.path("target.csv");
+    std::fs::write(&target, "keep").expect("write");
+    let link = dir.path("link.csv");
+    std::os::unix::fs::symlink(&target, &link).expect("symlink");
+    let err = merge(std::slice::from_ref(&a), &link).expect_err("symlink out");
+    assert!(matches!(err, SweepError::NotRegularFile { .. }), "{err}");
+    assert!(err.to_string().contains("symbolic link"), "{err}");
+    assert!(std::fs::symlink_metadata(&link)
+        .expect("link")
+        .file_type()
+        .is_symlink());
+    assert_eq!(read(&target), "keep");
+    let err = merge(std::slice::from_ref(&a), Path::new("/dev/null")).expect_err("device out");
+    assert!(err.to_string().contains("a device"), "{err}");
+    // A device as input is refused too, instead of being read without bound.
+    let err = merge(&[PathBuf::from("/dev/zero")], &dir.path("m.csv")).expect_err("device in");
+    assert!(matches!(err, SweepError::NotRegularFile { .. }), "{err}");
+}
+
+#[test]
+fn regress_header_mismatch_names_expected_and_found_right() {
+    // A CSV with columns (n, other) resumed by a sweep whose rows have Row's columns: the
+    // file's columns are expected, the row type's are found. Before the fix they were swapped.
+    let dir = TempDir::new("swap");
+    let out = dir.path("r.csv");
+    std::fs::write(&out, "index,n,other\n").expect("write");
+    let err = run(&grid(), &opts(Some(&out), None, Some(1)), solve).expect_err("mismatch");
+    match err {
+        SweepError::HeaderMismatch {
+            expected, found, ..
+        } => {
+            assert_eq!(expected, "n,other");
+            assert!(found.starts_with("n,a_pmin_mm_s2,cost_m_s"), "{found}");
+        }
+        e => panic!("{e}"),
+    }
 }

@@ -51,7 +51,7 @@ impl From<CaseError> for Failure {
 
 impl From<smartdust::sweep::SweepError> for Failure {
     fn from(e: smartdust::sweep::SweepError) -> Self {
-        Failure::new(5, e.to_string())
+        Failure::new(e.exit_code(), e.to_string())
     }
 }
 

@@ -36,21 +36,21 @@ pub fn run(a: Args) -> Result<(), Failure> {
         out.display(),
         r.rows,
         r.duplicates,
-        r.missing.len(),
-        if r.missing.is_empty() {
+        r.missing_count,
+        if r.missing_count == 0 {
             String::new()
         } else {
             format!(" (first: {:?})", &r.missing[..r.missing.len().min(10)])
         }
     );
-    if r.missing.is_empty() || allow_missing {
+    if r.missing_count == 0 || allow_missing {
         Ok(())
     } else {
         Err(Failure::new(
             5,
             format!(
                 "merge incomplete: {} indices missing (a shard not run or not finished); {} was written; --allow-missing accepts a partial merge",
-                r.missing.len(),
+                r.missing_count,
                 out.display()
             ),
         ))

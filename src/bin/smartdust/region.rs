@@ -70,13 +70,25 @@ pub fn run(a: Args) -> Result<(), Failure> {
     }
     let start = Instant::now();
     let setup = RegionSetup::new(&case)?;
-    let opts = |csv: &Option<PathBuf>| SweepOptions {
+    // Everything that defines the sweep besides its points: a resumed CSV or journal
+    // written for another case, dynamics or n range is refused, not reused.
+    let case_json = serde_json::to_string(&case)?;
+    let opts = |csv: &Option<PathBuf>, what: String| SweepOptions {
         shard,
         out_csv: csv.clone(),
         progress: !a.quiet,
         threads: a.threads,
+        description: format!("{what}; case {case_json}"),
     };
-    let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
+    let boundary = format!(
+        "region boundary: n_min {}, n_max {}, points {}",
+        a.n_min, a.n_max, a.points
+    );
+    let map_what = format!(
+        "on-time map: n_min {}, n_max {}, map_points {}",
+        a.n_min, a.n_max, a.map_points
+    );
+    let rows = sweep::run(&ns, &opts(&a.csv, boundary), |_, &n| {
         setup
             .boundary_row(n)
             .unwrap_or_else(|_| RegionRow::failed(n))
@@ -86,7 +98,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
         sweep::run_chains(
             &cells,
             a.map_points,
-            &opts(&a.map_csv),
+            &opts(&a.map_csv, map_what.clone()),
             |_, &(n, f), prev| {
                 setup
                     .on_time_cell(n, f, prev)

@@ -105,129 +105,32 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod journal;
+mod merge;
+mod shard;
+mod table;
+
+pub use merge::{merge, MergeReport, MISSING_LISTED};
+pub use shard::{Shard, ShardProblem};
+pub use table::MAX_FILE_BYTES;
+
+use journal::{
+    check_definition, journal_path, load_journal, write_definition, Fingerprint, JournalWriter,
+};
+use table::{deserialize, flatten, join, read_table, write_table};
+
 use std::collections::BTreeMap;
-use std::fmt;
-use std::fs::{self, File, OpenOptions};
-use std::io::{self, Write};
+use std::fs::{self};
+use std::io;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
 use std::sync::Mutex;
 
 use csv::StringRecord;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use thiserror::Error;
-
-/// The journal format written in every journal header; a journal with another is refused.
-const JOURNAL_FORMAT: &str = "smartdust-sweep-journal/1";
-
-/// One shard `i/N` of a sweep: the points whose global index `k` has `k % N == i`.
-///
-/// Round-robin (rather than contiguous blocks) so that shards get similar work when the
-/// cost of a point varies smoothly along the grid. Parse it from the command line with
-/// [`FromStr`] (`"0/4"`); the errors name `--shard` and the bound.
-///
-/// ```
-/// use smartdust::sweep::Shard;
-///
-/// let s: Shard = "1/3".parse()?;
-/// assert_eq!((0..8).filter(|&k| s.owns(k)).collect::<Vec<_>>(), [1, 4, 7]);
-/// assert_eq!(s.to_string(), "1/3");
-/// let e = "3/3".parse::<Shard>().unwrap_err().to_string();
-/// assert!(e.contains("--shard") && e.contains("< N = 3"));
-/// # Ok::<(), smartdust::sweep::SweepError>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Shard {
-    /// This shard's number, `0 ≤ index < count`.
-    pub index: usize,
-    /// How many shards the sweep is split into, `count ≥ 1`.
-    pub count: usize,
-}
-
-impl Shard {
-    /// The shard `index/count`, validated.
-    ///
-    /// # Errors
-    /// [`SweepError::BadShard`] when `count == 0` or `index ≥ count`.
-    pub fn new(index: usize, count: usize) -> Result<Self, SweepError> {
-        Shard { index, count }.validated(&format!("{index}/{count}"))
-    }
-
-    fn validated(self, input: &str) -> Result<Self, SweepError> {
-        let problem = if self.count == 0 {
-            ShardProblem::ZeroCount
-        } else if self.index >= self.count {
-            ShardProblem::IndexTooLarge {
-                index: self.index,
-                count: self.count,
-            }
-        } else {
-            return Ok(self);
-        };
-        Err(SweepError::BadShard {
-            input: input.to_string(),
-            problem,
-        })
-    }
-
-    /// Whether this shard evaluates the point with global index `point_index`:
-    /// `point_index % count == index`. Deterministic, so independent processes agree.
-    /// An invalid shard (`count == 0`) owns nothing.
-    pub fn owns(&self, point_index: usize) -> bool {
-        self.count > 0 && point_index % self.count == self.index
-    }
-}
-
-impl fmt::Display for Shard {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
-impl FromStr for Shard {
-    type Err = SweepError;
-
-    /// Parses `"i/N"` (surrounding whitespace allowed) with `0 ≤ i < N`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let syntax = || SweepError::BadShard {
-            input: s.to_string(),
-            problem: ShardProblem::Syntax,
-        };
-        let (i, n) = s.trim().split_once('/').ok_or_else(syntax)?;
-        let index = i.trim().parse::<usize>().map_err(|_| syntax())?;
-        let count = n.trim().parse::<usize>().map_err(|_| syntax())?;
-        Shard { index, count }.validated(s)
-    }
-}
-
-/// What is wrong with a shard specification (see [`SweepError::BadShard`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ShardProblem {
-    /// Not of the form `i/N` with non-negative integers.
-    Syntax,
-    /// `N = 0`.
-    ZeroCount,
-    /// `i ≥ N` (shards are numbered from 0).
-    IndexTooLarge { index: usize, count: usize },
-}
-
-impl fmt::Display for ShardProblem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ShardProblem::Syntax => {
-                write!(f, "expected \"i/N\" with integers 0 ≤ i < N, e.g. \"0/4\"")
-            }
-            ShardProblem::ZeroCount => write!(f, "shard count N = 0: must be ≥ 1"),
-            ShardProblem::IndexTooLarge { index, count } => write!(
-                f,
-                "shard index i = {index} is out of bounds: must be < N = {count} (shards count from 0)"
-            ),
-        }
-    }
-}
 
 /// How to run a sweep. `SweepOptions::default()` evaluates every point on rayon's global
 /// pool, writes no files and shows no progress bar.
@@ -239,25 +142,16 @@ pub struct SweepOptions {
     pub out_csv: Option<PathBuf>,
     /// Draw a progress bar on stderr.
     pub progress: bool,
+    /// What defines the sweep besides its points, shard and chains — for `region`, the
+    /// case (orbit, constants, dynamics, tolerances) and the `n` range. Recorded in the
+    /// journal header and, once the CSV is complete, in `<out_csv>.sweep`; a rerun with
+    /// another description refuses to resume ([`SweepError::DefinitionMismatch`],
+    /// [`SweepError::JournalMismatch`]) instead of returning the other sweep's rows.
+    /// Empty: no description (resuming then trusts the point count and shard only).
+    pub description: String,
     /// Evaluate on a local pool of this many threads; `None`: rayon's global pool
     /// (`RAYON_NUM_THREADS` or one per core); `Some(0)`: a local pool of rayon's default size.
     pub threads: Option<usize>,
-}
-
-/// What [`merge`] did.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct MergeReport {
-    /// Input files read (including empty ones).
-    pub files: usize,
-    /// Input files that were empty (a shard that owned no points) and were skipped.
-    pub empty_files: usize,
-    /// Distinct rows written.
-    pub rows: usize,
-    /// Rows dropped because an identical row with the same index was already read.
-    pub duplicates: usize,
-    /// Indices below the largest one written that no input had: a missing shard or an
-    /// unfinished run. (Points past the largest index cannot be detected.)
-    pub missing: Vec<usize>,
 }
 
 /// Everything that can go wrong in a sweep or a merge. Each variant names the file (and
@@ -361,9 +255,44 @@ pub enum SweepError {
     /// [`run_chains`] was given `chain_len = 0`.
     #[error("a sweep's chain length must be >= 1")]
     ChainLength,
+    /// A file to read is larger than [`MAX_FILE_BYTES`] (or has no end, like a device).
+    #[error("{}: {bytes} bytes exceed the limit of {max_bytes} bytes for a sweep file", path.display())]
+    TooLarge {
+        path: PathBuf,
+        bytes: u64,
+        max_bytes: u64,
+    },
+    /// A path to read or replace is a FIFO, device, socket, directory or symbolic link.
+    #[error("{} is {kind}, not a regular file: refusing to read or replace it", path.display())]
+    NotRegularFile { path: PathBuf, kind: &'static str },
+    /// The output CSV, its journal or its definition file was written by a sweep with
+    /// another definition (case, dynamics, range: [`SweepOptions::description`]).
+    #[error(
+        "{} was written by another sweep (definition {found}, this sweep's is {expected}): the case, dynamics or range changed; move or delete it to start over",
+        path.display()
+    )]
+    DefinitionMismatch {
+        path: PathBuf,
+        found: String,
+        expected: String,
+    },
     /// [`merge`] was given no inputs.
     #[error("merge needs at least one input CSV")]
     NoInputs,
+}
+
+impl SweepError {
+    /// The CLI exit code: 2 for input that does not fit the sweep (a bad shard, files of
+    /// another sweep), 5 for files that could not be read, written or merged.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            SweepError::BadShard { .. }
+            | SweepError::JournalMismatch { .. }
+            | SweepError::DefinitionMismatch { .. }
+            | SweepError::Foreign { .. } => 2,
+            _ => 5,
+        }
+    }
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> SweepError + '_ {
@@ -474,13 +403,18 @@ where
         points: points.len(),
         shard: shard.map(|s| s.to_string()),
         chain_len,
+        description: opts.description.clone(),
     };
     // Resume: rows of an earlier complete CSV, then of the journal.
     let mut done: BTreeMap<usize, R> = BTreeMap::new();
     let mut expected: Option<(StringRecord, PathBuf)> = None;
     let mut journal = None;
     if let Some(out) = &opts.out_csv {
-        if let Some(table) = read_table(out)? {
+        let table = read_table(out)?;
+        if table.is_some() {
+            check_definition(out, &fingerprint)?;
+        }
+        if let Some(table) = table {
             if !table.columns.is_empty() {
                 expected = Some((table.columns.clone(), out.clone()));
             }
@@ -593,8 +527,8 @@ where
                 Some((c, file)) if *c != cols => {
                     return Err(SweepError::HeaderMismatch {
                         file: file.clone(),
-                        expected: join(&cols),
-                        found: join(c),
+                        expected: join(c),
+                        found: join(&cols),
                     })
                 }
                 Some(_) => {}
@@ -603,6 +537,7 @@ where
             table.push((*k, values));
         }
         let columns = columns.map(|(c, _)| c).unwrap_or_default();
+        write_definition(out, &fingerprint)?;
         write_table(out, &columns, &table)?;
         let path = journal_path(out);
         drop(journal);
@@ -612,460 +547,6 @@ where
         }
     }
     Ok(rows)
-}
-
-/// Joins the CSVs of a sharded sweep (or of any runs of one sweep) into `out`.
-///
-/// Every non-empty input must have the same header, starting with `index`. Rows are
-/// written sorted by index; a row whose index was already read must be identical to the
-/// first one (field by field) and is then dropped, else it is a conflict. Empty inputs (a
-/// shard that owned no points) are skipped. `out` is written atomically, and may be one of
-/// the inputs. When the inputs are the shard CSVs of one sweep, the output is
-/// byte-identical to the CSV of the unsharded sweep.
-///
-/// # Errors
-/// [`SweepError::NoInputs`]; [`SweepError::HeaderMismatch`] naming the first file whose
-/// header differs from the first non-empty one's; [`SweepError::Conflict`] naming the
-/// index and both files; [`SweepError::BadIndex`], [`SweepError::Csv`] and
-/// [`SweepError::Io`] naming the file.
-///
-/// See the [module docs](self) for an example.
-pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
-    if inputs.is_empty() {
-        return Err(SweepError::NoInputs);
-    }
-    let mut header: Option<(StringRecord, &Path)> = None;
-    let mut rows: BTreeMap<usize, (StringRecord, &Path)> = BTreeMap::new();
-    let mut report = MergeReport {
-        files: inputs.len(),
-        empty_files: 0,
-        rows: 0,
-        duplicates: 0,
-        missing: Vec::new(),
-    };
-    for file in inputs {
-        let table = read_table(file)?.ok_or_else(|| SweepError::Io {
-            path: file.clone(),
-            source: io::Error::new(io::ErrorKind::NotFound, "no such file"),
-        })?;
-        if table.columns.is_empty() && table.rows.is_empty() {
-            report.empty_files += 1;
-            continue;
-        }
-        match &header {
-            Some((h, _)) if *h != table.columns => {
-                return Err(SweepError::HeaderMismatch {
-                    file: file.clone(),
-                    expected: format!("index,{}", join(h)),
-                    found: format!("index,{}", join(&table.columns)),
-                })
-            }
-            Some(_) => {}
-            None => header = Some((table.columns.clone(), file)),
-        }
-        for row in table.rows {
-            match rows.get(&row.index) {
-                Some((first, _)) if *first == row.values => report.duplicates += 1,
-                Some((_, first_file)) => {
-                    return Err(SweepError::Conflict {
-                        index: row.index,
-                        first: first_file.to_path_buf(),
-                        second: file.clone(),
-                    })
-                }
-                None => {
-                    rows.insert(row.index, (row.values, file));
-                }
-            }
-        }
-    }
-    let last = rows.keys().next_back().copied();
-    report.missing = (0..last.unwrap_or(0))
-        .filter(|k| !rows.contains_key(k))
-        .collect();
-    report.rows = rows.len();
-    let columns = header.map(|(h, _)| h).unwrap_or_default();
-    let table: Vec<(usize, StringRecord)> = rows.into_iter().map(|(k, (v, _))| (k, v)).collect();
-    write_table(out, &columns, &table)?;
-    Ok(report)
-}
-
-/// What a journal must match: the point count and the shard.
-#[derive(Debug, Clone, PartialEq, Eq)]
-struct Fingerprint {
-    points: usize,
-    shard: Option<String>,
-    /// Links per chain ([`run_chains`]); 1 for independent points.
-    chain_len: usize,
-}
-
-impl fmt::Display for Fingerprint {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.shard {
-            Some(s) => write!(f, "{} points, shard {s}", self.points)?,
-            None => write!(f, "{} points, unsharded", self.points)?,
-        }
-        if self.chain_len != 1 {
-            write!(f, ", chains of {}", self.chain_len)?;
-        }
-        Ok(())
-    }
-}
-
-#[derive(Serialize, Deserialize)]
-struct JournalHeader {
-    format: String,
-    points: usize,
-    shard: Option<String>,
-    /// Absent (and not written) for independent points, so their journals stay as before.
-    #[serde(default = "one", skip_serializing_if = "is_one")]
-    chain_len: usize,
-    columns: Vec<String>,
-}
-
-fn one() -> usize {
-    1
-}
-
-fn is_one(k: &usize) -> bool {
-    *k == 1
-}
-
-#[derive(Serialize, Deserialize)]
-struct JournalRow {
-    index: usize,
-    values: Vec<String>,
-}
-
-/// One record of a CSV or a journal: its global index, the other fields and the line.
-struct Row {
-    index: usize,
-    values: StringRecord,
-    line: u64,
-}
-
-struct Journal {
-    columns: StringRecord,
-    rows: Vec<Row>,
-}
-
-struct LoadedJournal {
-    /// `None` when there was no journal, or nothing in it but an unterminated line.
-    contents: Option<Journal>,
-    /// Length in bytes of the complete lines; the file is cut to it before appending.
-    valid_len: u64,
-}
-
-fn journal_path(out: &Path) -> PathBuf {
-    let mut p = out.as_os_str().to_owned();
-    p.push(".journal");
-    PathBuf::from(p)
-}
-
-fn load_journal(path: &Path, fingerprint: &Fingerprint) -> Result<LoadedJournal, SweepError> {
-    let bytes = match fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => {
-            return Ok(LoadedJournal {
-                contents: None,
-                valid_len: 0,
-            })
-        }
-        Err(e) => return Err(io_err(path)(e)),
-    };
-    // Complete lines only: an unterminated tail is the row that was in flight.
-    let valid_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-    let mut lines = bytes[..valid_len]
-        .split(|&b| b == b'\n')
-        .enumerate()
-        .map(|(n, l)| (n as u64 + 1, l))
-        .filter(|(_, l)| !l.is_empty());
-    let json_err = |line| {
-        move |source| SweepError::Json {
-            path: path.to_path_buf(),
-            line,
-            source,
-        }
-    };
-    let Some((n, first)) = lines.next() else {
-        return Ok(LoadedJournal {
-            contents: None,
-            valid_len: valid_len as u64,
-        });
-    };
-    let header: JournalHeader = serde_json::from_slice(first).map_err(json_err(n))?;
-    let found = Fingerprint {
-        points: header.points,
-        shard: header.shard,
-        chain_len: header.chain_len,
-    };
-    if header.format != JOURNAL_FORMAT || found != *fingerprint {
-        return Err(SweepError::JournalMismatch {
-            path: path.to_path_buf(),
-            journal: if header.format == JOURNAL_FORMAT {
-                found.to_string()
-            } else {
-                format!("format {:?}", header.format)
-            },
-            sweep: fingerprint.to_string(),
-        });
-    }
-    let columns = StringRecord::from(header.columns);
-    let mut rows = Vec::new();
-    for (n, line) in lines {
-        let row: JournalRow = serde_json::from_slice(line).map_err(json_err(n))?;
-        if row.values.len() != columns.len() {
-            return Err(SweepError::Journal {
-                path: path.to_path_buf(),
-                line: n,
-                what: format!(
-                    "{} values for the header's {} columns",
-                    row.values.len(),
-                    columns.len()
-                ),
-            });
-        }
-        rows.push(Row {
-            index: row.index,
-            values: StringRecord::from(row.values),
-            line: n,
-        });
-    }
-    Ok(LoadedJournal {
-        contents: Some(Journal { columns, rows }),
-        valid_len: valid_len as u64,
-    })
-}
-
-/// The append side of the journal, shared by the workers behind a mutex.
-struct JournalWriter {
-    path: PathBuf,
-    file: File,
-    header_written: bool,
-    fingerprint: Fingerprint,
-    /// The columns every row must have, and the file they came from.
-    columns: Option<(StringRecord, PathBuf)>,
-}
-
-impl JournalWriter {
-    fn open(
-        path: PathBuf,
-        valid_len: u64,
-        header_written: bool,
-        fingerprint: Fingerprint,
-        columns: Option<(StringRecord, PathBuf)>,
-    ) -> Result<Self, SweepError> {
-        let file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)
-            .map_err(io_err(&path))?;
-        // Cut an unterminated last line so that the next row starts on a line of its own.
-        if file.metadata().map_err(io_err(&path))?.len() != valid_len {
-            file.set_len(valid_len).map_err(io_err(&path))?;
-        }
-        Ok(JournalWriter {
-            path,
-            file,
-            header_written,
-            fingerprint,
-            columns,
-        })
-    }
-
-    /// Appends one row (preceded by the header if it is the first) in a single write.
-    fn append(
-        &mut self,
-        index: usize,
-        columns: &StringRecord,
-        values: &StringRecord,
-    ) -> Result<(), SweepError> {
-        match &self.columns {
-            Some((c, file)) if c != columns => {
-                return Err(SweepError::HeaderMismatch {
-                    file: file.clone(),
-                    expected: join(columns),
-                    found: join(c),
-                })
-            }
-            Some(_) => {}
-            None => self.columns = Some((columns.clone(), self.path.clone())),
-        }
-        let row_err = |e: serde_json::Error| SweepError::Row {
-            index,
-            what: e.to_string(),
-        };
-        let mut text = String::new();
-        if !self.header_written {
-            let header = JournalHeader {
-                format: JOURNAL_FORMAT.to_string(),
-                points: self.fingerprint.points,
-                shard: self.fingerprint.shard.clone(),
-                chain_len: self.fingerprint.chain_len,
-                columns: columns.iter().map(str::to_string).collect(),
-            };
-            text += &serde_json::to_string(&header).map_err(row_err)?;
-            text.push('\n');
-        }
-        let row = JournalRow {
-            index,
-            values: values.iter().map(str::to_string).collect(),
-        };
-        text += &serde_json::to_string(&row).map_err(row_err)?;
-        text.push('\n');
-        self.file
-            .write_all(text.as_bytes())
-            .and_then(|()| self.file.flush())
-            .map_err(io_err(&self.path))?;
-        self.header_written = true;
-        Ok(())
-    }
-}
-
-/// A CSV with a leading `index` column, split into the other columns and the rows.
-struct Table {
-    columns: StringRecord,
-    rows: Vec<Row>,
-}
-
-/// Reads a sweep CSV; `None` if the file does not exist. An empty file has no columns.
-fn read_table(path: &Path) -> Result<Option<Table>, SweepError> {
-    let file = match File::open(path) {
-        Ok(f) => f,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(io_err(path)(e)),
-    };
-    let csv_err = |line| {
-        move |source| SweepError::Csv {
-            path: path.to_path_buf(),
-            line,
-            source,
-        }
-    };
-    let mut rdr = csv::Reader::from_reader(io::BufReader::new(file));
-    let header = rdr.headers().map_err(csv_err(1))?.clone();
-    if header.is_empty() {
-        return Ok(Some(Table {
-            columns: StringRecord::new(),
-            rows: Vec::new(),
-        }));
-    }
-    if header.get(0) != Some("index") {
-        return Err(SweepError::HeaderMismatch {
-            file: path.to_path_buf(),
-            expected: "index,…".to_string(),
-            found: join(&header),
-        });
-    }
-    let columns: StringRecord = header.iter().skip(1).collect();
-    let mut rows = Vec::new();
-    let mut record = StringRecord::new();
-    loop {
-        let line = rdr.position().line();
-        if !rdr.read_record(&mut record).map_err(csv_err(line))? {
-            break;
-        }
-        let line = record.position().map_or(line, |p| p.line());
-        let field = record.get(0).unwrap_or("");
-        let index = field.parse::<usize>().map_err(|_| SweepError::BadIndex {
-            file: path.to_path_buf(),
-            line,
-            value: field.to_string(),
-        })?;
-        rows.push(Row {
-            index,
-            values: record.iter().skip(1).collect(),
-            line,
-        });
-    }
-    Ok(Some(Table { columns, rows }))
-}
-
-/// Writes `index` + `columns`, then one record per row, to `path` atomically: a temporary
-/// file in the same directory, synced, then renamed over `path`. No columns and no rows:
-/// an empty file.
-fn write_table(
-    path: &Path,
-    columns: &StringRecord,
-    rows: &[(usize, StringRecord)],
-) -> Result<(), SweepError> {
-    let name = path.file_name().ok_or_else(|| SweepError::Io {
-        path: path.to_path_buf(),
-        source: io::Error::new(io::ErrorKind::InvalidInput, "not a file path"),
-    })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp-{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let write = || -> Result<(), SweepError> {
-        let file = File::create(&tmp).map_err(io_err(&tmp))?;
-        let mut w = csv::Writer::from_writer(file);
-        let csv_err = |source| SweepError::Csv {
-            path: tmp.clone(),
-            line: 0,
-            source,
-        };
-        if !columns.is_empty() || !rows.is_empty() {
-            w.write_record(std::iter::once("index").chain(columns.iter()))
-                .map_err(csv_err)?;
-        }
-        for (k, values) in rows {
-            let k = k.to_string();
-            w.write_record(std::iter::once(k.as_str()).chain(values.iter()))
-                .map_err(csv_err)?;
-        }
-        let file = w.into_inner().map_err(|e| SweepError::Io {
-            path: tmp.clone(),
-            source: io::Error::other(e.to_string()),
-        })?;
-        file.sync_all().map_err(io_err(&tmp))?;
-        fs::rename(&tmp, path).map_err(io_err(path))
-    };
-    let result = write();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// A row as CSV: its column names and its fields, exactly as the CSV writer prints them.
-fn flatten<R: Serialize>(
-    index: usize,
-    row: &R,
-) -> Result<(StringRecord, StringRecord), SweepError> {
-    let row_err = |what: String| SweepError::Row { index, what };
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.serialize(row).map_err(|e| row_err(e.to_string()))?;
-    let bytes = w.into_inner().map_err(|e| row_err(e.to_string()))?;
-    let mut rdr = csv::Reader::from_reader(bytes.as_slice());
-    let columns = rdr.headers().map_err(|e| row_err(e.to_string()))?.clone();
-    let mut values = StringRecord::new();
-    match rdr.read_record(&mut values) {
-        Ok(true) if values.len() == columns.len() => Ok((columns, values)),
-        Ok(_) => Err(row_err(
-            "it has no named fields (use a struct, not a scalar or tuple)".to_string(),
-        )),
-        Err(e) => Err(row_err(e.to_string())),
-    }
-}
-
-fn deserialize<R: DeserializeOwned>(
-    values: &StringRecord,
-    columns: &StringRecord,
-    path: &Path,
-    line: u64,
-) -> Result<R, SweepError> {
-    values
-        .deserialize(Some(columns))
-        .map_err(|source| SweepError::Csv {
-            path: path.to_path_buf(),
-            line,
-            source,
-        })
-}
-
-fn join(r: &StringRecord) -> String {
-    r.iter().collect::<Vec<_>>().join(",")
 }
 
 fn progress_bar(show: bool, len: usize, done: usize) -> ProgressBar {
