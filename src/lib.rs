@@ -6,6 +6,7 @@ pub mod case;
 pub mod constants;
 pub mod design;
 pub mod direct;
+pub mod engine;
 pub mod error;
 pub mod force;
 pub mod model;
