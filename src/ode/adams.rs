@@ -37,7 +37,9 @@
 //! Arrays of coefficients are indexed from 1, as in the recurrences; slot 0 is unused.
 
 use super::dense::{adams_intrp, DenseOutput};
-use super::events::{crossing, extremum_candidates, locate_root, mask_width, EVENT_SUBINTERVALS};
+use super::events::{
+    crossing, extremum_candidates, locate_root, mask_width, order_samples, EVENT_SUBINTERVALS,
+};
 use super::{
     EventHit, OdeError, OdeSystem, Options, Roundoff, RoundoffLimit, Stats, Stepper, Stop,
 };
@@ -820,15 +822,7 @@ impl Adams {
                 }
             }
         }
-        let forward = h >= 0.0;
-        self.sample_t.sort_by(|x, y| {
-            if forward {
-                x.total_cmp(y)
-            } else {
-                y.total_cmp(x)
-            }
-        });
-        self.sample_t.dedup();
+        order_samples(&mut self.sample_t, h >= 0.0);
     }
 
     /// One accepted step toward `t_end` (with as many rejected attempts as needed).

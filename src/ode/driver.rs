@@ -26,7 +26,9 @@
 //! back, as DE and `ode113` do).
 
 use super::dense::DenseOutput;
-use super::events::{crossing, extremum_candidates, locate_root, mask_width, EVENT_SUBINTERVALS};
+use super::events::{
+    crossing, extremum_candidates, locate_root, mask_width, order_samples, EVENT_SUBINTERVALS,
+};
 use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
 
 /// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
@@ -494,15 +496,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                 }
             }
         }
-        let forward = h >= 0.0;
-        self.sample_t.sort_by(|x, y| {
-            if forward {
-                x.total_cmp(y)
-            } else {
-                y.total_cmp(x)
-            }
-        });
-        self.sample_t.dedup();
+        order_samples(&mut self.sample_t, h >= 0.0);
     }
 
     /// Event detection on the last accepted step; returns the first root the handler did

@@ -36,6 +36,19 @@ pub(crate) fn mask_width(t0: f64, h: f64) -> f64 {
     16.0 * f64::EPSILON * t0.abs().max(h.abs())
 }
 
+/// Sorts event sample points in the direction of integration and drops repeats, so the
+/// roots inside a step are located in the order the solution meets them.
+pub(crate) fn order_samples(t: &mut Vec<f64>, forward: bool) {
+    t.sort_by(|x, y| {
+        if forward {
+            x.total_cmp(y)
+        } else {
+            y.total_cmp(x)
+        }
+    });
+    t.dedup();
+}
+
 /// Interior extrema of the cubic Hermite model of an event function over one step that
 /// head toward zero, as fractions `s ∈ (0, 1)` of the step.
 ///
