@@ -7,7 +7,7 @@ use smartdust::astro::ephem::{
 use smartdust::astro::frames::mean_obliquity_of_date_rad;
 use smartdust::astro::moon::moon_ecliptic_of_date;
 use smartdust::astro::sun::sun_ecliptic_of_date;
-use smartdust::astro::time::{tt_centuries_since_j2000, Epoch};
+use smartdust::astro::time::{parse_epoch_utc, tt_centuries_since_j2000, Epoch};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -196,4 +196,33 @@ fn analytic_sun_moon_together_equals_separate() {
         );
         assert!((m - moon_eme2000_km(e)).norm() < 1e-9);
     }
+}
+
+/// The engine's `Analytic` ephemeris is the series at `epoch + t_s`: one day later by the
+/// engine's clock is one day later by the calendar (a wrong time unit or scale would move
+/// the Moon by ~13° a day).
+#[test]
+fn analytic_engine_ephemeris_is_the_series_at_epoch_plus_t() {
+    use smartdust::force::ephemeris::Analytic;
+    use smartdust::force::Ephemeris;
+    let e0 = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
+    let eph = Analytic::new(e0);
+    for k in [0.0, 0.37, 1.0, 29.5, 365.25] {
+        let t_s = k * 86_400.0;
+        let later = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap()
+            + hifitime::Duration::from_days(k);
+        let (s, m) = (sun_eme2000_km(later), moon_eme2000_km(later));
+        let (s_e, m_e) = (eph.sun_km(t_s), eph.moon_km(t_s));
+        for j in 0..3 {
+            assert!(
+                (s_e[j] - s[j]).abs() < 1e-3,
+                "sun day {k}: {s_e:?} vs {s:?}"
+            );
+            assert!(
+                (m_e[j] - m[j]).abs() < 1e-6,
+                "moon day {k}: {m_e:?} vs {m:?}"
+            );
+        }
+    }
+    assert_eq!(eph.name(), "analytic");
 }
