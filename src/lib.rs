@@ -8,6 +8,7 @@ pub mod design;
 pub mod direct;
 pub mod engine;
 pub mod error;
+pub mod fly;
 pub mod force;
 pub mod model;
 pub mod numerics;

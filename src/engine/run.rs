@@ -46,6 +46,8 @@ pub enum TerminalReason {
     Escape,
     TargetA,
     TargetE,
+    /// The caller asked to stop (Ctrl-C): what was flown up to there.
+    Interrupted,
 }
 
 impl TerminalReason {
@@ -56,6 +58,7 @@ impl TerminalReason {
             TerminalReason::Escape => "escape",
             TerminalReason::TargetA => "target_a",
             TerminalReason::TargetE => "target_e",
+            TerminalReason::Interrupted => "interrupted",
         }
     }
 }
@@ -177,6 +180,22 @@ pub fn run<S: Stepper>(
     v0: &V3,
     settings: &RunSettings,
     progress: &mut dyn FnMut(f64),
+) -> Result<RunResult, Error> {
+    run_until(stepper, sys, r0, v0, settings, &mut |f| {
+        progress(f);
+        true
+    })
+}
+
+/// [`run`] that the caller can stop: `progress` returns `false` to end the run after the
+/// current step, with [`TerminalReason::Interrupted`] and everything flown so far.
+pub fn run_until<S: Stepper>(
+    stepper: &mut S,
+    sys: &mut EngineSystem,
+    r0: &V3,
+    v0: &V3,
+    settings: &RunSettings,
+    progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<RunResult, Error> {
     let started = std::time::Instant::now();
     let duration = settings.duration_s;
@@ -311,7 +330,11 @@ pub fn run<S: Stepper>(
             next_sample += settings.sample_every;
         }
         let t_now = sys.snapshot(x_now, stepper.y()).t_s;
-        progress((t_now / duration).clamp(0.0, 1.0));
+        let go_on = progress((t_now / duration).clamp(0.0, 1.0));
+        if !go_on && !matches!(stop, Stop::Event(_)) {
+            reason = TerminalReason::Interrupted;
+            break;
+        }
         match stop {
             Stop::Step => {}
             Stop::Reached => {

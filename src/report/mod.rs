@@ -8,6 +8,7 @@ pub mod analytic;
 pub mod design;
 pub mod ephem;
 pub mod failure;
+pub mod fly;
 pub mod propagate;
 pub mod region;
 pub mod solve;

@@ -8,6 +8,7 @@ mod analytic;
 mod common;
 mod design;
 mod ephem;
+mod fly;
 mod merge;
 mod plot;
 mod propagate;
@@ -53,6 +54,9 @@ enum Command {
     Propagate(propagate::Args),
     /// Geocentric Sun and Moon (analytic series) at ISO-8601 UTC epochs.
     Ephem(ephem::Args),
+    /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
+    #[command(allow_negative_numbers = true)]
+    Fly(fly::Args),
 }
 
 impl Command {
@@ -66,6 +70,7 @@ impl Command {
             Command::Solve(_) => "solve",
             Command::Propagate(_) => "propagate",
             Command::Ephem(_) => "ephem",
+            Command::Fly(_) => "fly",
         }
     }
 
@@ -78,6 +83,7 @@ impl Command {
             Command::Solve(a) => a.json,
             Command::Propagate(a) => a.json,
             Command::Ephem(a) => a.json,
+            Command::Fly(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -92,6 +98,7 @@ impl Command {
             Command::Solve(a) => solve::run(a),
             Command::Propagate(a) => propagate::run(a),
             Command::Ephem(a) => ephem::run(a),
+            Command::Fly(a) => fly::run(a),
         }
     }
 }

@@ -1,0 +1,225 @@
+//! `smartdust fly`: propagate a 3D Earth-orbit case with the engine.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use smartdust::engine::run::TerminalReason;
+use smartdust::fly::{fly, Flown, FlyCase};
+use smartdust::plot::{palette, Figure, LineChart, Series};
+use smartdust::report::fly::{csv_header, csv_row, wrap_180, FlyReport};
+
+use crate::common::{parse_f64, print_json, Failure};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Case file (TOML, spec EARTH_ORBIT.md "Interfaces").
+    case: PathBuf,
+    /// Days to fly (overrides run.days).
+    #[arg(long, allow_hyphen_values = true)]
+    days: Option<String>,
+    /// Write the time history (CSV, units in the column names) to this file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Write elements.png (elements against time) into this directory.
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Exit code of a run stopped by Ctrl-C (128 + SIGINT), after writing what was flown.
+const EXIT_INTERRUPTED: u8 = 130;
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+#[cfg(unix)]
+extern "C" fn on_sigint(_: libc::c_int) {
+    INTERRUPTED.store(true, Ordering::SeqCst);
+}
+
+/// Ctrl-C sets a flag the run polls after every step (a second Ctrl-C is the default
+/// action again: the process ends).
+fn catch_interrupt() {
+    #[cfg(unix)]
+    // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+    unsafe {
+        libc::signal(
+            libc::SIGINT,
+            on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t,
+        );
+    }
+}
+
+pub fn run(a: Args) -> Result<(), Failure> {
+    let case = FlyCase::from_path(&a.case)?;
+    let days = match &a.days {
+        Some(s) => Some(parse_f64("--days", s)?),
+        None => None,
+    };
+    catch_interrupt();
+    let started = Instant::now();
+    let bar = ProgressBar::hidden();
+    if let Ok(style) = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:40}] {percent:>3}% of the flight, eta {eta}",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_length(1000);
+    let mut shown = false;
+    let mut progress = |f: f64| {
+        if !a.quiet && !shown && started.elapsed() > Duration::from_secs(1) {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        bar.set_position((f * 1000.0) as u64);
+        !INTERRUPTED.load(Ordering::SeqCst)
+    };
+    let flown = fly(&case, days, &mut progress)?;
+    bar.finish_and_clear();
+    if let Some(path) = &a.csv {
+        write_csv(path, &case, &flown)?;
+    }
+    if let Some(dir) = &a.png {
+        write_png(dir, &case, &flown)?;
+    }
+    let report = FlyReport::new(&case, &flown);
+    if a.json {
+        print_json(&report)?;
+    } else {
+        print_summary(&report, a.csv.as_deref(), a.png.as_deref());
+    }
+    if flown.result.reason == TerminalReason::Interrupted {
+        return Err(Failure::reported(
+            EXIT_INTERRUPTED,
+            format!(
+                "interrupted after {:.3} of {} days; what was flown is reported",
+                report.days_flown, report.days_requested
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn write_csv(path: &Path, case: &FlyCase, f: &Flown) -> Result<(), Failure> {
+    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Failure::file("create", dir, e))?;
+    }
+    let mut w = csv::Writer::from_path(path).map_err(|e| Failure::file("create", path, e))?;
+    w.write_record(csv_header(&f.term_names))
+        .map_err(|e| Failure::file("write", path, e))?;
+    for s in &f.result.samples {
+        w.write_record(csv_row(case, s))
+            .map_err(|e| Failure::file("write", path, e))?;
+    }
+    w.flush().map_err(|e| Failure::file("write", path, e))
+}
+
+fn write_png(dir: &Path, case: &FlyCase, f: &Flown) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| Failure::file("create", dir, e))?;
+    let rows: Vec<(f64, smartdust::report::fly::Elements)> = f
+        .result
+        .samples
+        .iter()
+        .map(|s| {
+            let k = smartdust::fly::build::elements_in_frame(case, &s.r_km, &s.v_km_s);
+            (s.t_s / 86_400.0, (&k).into())
+        })
+        .collect();
+    let raan0 = rows.first().map_or(0.0, |r| r.1.raan_deg);
+    let panel = |title: &str,
+                 y: &str,
+                 name: &str,
+                 pick: &dyn Fn(&smartdust::report::fly::Elements) -> f64| {
+        let mut c = LineChart::new(title, "time since epoch (days)", y);
+        c.series.push(Series::line(
+            name,
+            rows.iter().map(|(t, e)| (*t, pick(e))).collect(),
+            palette::BLUE,
+        ));
+        c
+    };
+    let frame = case.frame.name();
+    let mut fig = Figure::stacked(
+        vec![
+            panel("semi-major axis (osculating)", "a (km)", "a", &|e| e.a_km),
+            panel("eccentricity (osculating)", "e", "e", &|e| e.e),
+            panel(&format!("inclination ({frame})"), "i (deg)", "i", &|e| {
+                e.i_deg
+            }),
+            panel(
+                &format!("RAAN change ({frame})"),
+                "Ω − Ω0 (deg)",
+                "Ω − Ω0",
+                &|e| wrap_180(e.raan_deg - raan0),
+            ),
+        ],
+        vec![1.0; 4],
+    );
+    fig.title = Some(format!(
+        "{} — elements from {}",
+        case.name,
+        case.epoch_utc()
+    ));
+    let path = dir.join("elements.png");
+    fig.render_png(&path, 1200, 1400)?;
+    Ok(())
+}
+
+fn print_summary(r: &FlyReport, csv: Option<&Path>, png: Option<&Path>) {
+    let m = &r.model;
+    println!("smartdust fly — {}", r.name);
+    println!(
+        "  epoch        : {} → {} ({:.6} of {} days, stop: {})",
+        r.epoch, r.end_epoch, r.days_flown, r.days_requested, r.terminal_reason
+    );
+    println!(
+        "  model        : gravity {}, third bodies [{}], drag {}, sail {}{}, shadow {}, attitude {}",
+        m.gravity,
+        m.third_bodies.join(", "),
+        m.drag,
+        m.sail,
+        m.a_c_mm_s2
+            .map(|a| format!(" (a_c {a:.6} mm/s²{})", if m.distance_scaling { ", (AU/r)²" } else { "" }))
+            .unwrap_or_default(),
+        m.shadow,
+        m.attitude
+    );
+    println!(
+        "  integration  : {} in {} (EME2000), rtol {:e}, atol {:e}, constants {}",
+        m.integrator, m.state_form, m.rtol, m.atol, m.constants.preset
+    );
+    let e = |k: &smartdust::report::fly::Elements| {
+        format!(
+            "a {:.4} km, e {:.8}, i {:.6}°, Ω {:.6}°, ω {:.6}°, ν {:.6}°",
+            k.a_km, k.e, k.i_deg, k.raan_deg, k.argp_deg, k.nu_deg
+        )
+    };
+    println!("  initial ({})  : {}", m.frame, e(&r.initial_elements));
+    println!("  final ({})    : {}", m.frame, e(&r.final_elements));
+    println!(
+        "  change       : Δa {:+.6} km, Δe {:+.3e}, Δi {:+.6}°, ΔΩ {:+.6}° (osculating)",
+        r.delta_a_km, r.delta_e, r.delta_i_deg, r.delta_raan_deg
+    );
+    println!(
+        "  eclipses     : {} ({:.4} h in all, longest {:.3} min)",
+        r.eclipses.count, r.eclipses.total_hours, r.eclipses.longest_minutes
+    );
+    let s = &r.stats;
+    println!(
+        "  work         : {} rhs evaluations, {} steps ({} rejected), {} restarts, {} events, {:.1} ms",
+        s.rhs_evals, s.steps, s.rejected_steps, s.restarts, s.events_located, s.wall_ms
+    );
+    if let Some(p) = csv {
+        println!("  csv          : {} ({} rows)", p.display(), s.samples);
+    }
+    if let Some(p) = png {
+        println!("  png          : {}", p.join("elements.png").display());
+    }
+}

@@ -1,0 +1,96 @@
+//! `smartdust fly`: a 3D Earth-orbit case flown by the engine.
+//!
+//! - [`case`]: the TOML case (spec EARTH_ORBIT.md, "Interfaces"), validated into a
+//!   [`FlyCase`]; unknown keys and bad values are refused naming the field;
+//! - [`presets`]: the seeds' constant sets (`seed000` … `seed003`) and `[constants]`;
+//! - [`control`]: the `[control]` table → the engine's attitude (the steering laws'
+//!   extension point);
+//! - [`build`]: the case → [`EngineSystem`](crate::engine::system::EngineSystem), run
+//!   settings and integrator options;
+//! - [`fly`]: builds and runs it, with a progress callback that can stop the run.
+//!
+//! ```
+//! let case = smartdust::fly::FlyCase::from_toml_str(r#"
+//!     name = "GEO coast"
+//!     epoch = "2018-03-20T16:15:00Z"
+//!     [orbit]
+//!     a_km = 42164.1696
+//!     i_deg = 0.0
+//!     [run]
+//!     days = 0.5
+//! "#, "doc").unwrap();
+//! let flown = smartdust::fly::fly(&case, None, &mut |_| true).unwrap();
+//! let a0 = flown.result.initial;
+//! assert_eq!(flown.result.reason.name(), "duration");
+//! assert!((flown.final_elements().a_km - case.elements.a_km).abs() < 1e-5);
+//! # let _ = a0;
+//! ```
+
+pub mod build;
+pub mod case;
+pub mod control;
+pub mod presets;
+
+pub use case::FlyCase;
+
+use crate::engine::run::{run_until, RunResult};
+use crate::error::{CaseError, Error};
+use crate::model::kepler::Keplerian;
+use crate::ode::{AnyStepper, Stepper};
+
+/// A flown case: the engine's result and the names of its force terms (CSV columns).
+#[derive(Debug, Clone)]
+pub struct Flown {
+    pub result: RunResult,
+    /// Force-term names, in the order of each sample's `accel_km_s2`.
+    pub term_names: Vec<&'static str>,
+    pub days_requested: f64,
+    pub initial: Keplerian,
+    pub last: Keplerian,
+    /// The integrator's round-off warning, if it fired (tolerance below round-off).
+    pub roundoff_rtol_min: Option<f64>,
+}
+
+impl Flown {
+    pub fn final_elements(&self) -> Keplerian {
+        self.last
+    }
+}
+
+/// Flies `case` for `days` (its `run.days` if `None`). `progress(fraction)` is called after
+/// every step; returning `false` stops the run cleanly (reason `interrupted`).
+///
+/// # Errors
+/// [`Error::Case`] for a bad `days`, [`Error::Ode`] when the integrator fails.
+pub fn fly(
+    case: &FlyCase,
+    days: Option<f64>,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Flown, Error> {
+    let days = days.unwrap_or(case.run.days);
+    if !(days.is_finite() && days > 0.0 && days <= 36_525.0) {
+        return Err(CaseError::bounds("--days", days, "in (0, 36525]").into());
+    }
+    let mut setup = build::build(case, days)?;
+    let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
+    let dop = case.run.integrator == case::Integrator::Dop853;
+    let mut stepper = AnyStepper::new(dop, setup.options.clone())?;
+    let result = run_until(
+        &mut stepper,
+        &mut setup.system,
+        &setup.r0_km,
+        &setup.v0_km_s,
+        &setup.settings,
+        progress,
+    )?;
+    let initial = build::elements_in_frame(case, &result.initial.r_km, &result.initial.v_km_s);
+    let last = build::elements_in_frame(case, &result.last.r_km, &result.last.v_km_s);
+    Ok(Flown {
+        term_names,
+        days_requested: days,
+        initial,
+        last,
+        roundoff_rtol_min: stepper.roundoff_limit().map(|l| l.rtol_min),
+        result,
+    })
+}
