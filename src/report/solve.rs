@@ -5,7 +5,7 @@ use serde::Serialize;
 use super::{arcs_deg, TerminalResidual};
 use crate::case::{Case, ThrustKind};
 use crate::shoot::steered::SteeredSolution;
-use crate::shoot::{Solution, SolveOptions, SolveStats};
+use crate::shoot::{PmpCheck, Solution, SolveOptions, SolveStats};
 
 /// Work counts of a shooting solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -83,7 +83,38 @@ pub struct SolveReport {
     pub jacobian_rank: usize,
     pub jacobian_size: usize,
     pub singular_values: Vec<f64>,
+    pub pmp_check: PmpCheckReport,
     pub stats: SolveStatsReport,
+}
+
+/// The maximum-principle probe check run on every bang-bang answer (`shoot::PmpCheck`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PmpCheckReport {
+    pub passed: bool,
+    pub probes_per_segment: usize,
+    /// Wrong-sign indicator values below this count as rounding next to a switch.
+    pub sign_tol: f64,
+    /// The worst wrong-sign probe, if any.
+    pub worst_violation: Option<PmpViolation>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PmpViolation {
+    pub nu_deg: f64,
+    pub indicator: f64,
+}
+
+impl From<&PmpCheck> for PmpCheckReport {
+    fn from(c: &PmpCheck) -> Self {
+        PmpCheckReport {
+            passed: c.passed(),
+            probes_per_segment: c.probes_per_segment,
+            sign_tol: c.sign_tol,
+            worst_violation: c
+                .worst_violation
+                .map(|(nu_deg, indicator)| PmpViolation { nu_deg, indicator }),
+        }
+    }
 }
 
 /// `a_c` of a sail case from its equivalent smart dust's `a_pmin` (`None` for an SPSD).
@@ -133,6 +164,7 @@ impl SolveReport {
             jacobian_rank: sol.jacobian_rank,
             jacobian_size: sol.jacobian_size,
             singular_values: sol.singular_values.clone(),
+            pmp_check: (&sol.pmp_check).into(),
             stats: (&sol.stats).into(),
         }
     }

@@ -166,9 +166,39 @@ fn paper_eq39_nominal_orbit_is_0_096_mm_s2() {
     // With the fit (36) at e0 = 12/34 the fit is almost exact there (ΔG ≈ −5.5e-4).
     let af = a_pmin_max_eq39_fit(a0, E0_NOMINAL, MU, OMEGA_SUN_RAD_S).unwrap();
     assert!(rel(af, a) < 1e-4 && af > a);
-    let amin = a_pmin_min_eq41(a0, E0_NOMINAL, MU, OMEGA_SUN_RAD_S, 1.8).unwrap();
-    assert!(rel(amin * 1.8, a) < 1e-15);
     assert_eq!(a_pmin_max_eq39(a0, 0.0, MU, OMEGA_SUN_RAD_S).unwrap(), 0.0);
+}
+
+/// Eqs (39) and (41) against their derivation done numerically: the perigee rotation over
+/// one revolution, `a (a0²/μ) ∫ f dν` with thrust `a` (τ ≡ 0) or `n a` (τ ≡ 1), equals the
+/// Sun's motion `2π Ω⊕ √(a0³/μ)`; ∫ f dν by quadrature of eq (31), not the closed form of G.
+#[test]
+fn analytic_eq39_and_eq41_match_the_perigee_rotation_balance_by_quadrature() {
+    for &(rp, ra, n) in &[
+        (11.0, 23.0, 1.8),
+        (11.0, 30.0, 1.8),
+        (8.0, 20.0, 1.3),
+        (11.0, 23.0, 2.0),
+    ] {
+        let (a0, e0) = a0_e0_from_rp_ra(rp, ra).unwrap();
+        let a0 = a0 * RE;
+        let f_int = integrate_gk15(|nu| f_aux(e0, nu), 0.0, 2.0 * PI, 0.0, 1e-13, 2000)
+            .unwrap()
+            .value;
+        let sun = 2.0 * PI * OMEGA_SUN_RAD_S * (a0.powi(3) / MU).sqrt();
+        let a_balance_mm_s2 = sun / (a0 * a0 / MU * f_int) * 1e6;
+        let amax = a_pmin_max_eq39(a0, e0, MU, OMEGA_SUN_RAD_S).unwrap();
+        let amin = a_pmin_min_eq41(a0, e0, MU, OMEGA_SUN_RAD_S, n).unwrap();
+        assert!(
+            rel(amax, a_balance_mm_s2) < 1e-11,
+            "eq 39 {amax} vs {a_balance_mm_s2}"
+        );
+        assert!(
+            rel(amin, a_balance_mm_s2 / n) < 1e-11,
+            "eq 41 {amin} vs {}",
+            a_balance_mm_s2 / n
+        );
+    }
 }
 
 #[test]
@@ -243,7 +273,7 @@ fn analytic_delta_t_sp_matches_kepler_time_integration() {
 }
 
 #[test]
-fn paper_delta_t_sp_nominal() {
+fn regress_delta_t_sp_nominal() {
     let sp = scientific_phase(11.0 * RE, 23.0 * RE, 15.0 * RE, MU).unwrap();
     assert_eq!(sp.regime, PhaseRegime::Arc);
     assert!((sp.delta_t_days - 2.936_745).abs() < 1e-6, "{sp:?}");
@@ -281,8 +311,26 @@ fn analytic_delta_t_sp_edge_cases() {
     assert!(delta_t_sp_days(11.0 * RE, 23.0 * RE, 0.0, MU).is_err());
 }
 
+/// Fig 11 and the text beside it: a_pmin^(min) "increases of about 26%" when r_a goes from
+/// 23 to 30 R⊕ (n = 1.8).
 #[test]
-fn paper_report_nominal_values_and_tables() {
+fn paper_fig11_a_pmin_min_grows_about_26_percent_from_23_to_30_re() {
+    let r = report(&Constants::default(), &AnalyticCase::default()).unwrap();
+    let last = r.ra_sweep.last().unwrap();
+    assert!((last.ra_re - 30.0).abs() < 1e-12);
+    let at23 = r
+        .ra_sweep
+        .iter()
+        .find(|row| (row.ra_re - 23.0).abs() < 1e-9)
+        .unwrap();
+    let growth = last.a_pmin_min_eq41_mm_s2 / at23.a_pmin_min_eq41_mm_s2 - 1.0;
+    assert!((growth - 0.26).abs() < 0.01, "growth {growth}");
+}
+
+/// The report's nominal values and tables, pinned (our own output: the paper prints none of
+/// these digits).
+#[test]
+fn regress_report_nominal_values_and_tables() {
     let r = report(&Constants::default(), &AnalyticCase::default()).unwrap();
     assert_eq!((r.a0_re, r.e0), (17.0, E0_NOMINAL));
     assert!(rel(r.g_quadrature, r.g_exact) < 1e-12);
@@ -293,14 +341,12 @@ fn paper_report_nominal_values_and_tables() {
     let first = r.ra_sweep.first().unwrap();
     let last = r.ra_sweep.last().unwrap();
     assert!((first.e0 - 1.0 / 3.0).abs() < 1e-15 && (last.e0 - 19.0 / 41.0).abs() < 1e-15);
-    // Fig 11: a_pmin^(min) grows by "about 26 %" from r_a = 23 to 30 R⊕.
     let at23 = r
         .ra_sweep
         .iter()
         .find(|row| (row.ra_re - 23.0).abs() < 1e-9)
         .unwrap();
     let growth = last.a_pmin_min_eq41_mm_s2 / at23.a_pmin_min_eq41_mm_s2 - 1.0;
-    assert!((growth - 0.26).abs() < 0.01, "growth {growth}");
     assert!((growth - 0.262_476).abs() < 1e-5, "growth {growth}");
     assert!(rel(at23.a_pmin_max_eq39_mm_s2, r.a_pmin_max_eq39_mm_s2) < 1e-14);
     // Monotone sweeps (Figs 11 and 12).

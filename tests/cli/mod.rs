@@ -140,6 +140,10 @@ fn paper_solve_spsd1_json() {
     }
     assert_eq!(v["status"], "converged");
     assert!(v["residual_norm"].as_f64().unwrap() <= 1e-10);
+    // The maximum-principle probes ran on the answer and found no wrong-sign indicator.
+    assert_eq!(v["pmp_check"]["passed"], true, "{}", v["pmp_check"]);
+    assert!(v["pmp_check"]["probes_per_segment"].as_u64().unwrap() > 0);
+    assert!(v["pmp_check"]["worst_violation"].is_null());
     let s: Vec<f64> = v["switches_deg"]
         .as_array()
         .unwrap()

@@ -62,7 +62,42 @@ fn paper_max_a_pmin_is_a_star_with_ecs_off() {
     );
     assert!((s.a_pmin_mm_s2 - 0.0974).abs() < 5e-5, "{}", s.a_pmin_mm_s2);
     let [lo, hi] = s.admissible_mm_s2.unwrap();
-    assert!((hi - s.a_pmin_mm_s2).abs() < 1e-9 && (lo * 1.8 - hi).abs() < 1e-12);
+    assert!(
+        (hi - s.a_pmin_mm_s2).abs() < 1e-9,
+        "{hi} vs {}",
+        s.a_pmin_mm_s2
+    );
+    // The lower end of the reported interval against an independent computation: the
+    // `min_a_pmin` problem solved by shooting (τ ≡ 1) at the same n.
+    let mut m = case("nominal_min_a_pmin");
+    m.thrust.n = c.thrust.n;
+    let amin = solve(&m).a_pmin_mm_s2;
+    assert!(
+        (lo - amin).abs() < 1e-9 * amin,
+        "interval lower end {lo} vs min_a_pmin {amin}"
+    );
+}
+
+/// The work of the flagship solve, pinned so that a change in cost is seen in review (a
+/// faster solver updates these numbers on purpose and says so; a slower one is caught).
+#[test]
+fn regress_spsd1_solve_work_counts() {
+    let s = solve(&case("spsd1"));
+    let w = &s.stats;
+    let got = (
+        w.integrations,
+        w.rhs_evals,
+        w.events_located,
+        w.iterations,
+        w.jacobians,
+    );
+    assert_eq!(
+        got,
+        (14, 9011, 34, 3, 3),
+        "SPSD1 work (integrations, rhs_evals, events, iterations, jacobians) changed: update \
+         this snapshot if intended and record before/after"
+    );
+    assert!(w.variational_rhs_evals > 0 && w.variational_rhs_evals < w.rhs_evals);
 }
 
 #[test]

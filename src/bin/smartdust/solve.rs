@@ -104,6 +104,17 @@ fn print_table(case: &Case, opts: &SolveOptions, sol: &Solution) {
         sol.flight.terminal_residual[2],
         sol.residual_norm
     );
+    let pmp = &sol.pmp_check;
+    println!(
+        "  PMP check    : {} ({} probes per segment, sign tolerance {:e}{})",
+        if pmp.passed() { "passed" } else { "FAILED" },
+        pmp.probes_per_segment,
+        pmp.sign_tol,
+        match pmp.worst_violation {
+            Some((nu, v)) => format!("; worst wrong-sign indicator {v:+.3e} at ν = {nu:.6} deg"),
+            None => String::new(),
+        }
+    );
     println!(
         "  max |ω − δ|  : {:.6} deg",
         sol.flight.max_abs_omega_minus_delta_deg
