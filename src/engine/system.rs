@@ -244,7 +244,12 @@ impl EngineSystem {
         match self.events[i] {
             EventKind::Shadow(k) => {
                 let sun = self.ephemeris.sun_km(s.t_s);
-                let moon = self.ephemeris.moon_km(s.t_s);
+                // Only the segment test looks at the Moon.
+                let moon = if self.shadow == ShadowModel::Segment {
+                    self.ephemeris.moon_km(s.t_s)
+                } else {
+                    [0.0; 3]
+                };
                 shadow::function(self.shadow, k, &s.r_km, &sun, &moon, &self.radii)
             }
             EventKind::Reentry => {

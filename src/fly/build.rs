@@ -9,7 +9,7 @@ use crate::engine::run::{Averaging, RunSettings};
 use crate::engine::system::{EngineSystem, StateForm};
 use crate::error::CaseError;
 use crate::force::drag::{Atmosphere, Drag, EarthRotation, SpaceWeather};
-use crate::force::ephemeris::Analytic;
+use crate::force::ephemeris::{Analytic, Tabulated};
 use crate::force::gravity::{Degree2, Zonal};
 use crate::force::sail::{IdealSail, SpsdThrust};
 use crate::force::shadow::{Radii, ShadowModel};
@@ -159,10 +159,15 @@ pub fn build(case: &FlyCase, days: f64) -> Result<FlySetup, CaseError> {
         c.mu_km3_s2,
         c.r_earth_km,
         terms,
-        Box::new(Analytic {
-            epoch: case.epoch,
-            sun: case.ephemeris,
-        }),
+        // The series tabulated over the run (a day's margin each side for event searches).
+        Box::new(Tabulated::new(
+            Analytic {
+                epoch: case.epoch,
+                sun: case.ephemeris,
+            },
+            -86_400.0,
+            days * 86_400.0 + 86_400.0,
+        )),
         attitude,
         case.parallel_rays,
         case.shadow,

@@ -98,3 +98,129 @@ impl Ephemeris for Analytic {
         }
     }
 }
+
+/// Chebyshev nodes (and coefficients) per segment of [`Tabulated`]: degree 13.
+const CHEB_NODES: usize = 14;
+
+/// One segment's Chebyshev coefficients of the three coordinates.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    c: [[f64; CHEB_NODES]; 3],
+}
+
+impl Segment {
+    /// Fits `f` on `[t0, t0 + span]` at the Chebyshev nodes (interpolation, so the error is
+    /// within a factor of a few of the best polynomial's).
+    fn fit(f: &dyn Fn(f64) -> V3, t0: f64, span: f64) -> Segment {
+        let n = CHEB_NODES;
+        let mut vals = [[0.0; 3]; CHEB_NODES];
+        for (k, v) in vals.iter_mut().enumerate() {
+            let x = (std::f64::consts::PI * (k as f64 + 0.5) / n as f64).cos();
+            *v = f(t0 + 0.5 * span * (x + 1.0));
+        }
+        let mut c = [[0.0; CHEB_NODES]; 3];
+        for (axis, ca) in c.iter_mut().enumerate() {
+            for (j, cj) in ca.iter_mut().enumerate() {
+                let mut s = 0.0;
+                for (k, v) in vals.iter().enumerate() {
+                    s += v[axis]
+                        * (std::f64::consts::PI * j as f64 * (k as f64 + 0.5) / n as f64).cos();
+                }
+                *cj = 2.0 * s / n as f64;
+            }
+        }
+        Segment { c }
+    }
+
+    /// Clenshaw's recurrence at `x ∈ [−1, 1]`.
+    #[inline]
+    fn eval(&self, x: f64) -> V3 {
+        let mut out = [0.0; 3];
+        for (axis, o) in out.iter_mut().enumerate() {
+            let c = &self.c[axis];
+            let (mut b1, mut b2) = (0.0, 0.0);
+            for &cj in c.iter().skip(1).rev() {
+                let b0 = 2.0 * x * b1 - b2 + cj;
+                b2 = b1;
+                b1 = b0;
+            }
+            *o = x * b1 - b2 + 0.5 * c[0];
+        }
+        out
+    }
+}
+
+/// One body's table: segments of `span_s` from `t0_s`, each fitted the first time it is
+/// asked for (thread-safe), so a run pays for the days it flies only.
+#[derive(Debug)]
+struct Table {
+    t0_s: f64,
+    span_s: f64,
+    segments: Vec<std::sync::OnceLock<Segment>>,
+}
+
+impl Table {
+    fn new(t0_s: f64, t1_s: f64, span_s: f64) -> Table {
+        let n = (((t1_s - t0_s) / span_s).ceil().max(0.0) as usize) + 1;
+        Table {
+            t0_s,
+            span_s,
+            segments: (0..n).map(|_| std::sync::OnceLock::new()).collect(),
+        }
+    }
+
+    #[inline]
+    fn at(&self, t_s: f64, f: &dyn Fn(f64) -> V3) -> V3 {
+        let u = (t_s - self.t0_s) / self.span_s;
+        if !(u >= 0.0) || u >= self.segments.len() as f64 {
+            return f(t_s);
+        }
+        let k = u as usize;
+        let a = self.t0_s + k as f64 * self.span_s;
+        let seg = self.segments[k].get_or_init(|| Segment::fit(f, a, self.span_s));
+        seg.eval(2.0 * (u - k as f64) - 1.0)
+    }
+}
+
+/// Any ephemeris tabulated as Chebyshev polynomials of degree 13 per segment (2 days for
+/// the Moon, 16 days for the Sun) over `[t0_s, t1_s]`, evaluated by Clenshaw's recurrence;
+/// outside the span it asks the series. The Meeus Moon costs a few µs a call and an
+/// engine run asks it several times per step; the table costs 14 series calls per
+/// segment and ~0.1 µs per look-up. Deviation from the series (tested,
+/// `analytic_tabulated_ephemeris_matches_the_series`, 400 days from 2018-03-20): at most
+/// 3e-7 km for the Moon and 2.8e-3 km for the Sun (2e-11 au), bounds 1e-3 and 1e-2 km,
+/// far inside the series' own error against DE421.
+#[derive(Debug)]
+pub struct Tabulated<E: Ephemeris> {
+    pub inner: E,
+    sun: Table,
+    moon: Table,
+}
+
+impl<E: Ephemeris> Tabulated<E> {
+    /// Segment length of the Moon's table, s.
+    pub const MOON_SPAN_S: f64 = 2.0 * 86_400.0;
+    /// Segment length of the Sun's table, s.
+    pub const SUN_SPAN_S: f64 = 16.0 * 86_400.0;
+
+    /// Tables of `inner` over `[t0_s, t1_s]` (s after the epoch).
+    pub fn new(inner: E, t0_s: f64, t1_s: f64) -> Self {
+        Tabulated {
+            inner,
+            sun: Table::new(t0_s, t1_s, Self::SUN_SPAN_S),
+            moon: Table::new(t0_s, t1_s, Self::MOON_SPAN_S),
+        }
+    }
+}
+
+impl<E: Ephemeris> Ephemeris for Tabulated<E> {
+    fn sun_km(&self, t_s: f64) -> V3 {
+        self.sun.at(t_s, &|t| self.inner.sun_km(t))
+    }
+    fn moon_km(&self, t_s: f64) -> V3 {
+        self.moon.at(t_s, &|t| self.inner.moon_km(t))
+    }
+    fn name(&self) -> &'static str {
+        "tabulated"
+    }
+}

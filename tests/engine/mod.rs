@@ -5,6 +5,7 @@ mod forces;
 mod forms;
 mod planar;
 mod shadow;
+mod tabulated;
 
 use smartdust::engine::run::{run, RunResult, RunSettings};
 use smartdust::engine::system::{EngineSystem, StateForm, Terminal};
