@@ -172,7 +172,8 @@ impl Table {
     #[inline]
     fn at(&self, t_s: f64, f: &dyn Fn(f64) -> V3) -> V3 {
         let u = (t_s - self.t0_s) / self.span_s;
-        if !(u >= 0.0) || u >= self.segments.len() as f64 {
+        // NaN and times before the table go to the series too.
+        if u.is_nan() || u < 0.0 || u >= self.segments.len() as f64 {
             return f(t_s);
         }
         let k = u as usize;
