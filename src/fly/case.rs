@@ -683,20 +683,25 @@ fn validate_sail(s: &SailTable, c: &Constants, drag: bool) -> Result<SailParts, 
     ))
 }
 
-fn validate_shadow(s: &ShadowTable) -> Result<(ShadowModel, f64), CaseError> {
-    let model = match s.model.as_deref().unwrap_or("none") {
+/// A shadow model by name; `field` names the key or flag in errors.
+pub fn parse_shadow(field: &str, name: &str) -> Result<ShadowModel, CaseError> {
+    Ok(match name {
         "none" => ShadowModel::None,
         "conical" => ShadowModel::Conical,
         "conical_penumbra_as_umbra" => ShadowModel::ConicalPenumbraAsUmbra,
         "cylindrical" => ShadowModel::Cylindrical,
         "segment" => ShadowModel::Segment,
         other => return Err(bad(
-            "shadow.model",
+            field,
             format!(
                 "unknown shadow model {other:?}: must be none | conical | conical_penumbra_as_umbra | cylindrical | segment"
             ),
         )),
-    };
+    })
+}
+
+fn validate_shadow(s: &ShadowTable) -> Result<(ShadowModel, f64), CaseError> {
+    let model = parse_shadow("shadow.model", s.model.as_deref().unwrap_or("none"))?;
     let minutes = s.max_check_minutes.unwrap_or(10.0);
     if !(minutes.is_finite() && minutes > 0.0 && minutes <= 1440.0) {
         return Err(CaseError::bounds(

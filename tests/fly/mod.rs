@@ -2,6 +2,7 @@
 //! unknown keys refused, the JSON and CSV contract, and every shipped seed case flown.
 
 mod cases;
+mod events;
 mod schema;
 
 use std::process::Command;

@@ -26,6 +26,10 @@ pub struct Args {
     /// Write elements.png (elements against time) into this directory.
     #[arg(long)]
     png: Option<PathBuf>,
+    /// Shadow model (overrides shadow.model): none | conical | conical_penumbra_as_umbra |
+    /// cylindrical | segment.
+    #[arg(long)]
+    shadow: Option<String>,
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -58,7 +62,10 @@ fn catch_interrupt() {
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
-    let case = FlyCase::from_path(&a.case)?;
+    let mut case = FlyCase::from_path(&a.case)?;
+    if let Some(s) = &a.shadow {
+        case.shadow = smartdust::fly::case::parse_shadow("--shadow", s)?;
+    }
     let days = match &a.days {
         Some(s) => Some(parse_f64("--days", s)?),
         None => None,
