@@ -640,35 +640,64 @@ impl Case {
 }
 
 fn validate_solver(raw: Option<RawSolver>) -> Result<SolverSettings, CaseError> {
-    let mut s = SolverSettings::default();
-    if let Some(r) = raw {
-        for (field, v, slot) in [
-            ("solver.rtol", r.rtol, &mut s.rtol),
-            ("solver.atol", r.atol, &mut s.atol),
-        ] {
-            if let Some(v) = v {
-                let v = finite(field, v)?;
-                if !(1e-14..=1e-3).contains(&v) {
-                    return Err(CaseError::bounds(field, v, "in [1e-14, 1e-3]"));
-                }
-                *slot = v;
+    match raw {
+        Some(r) => apply_solver(SolverSettings::default(), r),
+        None => Ok(SolverSettings::default()),
+    }
+}
+
+/// `base` with the keys present in a `[solver]` table replaced, each validated.
+fn apply_solver(base: SolverSettings, r: RawSolver) -> Result<SolverSettings, CaseError> {
+    let mut s = base;
+    for (field, v, slot) in [
+        ("solver.rtol", r.rtol, &mut s.rtol),
+        ("solver.atol", r.atol, &mut s.atol),
+    ] {
+        if let Some(v) = v {
+            let v = finite(field, v)?;
+            if !(1e-14..=1e-3).contains(&v) {
+                return Err(CaseError::bounds(field, v, "in [1e-14, 1e-3]"));
             }
-        }
-        if let Some(i) = r.integrator {
-            s.integrator = IntegratorKind::parse(&i, "solver.integrator")?;
-        }
-        if let Some(k) = r.max_iterations {
-            if !(1..=1000).contains(&k) {
-                return Err(CaseError::bounds(
-                    "solver.max_iterations",
-                    k as f64,
-                    "an integer in [1, 1000]",
-                ));
-            }
-            s.max_iterations = k as u64;
+            *slot = v;
         }
     }
+    if let Some(i) = r.integrator {
+        s.integrator = IntegratorKind::parse(&i, "solver.integrator")?;
+    }
+    if let Some(k) = r.max_iterations {
+        if !(1..=1000).contains(&k) {
+            return Err(CaseError::bounds(
+                "solver.max_iterations",
+                k as f64,
+                "an integer in [1, 1000]",
+            ));
+        }
+        s.max_iterations = k as u64;
+    }
     Ok(s)
+}
+
+impl SolverSettings {
+    /// These settings with some `[solver]` keys replaced, validated as in a case file
+    /// (errors name `solver.rtol`, … and the bound): for callers that override a case's
+    /// tolerances without editing it (the Python binding's `Case.solve(rtol=...)`).
+    pub fn overridden(
+        &self,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        integrator: Option<String>,
+        max_iterations: Option<i64>,
+    ) -> Result<SolverSettings, CaseError> {
+        apply_solver(
+            *self,
+            RawSolver {
+                rtol,
+                atol,
+                integrator,
+                max_iterations,
+            },
+        )
+    }
 }
 
 /// Folds a toml error (several lines with a source snippet) into one line with its line

@@ -1,0 +1,22 @@
+//! `smartdust._smartdust`: the Python extension module behind the `smartdust` package.
+//!
+//! A thin binding of the `smartdust` crate (the single source of truth): every number is
+//! computed by the crate's library functions, exactly as the command line computes it.
+//! Heavy work runs with the GIL released ([`interrupt::detached`]).
+
+mod case;
+mod convert;
+mod errors;
+mod interrupt;
+mod solve;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _smartdust(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<case::PyCase>()?;
+    m.add_class::<solve::PySolution>()?;
+    m.add_function(wrap_pyfunction!(case::load_case, m)?)?;
+    Ok(())
+}
