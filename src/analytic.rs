@@ -931,6 +931,41 @@ pub struct AnalyticCase {
     pub quadrature_rel_tol: f64,
 }
 
+impl AnalyticCase {
+    /// Checks the four inputs a user gives (`r_p`, `r_a`, `n`, `r*`), naming each by its
+    /// command-line flag and the bound.
+    pub fn validate(&self) -> Result<(), crate::error::CaseError> {
+        use crate::error::CaseError;
+        for (f, v) in [
+            ("--rp-re", self.rp_re),
+            ("--ra-re", self.ra_re),
+            ("--r-star-re", self.r_star_re),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CaseError::bounds(f, v, "> 0 and finite"));
+            }
+        }
+        if self.rp_re <= 1.0 {
+            return Err(CaseError::bounds(
+                "--rp-re",
+                self.rp_re,
+                "> 1 (above the Earth's surface)",
+            ));
+        }
+        if self.ra_re <= self.rp_re {
+            return Err(CaseError::bounds(
+                "--ra-re",
+                self.ra_re,
+                format!("> --rp-re = {}", self.rp_re),
+            ));
+        }
+        if !(self.n.is_finite() && (1.0..=2.0).contains(&self.n)) {
+            return Err(CaseError::bounds("--n", self.n, "in [1, 2]"));
+        }
+        Ok(())
+    }
+}
+
 impl Default for AnalyticCase {
     fn default() -> Self {
         Self {

@@ -59,6 +59,34 @@ pub struct Design {
     pub scan: Vec<[f64; 2]>,
 }
 
+impl DesignQuery {
+    /// A query searching `ra_re_range`, by default from `1.05 r_p` to lunar distance.
+    pub fn new(
+        n: f64,
+        a_pmin_mm_s2: f64,
+        rp_re: f64,
+        ra_re_range: Option<[f64; 2]>,
+        r_star_re: f64,
+    ) -> Self {
+        Self {
+            n,
+            a_pmin_mm_s2,
+            rp_re,
+            ra_re_range: ra_re_range.unwrap_or([rp_re * 1.05, LUNAR_DISTANCE_RE]),
+            r_star_re,
+        }
+    }
+}
+
+/// The case that supplies constants, dynamics and tolerances when the user gives none:
+/// the defaults of a case file (paper dynamics, rtol = atol = 1e-12, Adams).
+pub fn default_base_case() -> Result<Case, CaseError> {
+    Case::from_toml_str(
+        "[orbit]\nrp_re = 11.0\nra_re = 23.0\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n",
+        "built-in defaults",
+    )
+}
+
 /// Validates a query, naming the flag and the bound.
 pub fn validate(q: &DesignQuery) -> Result<(), CaseError> {
     let fin = |f: &str, v: f64| {

@@ -248,6 +248,34 @@ pub fn fly_with(
     }
 }
 
+/// Flies `law` for one revolution with the case's smart dust (or a sail's equivalent
+/// one): what `smartdust propagate` does. Returns the `a_pmin` flown (mm/s²) and the flight.
+///
+/// # Errors
+/// A `steered_sail` case (it has a cone-angle law, not a switching law) or a case without
+/// `a_pmin` / `a_c` is refused naming the field; integration failures.
+pub fn fly_case(
+    case: &Case,
+    law: &SwitchingLaw,
+    kind: IntegratorKind,
+) -> Result<(f64, Flight), Error> {
+    if case.model == crate::case::ThrustKind::SteeredSail {
+        return Err(CaseError::invalid(
+            "thrust.model",
+            "propagate flies switching laws; a steered_sail has a cone-angle law (use solve or plot)",
+        )
+        .into());
+    }
+    let a_pmin_mm_s2 = case.a_pmin_mm_s2()?;
+    let scaled = Scaled::from_case(case);
+    let spsd = Spsd {
+        n: case.thrust.n,
+        a_pmin: scaled.units.accel_from_mm_s2(a_pmin_mm_s2),
+    };
+    let flight = fly_with(kind, &case.solver, &scaled, spsd, law)?;
+    Ok((a_pmin_mm_s2, flight))
+}
+
 /// The Cartesian check system: thrust magnitude fixed per segment, one terminal event at
 /// osculating true anomaly `target` (root of `sin(ν − target)`, rising).
 struct CartesianSystem {

@@ -419,3 +419,121 @@ impl OnTimeRow {
         ]
     }
 }
+
+/// What a region sweep is asked for (the `region` command's grid options).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    pub n_min: f64,
+    pub n_max: f64,
+    /// Number of `n` values of the boundary.
+    pub points: usize,
+    /// Grid size per axis of the on-time map; `None`: no map.
+    pub map_points: Option<usize>,
+}
+
+impl Default for SweepSpec {
+    /// The command line's defaults: `n ∈ [1, 2]`, 51 points, no on-time map.
+    fn default() -> Self {
+        Self {
+            n_min: 1.0,
+            n_max: 2.0,
+            points: 51,
+            map_points: None,
+        }
+    }
+}
+
+/// A finished (or sharded) region sweep: the rows as [`crate::sweep::run`] returns them.
+#[derive(Debug, Clone)]
+pub struct RegionSweep {
+    /// `a*` in mm/s² (it does not depend on `n`).
+    pub a_star_mm_s2: f64,
+    pub rows: Vec<(usize, RegionRow)>,
+    pub map: Vec<(usize, OnTimeRow)>,
+    /// TPBVP solves run, including the two pilots.
+    pub solves: usize,
+    pub rhs_evals: usize,
+    pub wall_ms: f64,
+}
+
+impl RegionSweep {
+    /// Every boundary point and map cell converged.
+    pub fn all_converged(&self) -> bool {
+        self.rows
+            .iter()
+            .all(|(_, r)| r.min_converged && r.max_converged)
+            && self.map.iter().all(|(_, c)| c.converged)
+    }
+}
+
+/// Why a region sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepFailure {
+    /// A bad grid or option, or a pilot solve that failed.
+    #[error(transparent)]
+    Solve(#[from] Error),
+    /// The sweep machinery: shard, CSV/journal files, cancellation.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
+}
+
+impl From<CaseError> for SweepFailure {
+    fn from(e: CaseError) -> Self {
+        SweepFailure::Solve(e.into())
+    }
+}
+
+/// The region `S` of `case` and, with [`SweepSpec::map_points`], the on-time map inside
+/// it: the boundary TPBVPs at each `n` (in parallel, warm-started from the pilot solves
+/// of [`RegionSetup::new`]) and the map's continuation chains (one per `n`, downward in
+/// `a_pmin`). `boundary` and `map` say how each sweep runs (threads, shard, resumable CSV,
+/// progress bar, cancellation); a point whose solves fail outright is a row with
+/// `converged = false`, not an error.
+///
+/// # Errors
+/// [`SweepFailure::Solve`] for a bad grid or `threads = 0` (naming the flag) or a failed
+/// pilot solve; [`SweepFailure::Sweep`] for shard, file or cancellation errors.
+pub fn sweep(
+    case: &Case,
+    spec: &SweepSpec,
+    boundary: &crate::sweep::SweepOptions,
+    map: &crate::sweep::SweepOptions,
+) -> Result<RegionSweep, SweepFailure> {
+    use crate::sweep;
+    let ns = n_grid(spec.n_min, spec.n_max, spec.points)?;
+    let cells = match spec.map_points {
+        Some(m) => on_time_grid(spec.n_min, spec.n_max, m)?,
+        None => Vec::new(),
+    };
+    for o in [boundary, map] {
+        if o.threads == Some(0) {
+            return Err(CaseError::bounds("--threads", 0.0, ">= 1").into());
+        }
+    }
+    let start = std::time::Instant::now();
+    let setup = RegionSetup::new(case)?;
+    let rows = sweep::run(&ns, boundary, |_, &n| {
+        setup
+            .boundary_row(n)
+            .unwrap_or_else(|_| RegionRow::failed(n))
+    })?;
+    let map_rows = match spec.map_points {
+        Some(m) => sweep::run_chains(&cells, m, map, |_, &(n, f), prev| {
+            setup
+                .on_time_cell(n, f, prev)
+                .unwrap_or_else(|_| OnTimeRow::failed(n, f))
+        })?,
+        None => Vec::new(),
+    };
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let units = Scaled::from_case(case).units;
+    Ok(RegionSweep {
+        a_star_mm_s2: units.accel_to_mm_s2(setup.a_star),
+        solves: 2 * rows.len() + map_rows.len() + 2,
+        rhs_evals: rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
+            + map_rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
+        rows,
+        map: map_rows,
+        wall_ms,
+    })
+}

@@ -242,7 +242,35 @@ pub struct SweepOptions {
     /// Evaluate on a local pool of this many threads; `None`: rayon's global pool
     /// (`RAYON_NUM_THREADS` or one per core); `Some(0)`: a local pool of rayon's default size.
     pub threads: Option<usize>,
+    /// Stop early when this flag is raised (a Python binding raises it on Ctrl-C).
+    pub cancel: Option<Cancel>,
 }
+
+/// A flag that stops a running sweep: each worker checks it before every point, so a
+/// sweep stops within one point's time per thread. The points finished before are
+/// journalled as usual (with `out_csv`, a rerun resumes from them) and [`run_chains`]
+/// returns [`SweepError::Cancelled`]. Clones share the flag.
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl Cancel {
+    /// Raises the flag.
+    pub fn set(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+    pub fn is_set(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// Two handles are equal when they share one flag.
+impl PartialEq for Cancel {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl Eq for Cancel {}
 
 /// What [`merge`] did.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -364,6 +392,10 @@ pub enum SweepError {
     /// [`merge`] was given no inputs.
     #[error("merge needs at least one input CSV")]
     NoInputs,
+    /// [`SweepOptions::cancel`] was raised: `done` of `total` owned points were finished
+    /// (and journalled, with `out_csv`).
+    #[error("sweep cancelled after {done} of {total} points")]
+    Cancelled { done: usize, total: usize },
 }
 
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> SweepError + '_ {
@@ -543,6 +575,9 @@ where
             .map(|chain| {
                 let mut out: Vec<(usize, R)> = Vec::with_capacity(chain.len());
                 for &k in chain {
+                    if opts.cancel.as_ref().is_some_and(Cancel::is_set) {
+                        break;
+                    }
                     let first = k - k % chain_len;
                     let prev: Vec<&R> = (first..k)
                         .filter_map(|j| match out.iter().find(|(i, _)| *i == j) {
@@ -580,6 +615,14 @@ where
             return Err(e);
         }
     };
+    let fresh_count: usize = fresh.iter().map(Vec::len).sum();
+    if opts.cancel.as_ref().is_some_and(Cancel::is_set) && done.len() + fresh_count < owned.len() {
+        bar.abandon();
+        return Err(SweepError::Cancelled {
+            done: done.len() + fresh_count,
+            total: owned.len(),
+        });
+    }
     bar.finish();
     done.extend(fresh.into_iter().flatten());
     let rows: Vec<(usize, R)> = done.into_iter().collect();

@@ -1,13 +1,21 @@
 """smartdust: optimal steering laws for Sun-pointing smart dust and solar sails.
 
 A binding of the ``smartdust`` Rust crate: every number is computed by the same library
-code as the ``smartdust`` command line, so ``Solution.to_dict()`` equals ``smartdust solve
---json`` for the same case. Units are in the names (``_deg``, ``_mm_s2``, ``_days``).
+code as the ``smartdust`` command line, and each result's ``to_dict()`` is the object the
+matching command prints with ``--json`` for the same input. Units are in the names
+(``_deg``, ``_mm_s2``, ``_days``, ``_re`` for Earth radii).
 
->>> import smartdust
->>> sol = smartdust.load_case("cases/spsd1.toml").solve()    # doctest: +SKIP
->>> sol.switches_deg                                          # doctest: +SKIP
-[119.64437..., 151.56457..., 208.43542..., 240.35563...]
+Functions: :func:`load_case`, :func:`propagate`, :func:`region`, :func:`analytic`,
+:func:`design`; :meth:`Case.solve`. Errors: :class:`BadInput` (a ``ValueError``),
+:class:`NotConverged`, :class:`IntegratorFailure`, :class:`OutputError`, all
+:class:`SmartdustError`.
+
+Example::
+
+    import smartdust
+    sol = smartdust.load_case("cases/spsd1.toml").solve()
+    sol.switches_deg            # [119.644..., 151.564..., 208.435..., 240.355...]
+    tr = sol.trajectory()       # dict of NumPy arrays: nu_deg, t_days, a_km, e, tau, S_W ...
 """
 
 from ._errors import (
@@ -17,16 +25,39 @@ from ._errors import (
     OutputError,
     SmartdustError,
 )
-from ._smartdust import Case, Solution, __version__, load_case
+from ._smartdust import (
+    Analytic,
+    Case,
+    Design,
+    Flight,
+    Region,
+    Solution,
+    SteeredSolution,
+    __version__,
+    analytic,
+    design,
+    load_case,
+    propagate,
+    region,
+)
 
 __all__ = [
+    "Analytic",
     "BadInput",
     "Case",
+    "Design",
+    "Flight",
     "IntegratorFailure",
     "NotConverged",
     "OutputError",
+    "Region",
     "SmartdustError",
     "Solution",
+    "SteeredSolution",
     "__version__",
+    "analytic",
+    "design",
     "load_case",
+    "propagate",
+    "region",
 ]

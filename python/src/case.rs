@@ -10,7 +10,6 @@ use smartdust::case::Case;
 
 use crate::convert::{json_to_py, py_to_toml};
 use crate::errors::{Failure, IntoPyResult};
-use crate::solve::PySolution;
 
 /// A validated case: orbit, thrust model, problem, dynamics, constants, solver settings.
 ///
@@ -131,7 +130,8 @@ impl PyCase {
     fn e0(&self) -> f64 {
         self.case.orbit.e0
     }
-    /// Solves the case's optimal-control problem from a cold start, as ``smartdust solve``.
+    /// Solves the case's optimal-control problem from a cold start, as ``smartdust solve``:
+    /// a :class:`Solution` (a :class:`SteeredSolution` for a ``steered_sail`` case).
     ///
     /// ``integrator`` (``"adams"`` or ``"dop853"``), ``rtol``, ``atol`` and
     /// ``max_iterations`` override the case's ``[solver]`` table and are validated like it
@@ -151,7 +151,7 @@ impl PyCase {
         atol: Option<f64>,
         max_iterations: Option<i64>,
         check: bool,
-    ) -> PyResult<PySolution> {
+    ) -> PyResult<Py<PyAny>> {
         let case = self.with_solver(py, integrator, rtol, atol, max_iterations)?;
         crate::solve::solve(py, case, check)
     }

@@ -9,7 +9,6 @@
 //! Python and the partial result is dropped.
 
 use std::panic::AssertUnwindSafe;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
@@ -18,18 +17,8 @@ use pyo3::prelude::*;
 /// How often the waiting thread checks for signals.
 const POLL: Duration = Duration::from_millis(50);
 
-/// Raised when the user interrupts; the work checks it between units of work.
-#[derive(Debug, Default)]
-pub struct Cancel(AtomicBool);
-
-impl Cancel {
-    pub fn is_set(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-    fn set(&self) {
-        self.0.store(true, Ordering::Relaxed)
-    }
-}
+/// Raised when the user interrupts; sweeps check it before every point.
+pub use smartdust::sweep::Cancel;
 
 /// Runs `work` without the GIL; `Err` is the pending Python exception (`KeyboardInterrupt`,
 /// or whatever a signal handler raised) when a signal interrupted it.

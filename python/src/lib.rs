@@ -5,6 +5,7 @@
 //! Heavy work runs with the GIL released ([`interrupt::detached`]).
 
 mod case;
+mod commands;
 mod convert;
 mod errors;
 mod interrupt;
@@ -17,6 +18,15 @@ fn _smartdust(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<solve::PySolution>()?;
+    m.add_class::<solve::PySteeredSolution>()?;
+    m.add_class::<commands::PyFlight>()?;
+    m.add_class::<commands::PyAnalytic>()?;
+    m.add_class::<commands::PyDesign>()?;
+    m.add_class::<commands::PyRegion>()?;
     m.add_function(wrap_pyfunction!(case::load_case, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::py_propagate, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::py_analytic, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::py_design, m)?)?;
+    m.add_function(wrap_pyfunction!(commands::py_region, m)?)?;
     Ok(())
 }

@@ -6,7 +6,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use smartdust::case::Case;
+use smartdust::case::{Case, ThrustKind};
+use smartdust::propagate::Scaled;
+use smartdust::report::solve::{
+    a_c_mm_s2, SolveReport, SolveStatsReport, SteeredSolveReport, STEERED_ALPHA_SAMPLES,
+};
+use smartdust::shoot::steered::SteeredSolution;
 use smartdust::shoot::{self, Solution, SolveOptions, Status};
 
 use crate::convert::json_to_py;
@@ -26,34 +31,61 @@ pub struct PySolution {
     pub sol: Solution,
 }
 
-/// Solves `case` (its settings overridden by the caller) without the GIL.
-pub fn solve(py: Python<'_>, case: Case, check: bool) -> PyResult<PySolution> {
+/// Solves `case` (its settings overridden by the caller) without the GIL: a
+/// [`PySolution`], or a [`PySteeredSolution`] for a steered sail.
+pub fn solve(py: Python<'_>, case: Case, check: bool) -> PyResult<Py<PyAny>> {
     let opts = SolveOptions::from_settings(&case.solver);
-    if case.model == smartdust::case::ThrustKind::SteeredSail {
-        return Err(Failure::BadInput {
-            message: "thrust.model: steered_sail is solved by the CLI (smartdust solve); the Python binding solves the bang-bang models".into(),
-            field: Some("thrust.model".into()),
-        }
-        .into_pyerr(py, None));
+    if case.model == ThrustKind::SteeredSail {
+        let (case, opts, result) = detached(py, move |_| {
+            let r = shoot::steered::solve_min_ac(
+                &Scaled::from_case(&case),
+                &opts,
+                STEERED_ALPHA_SAMPLES,
+            );
+            (case, opts, r)
+        })?;
+        let sol = result.py_err(py)?;
+        let status = sol.status.clone();
+        let norm = sol.residual_norm;
+        let obj = Py::new(py, PySteeredSolution { case, opts, sol })?.into_any();
+        return checked(py, obj, &status, norm, check);
     }
     let (case, opts, result) = detached(py, move |_| {
         let r = shoot::solve_with(&case, &opts);
         (case, opts, r)
     })?;
     let sol = result.py_err(py)?;
-    let out = PySolution { case, opts, sol };
-    match (&out.sol.status, check) {
-        (Status::NotConverged(why), true) => {
-            let f = Failure::NotConverged {
-                message: format!("solve did not converge: {why}"),
-                reason: why.clone(),
-                residual_norm: out.sol.residual_norm,
-            };
-            let obj = Py::new(py, out)?.into_any();
-            Err(f.into_pyerr(py, Some(obj)))
+    let status = sol.status.clone();
+    let norm = sol.residual_norm;
+    let obj = Py::new(py, PySolution { case, opts, sol })?.into_any();
+    checked(py, obj, &status, norm, check)
+}
+
+/// `obj`, or (with `check`) a `NotConverged` carrying it when the solve did not converge:
+/// the CLI's exit code 3 with the message it prints.
+fn checked(
+    py: Python<'_>,
+    obj: Py<PyAny>,
+    status: &Status,
+    residual_norm: f64,
+    check: bool,
+) -> PyResult<Py<PyAny>> {
+    match (status, check) {
+        (Status::NotConverged(why), true) => Err(Failure::NotConverged {
+            message: format!("solve did not converge: {why}"),
+            reason: why.clone(),
+            residual_norm,
         }
-        _ => Ok(out),
+        .into_pyerr(py, Some(obj))),
+        _ => Ok(obj),
     }
+}
+
+/// A report as the dict the CLI prints with `--json`.
+pub fn report_dict<T: serde::Serialize>(py: Python<'_>, r: &T) -> PyResult<Py<PyAny>> {
+    let v = smartdust::report::to_json(r)
+        .map_err(|e| Failure::Other(e.to_string()).into_pyerr(py, None))?;
+    json_to_py(py, &v)
 }
 
 fn deg(v: &[f64]) -> Vec<f64> {
@@ -119,10 +151,7 @@ impl PySolution {
     /// ``a_c`` in mm/s² of a sail case (from its equivalent smart dust), else None.
     #[getter]
     fn a_c_mm_s2(&self) -> Option<f64> {
-        match self.case.model {
-            smartdust::case::ThrustKind::Spsd => None,
-            m => Some(self.sol.a_pmin_mm_s2 / m.a_pmin_per_a_c()),
-        }
+        a_c_mm_s2(&self.case, &self.sol)
     }
     /// ``[a*/n, a*]`` in mm/s² (eq 23), when it was computed.
     #[getter]
@@ -208,14 +237,17 @@ impl PySolution {
     fn singular_values(&self) -> Vec<f64> {
         self.sol.singular_values.clone()
     }
+    /// The dict ``smartdust solve --json`` prints for the same case and options (same
+    /// keys, same numbers; only ``stats.wall_ms`` differs from run to run).
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        report_dict(py, &SolveReport::new(&self.case, &self.opts, &self.sol))
+    }
     /// Work counts: ``rhs_evals``, ``integrations``, ``iterations``,
     /// ``linear_newton_iterations``, ``accepted_steps``, ``rejected_steps``,
     /// ``events_located``, ``restarts``, ``wall_ms``.
     #[getter]
     fn stats(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        let v = serde_json::to_value(self.sol.stats)
-            .map_err(|e| Failure::Other(e.to_string()).into_pyerr(py, None))?;
-        json_to_py(py, &v)
+        report_dict(py, &SolveStatsReport::from(&self.sol.stats))
     }
 
     /// The solved law sampled at ``samples`` values of ν evenly spaced on [0°, 360°]
@@ -277,6 +309,98 @@ impl PySolution {
             self.sol.status.label(),
             self.sol.a_pmin_mm_s2,
             deg(&self.sol.law.switches_rad),
+            self.sol.residual_norm
+        )
+    }
+}
+
+/// The attitude-steered ideal sail's least ``a_c`` (``min_a_c``) with its cone-angle law
+/// ``α(ν)``: what :meth:`Case.solve` returns for a ``steered_sail`` case.
+#[pyclass(name = "SteeredSolution", module = "smartdust", frozen)]
+pub struct PySteeredSolution {
+    pub case: Case,
+    pub opts: SolveOptions,
+    pub sol: SteeredSolution,
+}
+
+#[pymethods]
+impl PySteeredSolution {
+    /// ``"converged"`` or ``"not converged: <why>"``.
+    #[getter]
+    fn status(&self) -> String {
+        self.sol.status.label()
+    }
+    #[getter]
+    fn converged(&self) -> bool {
+        self.sol.status == Status::Converged
+    }
+    #[getter]
+    fn problem(&self) -> &'static str {
+        self.case.problem.name()
+    }
+    #[getter]
+    fn dynamics(&self) -> &'static str {
+        self.sol.dynamics.name()
+    }
+    /// Least characteristic acceleration, mm/s².
+    #[getter]
+    fn a_c_mm_s2(&self) -> f64 {
+        self.sol.a_c_mm_s2
+    }
+    /// The Sun-pointing sail's ``a*`` on the same orbit, mm/s².
+    #[getter]
+    fn a_c_sun_pointing_mm_s2(&self) -> f64 {
+        self.sol.a_c_sun_pointing_mm_s2
+    }
+    #[getter]
+    fn residual_norm(&self) -> f64 {
+        self.sol.residual_norm
+    }
+    #[getter]
+    fn max_abs_omega_minus_delta_deg(&self) -> f64 {
+        self.sol.max_abs_omega_minus_delta_deg
+    }
+    #[getter]
+    fn t_f_days(&self) -> f64 {
+        self.sol.t_f_days
+    }
+    #[getter]
+    fn lambda0(&self) -> [f64; 4] {
+        self.sol.lambda0
+    }
+    #[getter]
+    fn jacobian_rank(&self) -> usize {
+        self.sol.jacobian_rank
+    }
+    /// The cone angle on 73 values of ν (every 5°): ``{"nu_deg": ..., "alpha_deg": ...}``,
+    /// 1-D float64 arrays, deg.
+    #[getter]
+    fn alpha<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let s = &self.sol.samples;
+        d.set_item(
+            "nu_deg",
+            PyArray1::from_vec(py, s.iter().map(|p| p.nu_deg).collect()),
+        )?;
+        d.set_item(
+            "alpha_deg",
+            PyArray1::from_vec(py, s.iter().map(|p| p.alpha_deg).collect()),
+        )?;
+        Ok(d)
+    }
+    /// The dict ``smartdust solve --json`` prints for the same case.
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        report_dict(
+            py,
+            &SteeredSolveReport::new(&self.case, &self.opts, &self.sol),
+        )
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "SteeredSolution(case={:?}, status={:?}, a_c_mm_s2={}, residual_norm={:e})",
+            self.case.name,
+            self.sol.status.label(),
+            self.sol.a_c_mm_s2,
             self.sol.residual_norm
         )
     }

@@ -40,6 +40,22 @@ pub struct RegionReport {
 }
 
 impl RegionReport {
+    /// The report of a finished sweep; `shard` as the user gave it (`"i/N"`).
+    pub fn from_sweep(case: &Case, s: &crate::region::RegionSweep, shard: Option<String>) -> Self {
+        Self::new(
+            case,
+            s.a_star_mm_s2,
+            shard,
+            &s.rows,
+            &s.map,
+            SweepStatsReport {
+                solves: s.solves,
+                rhs_evals: s.rhs_evals,
+                wall_ms: s.wall_ms,
+            },
+        )
+    }
+
     /// `rows` and `map` as the sweep returned them (`(index, row)`); `stats` the work.
     pub fn new(
         case: &Case,

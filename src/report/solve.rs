@@ -148,6 +148,9 @@ pub struct SteeredStatsReport {
     pub wall_ms: f64,
 }
 
+/// Samples of `α(ν)` in a steered-sail solve report (every 5° of ν, both ends).
+pub const STEERED_ALPHA_SAMPLES: usize = 73;
+
 /// `smartdust solve --json` for a `steered_sail` case.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SteeredSolveReport {

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
-use smartdust::sweep::{merge, run, run_chains, Shard, SweepError, SweepOptions};
+use smartdust::sweep::{merge, run, run_chains, Cancel, Shard, SweepError, SweepOptions};
 
 /// A row with every supported field kind, units in the names.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -97,6 +97,7 @@ fn opts(out: Option<&Path>, shard: Option<&str>, threads: Option<usize>) -> Swee
         out_csv: out.map(Path::to_path_buf),
         progress: false,
         threads,
+        cancel: None,
     }
 }
 
@@ -128,6 +129,48 @@ fn interrupted_run(points: &[(f64, f64)], out: &Path, fail_at: usize) -> usize {
     let rows = read(&journal(out)).lines().count() - 1;
     assert_eq!(rows, fail_at - 1);
     rows
+}
+
+#[test]
+fn regress_cancelled_sweep_stops_journals_what_finished_and_resumes_to_the_same_csv() {
+    let dir = TempDir::new("cancel");
+    let points = grid();
+    let (out, fresh) = (dir.path("cancelled.csv"), dir.path("fresh.csv"));
+    let cancel = Cancel::default();
+    let stop_after = 5;
+    let calls = AtomicUsize::new(0);
+    let o = SweepOptions {
+        cancel: Some(cancel.clone()),
+        ..opts(Some(&out), None, Some(1))
+    };
+    let err = run(&points, &o, |k, p| {
+        if calls.fetch_add(1, Ordering::SeqCst) + 1 == stop_after {
+            cancel.set();
+        }
+        solve(k, p)
+    })
+    .err()
+    .expect("a cancelled sweep is an error");
+    match err {
+        SweepError::Cancelled { done, total } => {
+            assert_eq!((done, total), (stop_after, points.len()));
+        }
+        other => panic!("expected Cancelled, got {other}"),
+    }
+    // No point is evaluated after the flag: one thread, the flag raised inside point 5.
+    assert_eq!(calls.load(Ordering::SeqCst), stop_after);
+    assert!(!out.exists(), "a cancelled run must not write the CSV");
+    assert_eq!(read(&journal(&out)).lines().count() - 1, stop_after);
+    // The rerun (no flag) evaluates only the rest and writes the uninterrupted CSV.
+    let rest = AtomicUsize::new(0);
+    run(&points, &opts(Some(&out), None, Some(1)), |k, p| {
+        rest.fetch_add(1, Ordering::SeqCst);
+        solve(k, p)
+    })
+    .expect("resumed run");
+    assert_eq!(rest.load(Ordering::SeqCst), points.len() - stop_after);
+    run(&points, &opts(Some(&fresh), None, Some(1)), solve).expect("fresh run");
+    assert_eq!(read(&out), read(&fresh));
 }
 
 #[test]

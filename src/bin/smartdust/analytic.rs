@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use smartdust::analytic::{self, AnalyticCase, PhysicalConstants};
-use smartdust::error::CaseError;
 use smartdust::report::analytic::AnalyticJson;
 
 use crate::common::{place_figures, print_json, Failure};
@@ -34,24 +33,6 @@ pub fn run(a: Args) -> Result<(), Failure> {
         r_star_re,
         json,
     } = a;
-    for (f, v) in [
-        ("--rp-re", rp_re),
-        ("--ra-re", ra_re),
-        ("--r-star-re", r_star_re),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CaseError::bounds(f, v, "> 0 and finite").into());
-        }
-    }
-    if rp_re <= 1.0 {
-        return Err(CaseError::bounds("--rp-re", rp_re, "> 1 (above the Earth's surface)").into());
-    }
-    if ra_re <= rp_re {
-        return Err(CaseError::bounds("--ra-re", ra_re, format!("> --rp-re = {rp_re}")).into());
-    }
-    if !(n.is_finite() && (1.0..=2.0).contains(&n)) {
-        return Err(CaseError::bounds("--n", n, "in [1, 2]").into());
-    }
     let case = AnalyticCase {
         rp_re,
         ra_re,
@@ -59,6 +40,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
         r_star_re,
         ..AnalyticCase::default()
     };
+    case.validate()?;
     let rep = analytic::report(&PhysicalConstants::default(), &case)
         .map_err(|e| Failure::new(2, e.to_string()))?;
     if let Some(p) = &png {

@@ -55,6 +55,15 @@ impl From<smartdust::sweep::SweepError> for Failure {
     }
 }
 
+impl From<smartdust::region::SweepFailure> for Failure {
+    fn from(e: smartdust::region::SweepFailure) -> Self {
+        match e {
+            smartdust::region::SweepFailure::Solve(e) => e.into(),
+            smartdust::region::SweepFailure::Sweep(e) => e.into(),
+        }
+    }
+}
+
 impl From<smartdust::plot::PlotError> for Failure {
     fn from(e: smartdust::plot::PlotError) -> Self {
         Failure::new(5, e.to_string())

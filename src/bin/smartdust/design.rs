@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use smartdust::case::Case;
-use smartdust::design::{self, DesignQuery, LUNAR_DISTANCE_RE};
+use smartdust::design::{self, DesignQuery};
 use smartdust::error::CaseError;
 use smartdust::report::design::DesignReport;
 
@@ -42,8 +42,8 @@ pub fn run(a: Args) -> Result<(), Failure> {
         json,
     } = a;
     let range = match ra_re_range.as_deref() {
-        None => [rp_re * 1.05, LUNAR_DISTANCE_RE],
-        Some([lo, hi]) => [*lo, *hi],
+        None => None,
+        Some([lo, hi]) => Some([*lo, *hi]),
         Some(other) => {
             return Err(CaseError::invalid(
                 "--ra-re-range",
@@ -54,18 +54,10 @@ pub fn run(a: Args) -> Result<(), Failure> {
     };
     let base = match &case {
         Some(p) => Case::from_path(p)?,
-        None => Case::from_toml_str(
-            "[orbit]\nrp_re = 11.0\nra_re = 23.0\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n",
-            "built-in defaults",
-        )?,
+        None => design::default_base_case()?,
     };
-    let q = DesignQuery {
-        n,
-        a_pmin_mm_s2,
-        rp_re,
-        ra_re_range: range,
-        r_star_re,
-    };
+    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, range, r_star_re);
+    let range = q.ra_re_range;
     design::validate(&q)?;
     let start = Instant::now();
     let d = design::design(&base, &q)?;

@@ -3,12 +3,11 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use smartdust::case::{Case, IntegratorKind, ThrustKind};
+use smartdust::case::{Case, IntegratorKind};
 use smartdust::error::CaseError;
-use smartdust::propagate::{self, Flight, Scaled, SwitchingLaw};
+use smartdust::propagate::{self, Flight, SwitchingLaw};
 use smartdust::report::arcs_deg;
 use smartdust::report::propagate::PropagateReport;
-use smartdust::thrust::Spsd;
 
 use crate::common::{parse_f64, print_json, Failure};
 
@@ -32,13 +31,6 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = Case::from_path(&a.case)?;
-    if case.model == ThrustKind::SteeredSail {
-        return Err(CaseError::invalid(
-            "thrust.model",
-            "propagate flies switching laws; a steered_sail has a cone-angle law (use solve or plot)",
-        )
-        .into());
-    }
     let switches_deg = a
         .switches_deg
         .iter()
@@ -58,14 +50,8 @@ pub fn run(a: Args) -> Result<(), Failure> {
         Some(s) => IntegratorKind::parse(&s, "--integrator")?,
         None => case.solver.integrator,
     };
-    let a_pmin_mm_s2 = case.a_pmin_mm_s2()?;
-    let scaled = Scaled::from_case(&case);
-    let spsd = Spsd {
-        n: case.thrust.n,
-        a_pmin: scaled.units.accel_from_mm_s2(a_pmin_mm_s2),
-    };
     let start = Instant::now();
-    let flight = propagate::fly_with(kind, &case.solver, &scaled, spsd, &law)?;
+    let (a_pmin_mm_s2, flight) = propagate::fly_case(&case, &law, kind)?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if a.json {
         print_json(&PropagateReport::new(

@@ -1,12 +1,10 @@
 //! `smartdust region`: the admissible region S, and the on-time map inside it.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use smartdust::case::Case;
-use smartdust::propagate::Scaled;
-use smartdust::region::{self, OnTimeRow, RegionRow, RegionSetup};
-use smartdust::report::region::{RegionReport, SweepStatsReport};
+use smartdust::region::{self, OnTimeRow, RegionRow, SweepSpec};
+use smartdust::report::region::RegionReport;
 use smartdust::sweep::{self, Shard, SweepOptions};
 
 use crate::common::{place_figures, print_json, Failure};
@@ -52,12 +50,6 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = Case::from_path(&a.case)?;
-    let ns = region::n_grid(a.n_min, a.n_max, a.points)?;
-    let cells = if a.on_time_map {
-        region::on_time_grid(a.n_min, a.n_max, a.map_points)?
-    } else {
-        Vec::new()
-    };
     let shard: Option<Shard> = match &a.shard {
         Some(s) => Some(
             s.parse()
@@ -65,68 +57,40 @@ pub fn run(a: Args) -> Result<(), Failure> {
         ),
         None => None,
     };
-    if let Some(0) = a.threads {
-        return Err(smartdust::error::CaseError::bounds("--threads", 0.0, ">= 1").into());
-    }
-    let start = Instant::now();
-    let setup = RegionSetup::new(&case)?;
+    let spec = SweepSpec {
+        n_min: a.n_min,
+        n_max: a.n_max,
+        points: a.points,
+        map_points: a.on_time_map.then_some(a.map_points),
+    };
     let opts = |csv: &Option<PathBuf>| SweepOptions {
         shard,
         out_csv: csv.clone(),
         progress: !a.quiet,
         threads: a.threads,
+        cancel: None,
     };
-    let rows = sweep::run(&ns, &opts(&a.csv), |_, &n| {
-        setup
-            .boundary_row(n)
-            .unwrap_or_else(|_| RegionRow::failed(n))
-    })?;
-    let map = if a.on_time_map {
-        // One continuation chain per n, downward in a_pmin (see region.rs).
-        sweep::run_chains(
-            &cells,
-            a.map_points,
-            &opts(&a.map_csv),
-            |_, &(n, f), prev| {
-                setup
-                    .on_time_cell(n, f, prev)
-                    .unwrap_or_else(|_| OnTimeRow::failed(n, f))
-            },
-        )?
-    } else {
-        Vec::new()
-    };
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let units = Scaled::from_case(&case).units;
-    let a_star_mm = units.accel_to_mm_s2(setup.a_star);
-    let all_converged = rows.iter().all(|(_, r)| r.min_converged && r.max_converged)
-        && map.iter().all(|(_, c)| c.converged);
+    let s = region::sweep(&case, &spec, &opts(&a.csv), &opts(&a.map_csv))?;
     if let Some(png) = &a.png {
         if shard.is_some() {
             eprintln!("note: --png skipped for a shard (plot the merged CSV's sweep unsharded)");
         } else {
-            draw(&case, png, &rows, &map, a.on_time_map)?;
+            draw(&case, png, &s.rows, &s.map, a.on_time_map)?;
         }
     }
     if a.json {
-        let stats = SweepStatsReport {
-            solves: 2 * rows.len() + map.len() + 2,
-            rhs_evals: rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
-                + map.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
-            wall_ms,
-        };
-        print_json(&RegionReport::new(
-            &case,
-            a_star_mm,
-            a.shard.clone(),
-            &rows,
-            &map,
-            stats,
-        ))?;
+        print_json(&RegionReport::from_sweep(&case, &s, a.shard.clone()))?;
     } else {
-        print_table(&case, a_star_mm, &rows, &map, a.on_time_map, wall_ms);
+        print_table(
+            &case,
+            s.a_star_mm_s2,
+            &s.rows,
+            &s.map,
+            a.on_time_map,
+            s.wall_ms,
+        );
     }
-    if all_converged {
+    if s.all_converged() {
         Ok(())
     } else {
         Err(Failure::reported(

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use smartdust::case::{Case, IntegratorKind, ThrustKind};
 use smartdust::propagate::Scaled;
 use smartdust::report::arcs_deg;
-use smartdust::report::solve::{a_c_mm_s2, SolveReport, SteeredSolveReport};
+use smartdust::report::solve::{a_c_mm_s2, SolveReport, SteeredSolveReport, STEERED_ALPHA_SAMPLES};
 use smartdust::shoot::steered::SteeredSolution;
 use smartdust::shoot::{self, Solution, SolveOptions, Status};
 
@@ -30,7 +30,8 @@ pub fn run(a: Args) -> Result<(), Failure> {
     }
     let opts = SolveOptions::from_settings(&case.solver);
     let status = if case.model == ThrustKind::SteeredSail {
-        let s = shoot::steered::solve_min_ac(&Scaled::from_case(&case), &opts, 73)?;
+        let s =
+            shoot::steered::solve_min_ac(&Scaled::from_case(&case), &opts, STEERED_ALPHA_SAMPLES)?;
         if a.json {
             print_json(&SteeredSolveReport::new(&case, &opts, &s))?;
         } else {
