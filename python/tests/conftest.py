@@ -1,0 +1,56 @@
+"""Shared fixtures: the repository's shipped cases and the built ``smartdust`` CLI, whose
+``--json`` output every Python result is checked against."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Tuple
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+CASES = ROOT / "cases"
+CLI = Path(os.environ.get("SMARTDUST_BIN", ROOT / "target" / "release" / "smartdust"))
+
+
+def run_cli(*args: str, cwd: Optional[Path] = None) -> Tuple[int, Dict[str, Any], str]:
+    """Runs the CLI; returns (exit code, the JSON object on stdout, stderr)."""
+    if not CLI.exists():
+        pytest.fail(f"{CLI} not built: run `cargo build --release` first (./test.sh does)")
+    p = subprocess.run(
+        [str(CLI), *args], capture_output=True, text=True, cwd=cwd or ROOT, timeout=600
+    )
+    out = json.loads(p.stdout) if p.stdout.strip().startswith("{") else {}
+    return p.returncode, out, p.stderr
+
+
+def cli_error_line(stderr: str) -> str:
+    """The CLI's one-line error message (after ``error: ``)."""
+    lines = [l for l in stderr.splitlines() if l.startswith("error: ")]
+    assert lines, f"no error line in {stderr!r}"
+    return lines[-1][len("error: ") :]
+
+
+def without_wall_time(d: Any) -> Any:
+    """A report with every ``wall_ms`` removed: the one field that differs between runs."""
+    if isinstance(d, dict):
+        return {k: without_wall_time(v) for k, v in d.items() if k != "wall_ms"}
+    if isinstance(d, list):
+        return [without_wall_time(v) for v in d]
+    return d
+
+
+def assert_same_report(py: Dict[str, Any], cli: Dict[str, Any]) -> None:
+    """Same keys and the same numbers to the last bit (NaN equal to NaN), wall time aside."""
+    a, b = without_wall_time(py), without_wall_time(cli)
+    # JSON has no NaN: the CLI prints null where the Rust value is NaN.
+    assert json.dumps(a, sort_keys=True, allow_nan=True).replace("NaN", "null") == json.dumps(
+        b, sort_keys=True
+    )
+
+
+def shipped_cases() -> List[Path]:
+    return sorted(CASES.glob("*.toml"))
