@@ -4,9 +4,17 @@
 //!
 //! `a*` does not depend on `n`, so it is computed once per orbit. Every point is an
 //! independent solve, so sweeps run in parallel, shard and resume (see [`crate::sweep`]).
-//! Boundary points are warm-started from one pilot solve at the case's `n`: for
-//! `τ ≡ const` the costates scale exactly as `1/n` (min a_pmin) or not at all (max a_pmin),
-//! which makes the pilot an excellent start for every `n`.
+//! Boundary points are warm-started from one pilot solve at the case's `n`, raised to
+//! [`PILOT_N_MIN`] = 1.2 when the case's `n` is below it: for `τ ≡ const` the costates
+//! scale exactly as `1/n` (min a_pmin) or not at all (max a_pmin), which makes the pilot
+//! an excellent start for every `n`. At `n = 1` τ has no effect and the min a_pmin solve
+//! returns the `τ ≡ 0` law (its costates are not the `τ ≡ 1` ones that scale), hence the
+//! floor.
+//!
+//! A point whose solve fails (an integrator failure, say) is kept as a row with the
+//! error's text, its kind and the work done before it ([`RegionRow::error`]); the sweep
+//! goes on. Sizes are bounded: at most [`MAX_POINTS`] values of `n` and a
+//! [`MAX_MAP_POINTS`]² on-time map.
 //!
 //! The on-time map is swept by continuation: one chain per `n`, from the top of
 //! `[a*/n, a*]` downward. Each cell is solved from the cold start, and, when that fails,
@@ -20,7 +28,14 @@
 
 use crate::analytic;
 use crate::case::{Case, ProblemKind};
-use crate::error::{CaseError, Error};
+use crate::error::{kind_of_exit_code, CaseError, Error};
+
+/// The pilot solve's `n` is `max(case n, PILOT_N_MIN)` (see the module doc).
+pub const PILOT_N_MIN: f64 = 1.2;
+/// Most values of `n` in one region sweep (`--points`): a step of 1e-3 on `[1, 2]`.
+pub const MAX_POINTS: usize = 1001;
+/// Most grid points per axis of the on-time map (`--map-points`): 101² = 10 201 solves.
+pub const MAX_MAP_POINTS: usize = 101;
 use crate::propagate::Scaled;
 use crate::shoot::{self, Fallback, Solution, SolveOptions, Status, WarmStart};
 
@@ -43,7 +58,14 @@ pub struct RegionRow {
     /// On-fraction of the optimal law at each boundary (1 and 0 when τ ≡ 1 / τ ≡ 0).
     pub min_on_fraction: f64,
     pub max_on_fraction: f64,
+    /// RHS evaluations of the solves that returned (a failed solve reports none).
     pub rhs_evals: usize,
+    /// TPBVP solves attempted for this row.
+    pub solves: usize,
+    /// `integrator_failure`, `bad_input` or `unexpected` when a solve failed (empty otherwise).
+    pub error_kind: Option<String>,
+    /// The failed solve's message, prefixed by which (`min a_pmin: …`).
+    pub error: Option<String>,
 }
 
 /// One cell of the on-time map inside `S`.
@@ -81,6 +103,12 @@ pub struct OnTimeRow {
     pub start: String,
     /// RHS evaluations of every attempt at this cell.
     pub rhs_evals: usize,
+    /// TPBVP solves attempted for this cell (cold and warm starts).
+    pub solves: usize,
+    /// `integrator_failure`, `bad_input` or `unexpected` when every attempt failed.
+    pub error_kind: Option<String>,
+    /// The last failed attempt's message.
+    pub error: Option<String>,
 }
 
 /// What a region sweep needs that does not change from point to point.
@@ -94,6 +122,9 @@ pub struct RegionSetup {
     pub pilot_min: WarmStart,
     pub pilot_max: WarmStart,
     pub pilot_n: f64,
+    /// Work of the two pilot solves.
+    pub pilot_rhs_evals: usize,
+    pub pilot_solves: usize,
     /// Analytic eq (39) for this orbit, mm/s².
     pub eq39_mm_s2: f64,
     /// Solve every boundary point from the cold start instead of the pilot's costates.
@@ -118,7 +149,10 @@ fn with_problem(case: &Case, kind: ProblemKind, n: f64) -> Case {
 fn require_converged(s: &Solution, what: &str) -> Result<(), Error> {
     match &s.status {
         Status::Converged => Ok(()),
-        Status::NotConverged(why) => Err(Error::Other(format!("pilot {what} solve: {why}"))),
+        Status::NotConverged(why) => Err(Error::NotConverged(crate::shoot::NotConverged {
+            reason: format!("pilot {what} solve: {why}"),
+            residual_norm: s.residual_norm,
+        })),
     }
 }
 
@@ -126,7 +160,7 @@ impl RegionSetup {
     /// Solves the pilot problems at the case's `n` and evaluates eq (39).
     pub fn new(case: &Case) -> Result<Self, Error> {
         let opts = SolveOptions::from_settings(&case.solver);
-        let n = case.thrust.n.max(1.2);
+        let n = case.thrust.n.max(PILOT_N_MIN);
         let pmin = shoot::solve_with(&with_problem(case, ProblemKind::MinAPmin, n), &opts)?;
         require_converged(&pmin, "min a_pmin")?;
         let mut o = opts.clone();
@@ -146,6 +180,8 @@ impl RegionSetup {
             pilot_min: pmin.warm_start(),
             pilot_max: pmax.warm_start(),
             pilot_n: n,
+            pilot_rhs_evals: pmin.stats.rhs_evals + pmax.stats.rhs_evals,
+            pilot_solves: 2,
             opts,
             eq39_mm_s2: eq39,
             cold: false,
@@ -176,23 +212,45 @@ impl RegionSetup {
             lambda0: self.pilot_min.lambda0.map(|l| l * scale),
             a_pmin: self.a_star / n,
         });
-        let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o)?;
+        let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o);
         o.warm_start = (!self.cold).then_some(self.pilot_max);
-        let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o)?;
-        Ok(RegionRow {
-            n,
-            a_pmin_min_mm_s2: smin.a_pmin_mm_s2,
-            a_pmin_max_mm_s2: smax.a_pmin_mm_s2,
-            a_pmin_min_eq41_mm_s2: self.eq39_mm_s2 / n,
-            a_pmin_max_eq39_mm_s2: self.eq39_mm_s2,
-            min_converged: smin.status == Status::Converged,
-            max_converged: smax.status == Status::Converged,
-            min_residual_norm: smin.residual_norm,
-            max_residual_norm: smax.residual_norm,
-            min_on_fraction: smin.law.law().on_fraction(),
-            max_on_fraction: smax.law.law().on_fraction(),
-            rhs_evals: smin.stats.rhs_evals + smax.stats.rhs_evals,
-        })
+        let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o);
+        let mut row = RegionRow::failed(n);
+        row.a_pmin_min_eq41_mm_s2 = self.eq39_mm_s2 / n;
+        row.a_pmin_max_eq39_mm_s2 = self.eq39_mm_s2;
+        row.solves = 2;
+        let mut errors = Vec::new();
+        match &smin {
+            Ok(s) => {
+                row.a_pmin_min_mm_s2 = s.a_pmin_mm_s2;
+                row.min_converged = s.status == Status::Converged;
+                row.min_residual_norm = s.residual_norm;
+                row.min_on_fraction = s.law.law().on_fraction();
+                row.rhs_evals += s.stats.rhs_evals;
+            }
+            Err(e) => errors.push(("min a_pmin", e)),
+        }
+        match &smax {
+            Ok(s) => {
+                row.a_pmin_max_mm_s2 = s.a_pmin_mm_s2;
+                row.max_converged = s.status == Status::Converged;
+                row.max_residual_norm = s.residual_norm;
+                row.max_on_fraction = s.law.law().on_fraction();
+                row.rhs_evals += s.stats.rhs_evals;
+            }
+            Err(e) => errors.push(("max a_pmin", e)),
+        }
+        if let Some((_, first)) = errors.first() {
+            row.error_kind = Some(kind_of_exit_code(first.exit_code()).to_string());
+            row.error = Some(
+                errors
+                    .iter()
+                    .map(|(which, e)| format!("{which}: {e}"))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            );
+        }
+        Ok(row)
     }
 
     /// Solves min on-time at `n` and `a_pmin = a*/n + frac·(a* − a*/n)`. `previous` are
@@ -251,9 +309,11 @@ impl RegionSetup {
             (Some(g), true) => &[(Some(g), "warm"), (None, "cold_after_warm")],
         };
         let mut rhs_evals = 0;
+        let mut solves = 0;
         let mut best: Option<(Result<Solution, Error>, &str)> = None;
         for &(warm, label) in order {
             let r = attempt(warm);
+            solves += 1;
             rhs_evals += evals(&r);
             let done = converged(&r);
             let better = match (&best, &r) {
@@ -280,7 +340,16 @@ impl RegionSetup {
                 let label = format!("{label}{how}");
                 (s, label)
             }
-            Some((Err(e), _)) => return Err(e),
+            Some((Err(e), _)) => {
+                // Every attempt failed outright: keep the error, its kind and the work.
+                let mut row = OnTimeRow::failed(n, frac);
+                row.a_pmin_mm_s2 = a;
+                row.rhs_evals = rhs_evals;
+                row.solves = solves;
+                row.error_kind = Some(kind_of_exit_code(e.exit_code()).to_string());
+                row.error = Some(e.to_string());
+                return Ok(row);
+            }
             None => return Err(Error::Other("no on-time solve attempted".into())),
         };
         let law = s.law.law();
@@ -309,6 +378,9 @@ impl RegionSetup {
             lambda0_t: s.lambda0[3],
             start,
             rhs_evals,
+            solves,
+            error_kind: None,
+            error: None,
         })
     }
 }
@@ -330,6 +402,13 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
             "--n-max",
             n_max,
             format!(">= --n-min = {n_min}"),
+        ));
+    }
+    if points > MAX_POINTS {
+        return Err(CaseError::bounds(
+            "--points",
+            points as f64,
+            format!("<= {MAX_POINTS}"),
         ));
     }
     if points == 0 || (points == 1 && n_max > n_min) {
@@ -354,8 +433,12 @@ pub fn n_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<f64>, CaseErr
 /// descending, for [`crate::sweep::run_chains`]), `(n, fraction)` cells with `n` on `[max(n_min, 1.05), n_max]`
 /// (at `n = 1` the interval collapses) and fractions `0.025 … 0.975` of `[a*/n, a*]`.
 pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f64)>, CaseError> {
-    if points < 2 {
-        return Err(CaseError::bounds("--map-points", points as f64, ">= 2"));
+    if !(2..=MAX_MAP_POINTS).contains(&points) {
+        return Err(CaseError::bounds(
+            "--map-points",
+            points as f64,
+            format!("in [2, {MAX_MAP_POINTS}]"),
+        ));
     }
     let ns = n_grid(n_min.max(1.05), n_max.max(1.05), points)?;
     let mut cells = Vec::with_capacity(points * points);
@@ -368,7 +451,7 @@ pub fn on_time_grid(n_min: f64, n_max: f64, points: usize) -> Result<Vec<(f64, f
 }
 
 impl RegionRow {
-    /// A row for an `n` whose solves failed outright (integration error).
+    /// A row for an `n` with nothing solved yet (no values, no work, no error).
     pub fn failed(n: f64) -> Self {
         Self {
             n,
@@ -383,12 +466,40 @@ impl RegionRow {
             min_on_fraction: f64::NAN,
             max_on_fraction: f64::NAN,
             rhs_evals: 0,
+            solves: 0,
+            error_kind: None,
+            error: None,
         }
     }
 }
 
+impl RegionRow {
+    /// A row for an `n` that could not be evaluated at all, keeping the error and its kind.
+    pub fn from_error(n: f64, e: &Error) -> Self {
+        Self {
+            error_kind: Some(kind_of_exit_code(e.exit_code()).to_string()),
+            error: Some(e.to_string()),
+            ..Self::failed(n)
+        }
+    }
+
+    /// Both boundary solves converged and none failed.
+    pub fn converged(&self) -> bool {
+        self.min_converged && self.max_converged && self.error.is_none()
+    }
+}
+
 impl OnTimeRow {
-    /// A cell whose solve failed outright (integration error).
+    /// A cell that could not be evaluated at all, keeping the error and its kind.
+    pub fn from_error(n: f64, frac: f64, e: &Error) -> Self {
+        Self {
+            error_kind: Some(kind_of_exit_code(e.exit_code()).to_string()),
+            error: Some(e.to_string()),
+            ..Self::failed(n, frac)
+        }
+    }
+
+    /// A cell with nothing solved yet (no values, no work, no error).
     pub fn failed(n: f64, frac: f64) -> Self {
         Self {
             n,
@@ -406,6 +517,9 @@ impl OnTimeRow {
             lambda0_t: f64::NAN,
             start: String::new(),
             rhs_evals: 0,
+            solves: 0,
+            error_kind: None,
+            error: None,
         }
     }
 
@@ -419,6 +533,9 @@ impl OnTimeRow {
         ]
     }
 }
+
+/// Most worker threads a region sweep accepts (`--threads`).
+pub const MAX_THREADS: usize = 256;
 
 /// What a region sweep is asked for (the `region` command's grid options).
 #[derive(Debug, Clone, PartialEq)]
@@ -448,21 +565,80 @@ impl Default for SweepSpec {
 pub struct RegionSweep {
     /// `a*` in mm/s² (it does not depend on `n`).
     pub a_star_mm_s2: f64,
+    /// The `n` of the pilot solves that warm-start every point.
+    pub pilot_n: f64,
     pub rows: Vec<(usize, RegionRow)>,
     pub map: Vec<(usize, OnTimeRow)>,
-    /// TPBVP solves run, including the two pilots.
+    /// TPBVP solves run, the pilots included.
     pub solves: usize,
+    /// Right-hand-side evaluations, the pilots included.
     pub rhs_evals: usize,
     pub wall_ms: f64,
 }
 
+/// The first point of a sweep that could not be evaluated, and how many could not.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPointFailure {
+    /// Points (boundary rows and map cells) that failed with an error.
+    pub count: usize,
+    /// `n` of the first.
+    pub n: f64,
+    /// Its error kind (`integrator_failure`, `bad_input`, …).
+    pub kind: String,
+    pub error: String,
+}
+
+impl SweepPointFailure {
+    /// The exit code it calls for: 4 for an integrator failure, 2 for bad input, else 1.
+    pub fn exit_code(&self) -> u8 {
+        match self.kind.as_str() {
+            "integrator_failure" => 4,
+            "bad_input" => 2,
+            _ => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for SweepPointFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} region point(s) failed ({}), first at n = {}: {}",
+            self.count, self.kind, self.n, self.error
+        )
+    }
+}
+
 impl RegionSweep {
-    /// Every boundary point and map cell converged.
+    /// Every boundary point and map cell converged (and none failed).
     pub fn all_converged(&self) -> bool {
-        self.rows
+        self.rows.iter().all(|(_, r)| r.converged()) && self.map.iter().all(|(_, c)| c.converged)
+    }
+
+    /// The first boundary row, else map cell, that failed with an error.
+    pub fn first_failure(&self) -> Option<SweepPointFailure> {
+        let failed: Vec<(f64, &str, &str)> = self
+            .rows
             .iter()
-            .all(|(_, r)| r.min_converged && r.max_converged)
-            && self.map.iter().all(|(_, c)| c.converged)
+            .filter_map(|(_, r)| {
+                r.error_kind
+                    .as_deref()
+                    .zip(r.error.as_deref())
+                    .map(|(k, e)| (r.n, k, e))
+            })
+            .chain(self.map.iter().filter_map(|(_, c)| {
+                c.error_kind
+                    .as_deref()
+                    .zip(c.error.as_deref())
+                    .map(|(k, e)| (c.n, k, e))
+            }))
+            .collect();
+        failed.first().map(|&(n, kind, error)| SweepPointFailure {
+            count: failed.len(),
+            n,
+            kind: kind.to_string(),
+            error: error.to_string(),
+        })
     }
 }
 
@@ -483,16 +659,36 @@ impl From<CaseError> for SweepFailure {
     }
 }
 
+impl From<serde_json::Error> for SweepFailure {
+    fn from(e: serde_json::Error) -> Self {
+        SweepFailure::Solve(Error::Other(format!("could not describe the case: {e}")))
+    }
+}
+
+/// Whether two output paths name the same file (as given, or once made absolute).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    let abs = |p: &std::path::Path| {
+        let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        match (p.parent(), p.file_name()) {
+            (Some(d), Some(f)) => d.canonicalize().map(|d| d.join(f)).unwrap_or(p.clone()),
+            _ => p,
+        }
+    };
+    a == b || abs(a) == abs(b)
+}
+
 /// The region `S` of `case` and, with [`SweepSpec::map_points`], the on-time map inside
 /// it: the boundary TPBVPs at each `n` (in parallel, warm-started from the pilot solves
 /// of [`RegionSetup::new`]) and the map's continuation chains (one per `n`, downward in
 /// `a_pmin`). `boundary` and `map` say how each sweep runs (threads, shard, resumable CSV,
-/// progress bar, cancellation); a point whose solves fail outright is a row with
-/// `converged = false`, not an error.
+/// progress bar, cancellation); their `description` is set here from the case and the
+/// grid, so that a resumed CSV written for another sweep is refused. A point whose solves
+/// fail outright is a row carrying its error ([`RegionSweep::first_failure`]), not an error.
 ///
 /// # Errors
-/// [`SweepFailure::Solve`] for a bad grid or `threads = 0` (naming the flag) or a failed
-/// pilot solve; [`SweepFailure::Sweep`] for shard, file or cancellation errors.
+/// [`SweepFailure::Solve`] for a bad grid, `threads` outside `[1, MAX_THREADS]` or one CSV
+/// given for both tables (naming the flag) or a failed pilot solve; [`SweepFailure::Sweep`]
+/// for shard, file or cancellation errors.
 pub fn sweep(
     case: &Case,
     spec: &SweepSpec,
@@ -506,31 +702,77 @@ pub fn sweep(
         None => Vec::new(),
     };
     for o in [boundary, map] {
-        if o.threads == Some(0) {
-            return Err(CaseError::bounds("--threads", 0.0, ">= 1").into());
+        if let Some(t) = o.threads {
+            if !(1..=MAX_THREADS).contains(&t) {
+                return Err(CaseError::bounds(
+                    "--threads",
+                    t as f64,
+                    format!("in [1, {MAX_THREADS}]"),
+                )
+                .into());
+            }
+        }
+    }
+    if let (Some(c), Some(m), Some(_)) = (&boundary.out_csv, &map.out_csv, spec.map_points) {
+        if same_file(c, m) {
+            return Err(CaseError::invalid(
+                "--map-csv",
+                format!(
+                    "{} is also the --csv file: the two tables need two files",
+                    m.display()
+                ),
+            )
+            .into());
         }
     }
     let start = std::time::Instant::now();
     let setup = RegionSetup::new(case)?;
-    let rows = sweep::run(&ns, boundary, |_, &n| {
+    // Everything that defines the sweep besides its points: a resumed CSV or journal
+    // written for another case, dynamics or n range is refused, not reused.
+    let case_json = serde_json::to_string(case)?;
+    let described = |o: &sweep::SweepOptions, what: String| sweep::SweepOptions {
+        description: format!("{what}; case {case_json}"),
+        ..o.clone()
+    };
+    let boundary = described(
+        boundary,
+        format!(
+            "region boundary: n_min {}, n_max {}, points {}",
+            spec.n_min, spec.n_max, spec.points
+        ),
+    );
+    let rows = sweep::run(&ns, &boundary, |_, &n| {
         setup
             .boundary_row(n)
-            .unwrap_or_else(|_| RegionRow::failed(n))
+            .unwrap_or_else(|e| RegionRow::from_error(n, &e))
     })?;
     let map_rows = match spec.map_points {
-        Some(m) => sweep::run_chains(&cells, m, map, |_, &(n, f), prev| {
-            setup
-                .on_time_cell(n, f, prev)
-                .unwrap_or_else(|_| OnTimeRow::failed(n, f))
-        })?,
+        Some(m) => {
+            let map = described(
+                map,
+                format!(
+                    "on-time map: n_min {}, n_max {}, map_points {m}",
+                    spec.n_min, spec.n_max
+                ),
+            );
+            sweep::run_chains(&cells, m, &map, |_, &(n, f), prev| {
+                setup
+                    .on_time_cell(n, f, prev)
+                    .unwrap_or_else(|e| OnTimeRow::from_error(n, f, &e))
+            })?
+        }
         None => Vec::new(),
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let units = Scaled::from_case(case).units;
     Ok(RegionSweep {
         a_star_mm_s2: units.accel_to_mm_s2(setup.a_star),
-        solves: 2 * rows.len() + map_rows.len() + 2,
-        rhs_evals: rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
+        pilot_n: setup.pilot_n,
+        solves: setup.pilot_solves
+            + rows.iter().map(|(_, r)| r.solves).sum::<usize>()
+            + map_rows.iter().map(|(_, c)| c.solves).sum::<usize>(),
+        rhs_evals: setup.pilot_rhs_evals
+            + rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
             + map_rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
         rows,
         map: map_rows,

@@ -26,7 +26,9 @@
 //! back, as DE and `ode113` do).
 
 use super::dense::DenseOutput;
-use super::events::{crossing, extremum_candidates, locate_root, mask_width, EVENT_SUBINTERVALS};
+use super::events::{
+    crossing, extremum_candidates, locate_root, mask_width, order_samples, EVENT_SUBINTERVALS,
+};
 use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
 
 /// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
@@ -84,11 +86,13 @@ pub enum Termination {
 /// counts and the reason it ended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// Initial point.
+    /// Initial time.
     pub t0: f64,
+    /// Initial state.
     pub y0: Vec<f64>,
-    /// Final point: `t_end`, or the root of a stopping event.
+    /// Final time: `t_end`, or the root of a stopping event.
     pub t_final: f64,
+    /// Final state (the state the stepper accepted at `t_end`, or the state at the root).
     pub y_final: Vec<f64>,
     /// One polynomial piece per accepted step (see [`DenseOutput`]).
     pub dense: DenseOutput,
@@ -492,15 +496,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                 }
             }
         }
-        let forward = h >= 0.0;
-        self.sample_t.sort_by(|x, y| {
-            if forward {
-                x.total_cmp(y)
-            } else {
-                y.total_cmp(x)
-            }
-        });
-        self.sample_t.dedup();
+        order_samples(&mut self.sample_t, h >= 0.0);
     }
 
     /// Event detection on the last accepted step; returns the first root the handler did

@@ -14,6 +14,8 @@
 //!   clustering of local optima);
 //! * [`blending`]: 003's AⁿD blended primer and its piecewise a/e alternation;
 //! * [`sep`]: 003's solar-electric thrust and mass flow (eqs 18–20);
+//! * [`sail_planar`]: the planar steered sail's signed cone angle and the optimal `α` of
+//!   its Hamiltonian (seed 002 geometry; used by `shoot::steered`);
 //! * [`names`]: the `[control]` names of a case (`attitude`, `primer`, `drag_regime`).
 
 pub mod blending;
@@ -23,6 +25,7 @@ pub mod full_optimum;
 pub mod names;
 pub mod point;
 pub mod primers;
+pub mod sail_planar;
 pub mod sep;
 pub(crate) mod v3;
 

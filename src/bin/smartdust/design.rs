@@ -56,14 +56,23 @@ pub fn run(a: Args) -> Result<(), Failure> {
         Some(p) => Case::from_path(p)?,
         None => design::default_base_case()?,
     };
-    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, range, r_star_re);
+    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, range, r_star_re)?;
     let range = q.ra_re_range;
     design::validate(&q)?;
     let start = Instant::now();
     let d = design::design(&base, &q)?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let failed = d.failure_exit_code().map(|code| {
+        let why = [&d.lower, &d.upper]
+            .iter()
+            .find(|e| e.error_kind.is_some())
+            .and_then(|e| e.reason.clone())
+            .unwrap_or_default();
+        Failure::reported(code, format!("design incomplete: {why}"))
+    });
     if json {
-        return print_json(&DesignReport::new(base.dynamics.name(), &d, wall_ms));
+        print_json(&DesignReport::new(base.dynamics.name(), &d, wall_ms))?;
+        return failed.map_or(Ok(()), Err);
     }
     println!(
         "smartdust design — n = {n}, a_pmin = {a_pmin_mm_s2} mm/s², r_p = {rp_re} R⊕, r_a searched in [{:.3}, {:.3}] R⊕ ({} dynamics)",
@@ -83,5 +92,5 @@ pub fn run(a: Args) -> Result<(), Failure> {
         }
     }
     println!("  wall time {wall_ms:.1} ms");
-    Ok(())
+    failed.map_or(Ok(()), Err)
 }

@@ -17,7 +17,7 @@ pub struct Args {
     n_min: f64,
     #[arg(long, default_value_t = 2.0)]
     n_max: f64,
-    /// Number of n values.
+    /// Number of n values (at most 1001).
     #[arg(long, default_value_t = 51)]
     points: usize,
     /// Region figure (Fig 6); a* /n figure (Fig 5) and the on-time map are written beside it.
@@ -29,16 +29,16 @@ pub struct Args {
     /// Also solve min on-time on a grid inside S and colour S by the on-time fraction.
     #[arg(long)]
     on_time_map: bool,
-    /// Grid size per axis of the on-time map.
+    /// Grid size per axis of the on-time map (2 to 101).
     #[arg(long, default_value_t = 21)]
     map_points: usize,
     /// On-time map cells as CSV (resumable).
-    #[arg(long)]
+    #[arg(long, requires = "on_time_map")]
     map_csv: Option<PathBuf>,
     /// Evaluate only shard i of N (0 ≤ i < N); join shard CSVs with `smartdust merge`.
     #[arg(long)]
     shard: Option<String>,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 256).
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar on stderr.
@@ -50,6 +50,12 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = Case::from_path(&a.case)?;
+    // The grids are checked before the shard, as the command always has (region::sweep
+    // checks them again).
+    region::n_grid(a.n_min, a.n_max, a.points)?;
+    if a.on_time_map {
+        region::on_time_grid(a.n_min, a.n_max, a.map_points)?;
+    }
     let shard: Option<Shard> = match &a.shard {
         Some(s) => Some(
             s.parse()
@@ -68,7 +74,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
         out_csv: csv.clone(),
         progress: !a.quiet,
         threads: a.threads,
-        cancel: None,
+        ..SweepOptions::default()
     };
     let s = region::sweep(&case, &spec, &opts(&a.csv), &opts(&a.map_csv))?;
     if let Some(png) = &a.png {
@@ -89,6 +95,9 @@ pub fn run(a: Args) -> Result<(), Failure> {
             a.on_time_map,
             s.wall_ms,
         );
+    }
+    if let Some(f) = s.first_failure() {
+        return Err(Failure::reported(f.exit_code(), f.to_string()));
     }
     if s.all_converged() {
         Ok(())
@@ -170,7 +179,7 @@ fn print_table(
             r.a_pmin_min_eq41_mm_s2,
             r.a_pmin_max_mm_s2,
             r.a_pmin_max_eq39_mm_s2,
-            r.min_converged && r.max_converged
+            r.converged()
         );
     }
     if on_time_map {
