@@ -82,6 +82,14 @@ impl Design {
             None
         }
     }
+
+    /// Why the first failed end failed (see [`Design::failure_exit_code`]).
+    pub fn failure_reason(&self) -> Option<String> {
+        [&self.lower, &self.upper]
+            .iter()
+            .find(|e| e.error_kind.is_some())
+            .map(|e| e.reason.clone().unwrap_or_default())
+    }
 }
 
 impl DesignQuery {

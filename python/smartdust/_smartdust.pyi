@@ -238,6 +238,7 @@ def design(
     ra_re_range: Optional[Tuple[float, float]] = None,
     r_star_re: float = 15.0,
     case: Optional[Case] = None,
+    check: bool = True,
 ) -> Design: ...
 def region(
     case: Case,

@@ -10,10 +10,11 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use smartdust::analytic::{self, AnalyticCase, AnalyticReport, PhysicalConstants};
+use smartdust::analytic::{self, AnalyticCase, AnalyticReport};
+use smartdust::case::Constants;
 use smartdust::design::{self, DesignQuery};
 use smartdust::propagate::{self, SwitchingLaw};
-use smartdust::region::{self, SweepFailure, SweepSpec};
+use smartdust::region::{self, SweepSpec};
 use smartdust::report::analytic::AnalyticJson;
 use smartdust::report::design::DesignReport;
 use smartdust::report::propagate::PropagateReport;
@@ -174,10 +175,7 @@ pub fn py_analytic(
         ..AnalyticCase::default()
     };
     case.validate().py_err(py)?;
-    let rep = detached(py, |_| {
-        analytic::report(&PhysicalConstants::default(), &case)
-    })?
-    .map_err(|e| {
+    let rep = detached(py, |_| analytic::report(&Constants::default(), &case))?.map_err(|e| {
         Failure::BadInput {
             message: e.to_string(),
             field: None,
@@ -319,8 +317,13 @@ pub struct PyDesign {
 /// root finding on solved TPBVPs. ``ra_re_range`` (default ``1.05 rp_re`` to lunar
 /// distance) bounds the search; ``case`` supplies constants, dynamics and tolerances
 /// (its orbit is ignored; default: a case file's defaults).
+///
+/// An end that lies outside the range is ``None`` with its reason; an end whose
+/// computation failed raises :class:`NotConverged` (its ``solution`` is the Design) or
+/// :class:`IntegratorFailure`, as the command's exit codes 3 and 4, unless ``check=False``.
 #[pyfunction]
-#[pyo3(name = "design", signature = (*, n, a_pmin_mm_s2, rp_re, ra_re_range = None, r_star_re = 15.0, case = None))]
+#[pyo3(name = "design", signature = (*, n, a_pmin_mm_s2, rp_re, ra_re_range = None, r_star_re = 15.0, case = None, check = true))]
+#[allow(clippy::too_many_arguments)]
 pub fn py_design(
     py: Python<'_>,
     n: f64,
@@ -329,21 +332,34 @@ pub fn py_design(
     ra_re_range: Option<[f64; 2]>,
     r_star_re: f64,
     case: Option<&PyCase>,
-) -> PyResult<PyDesign> {
+    check: bool,
+) -> PyResult<Py<PyAny>> {
     let base = match case {
         Some(c) => c.case.clone(),
         None => design::default_base_case().py_err(py)?,
     };
-    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, ra_re_range, r_star_re);
+    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, ra_re_range, r_star_re).py_err(py)?;
     design::validate(&q).py_err(py)?;
     let out = detached(py, |_| {
         let start = Instant::now();
         design::design(&base, &q).map(|d| (d, start.elapsed()))
     })?;
     let (d, wall) = out.py_err(py)?;
-    Ok(PyDesign {
-        report: DesignReport::new(base.dynamics.name(), &d, wall.as_secs_f64() * 1e3),
-    })
+    let code = d.failure_exit_code();
+    let why = d.failure_reason().unwrap_or_default();
+    let report = DesignReport::new(base.dynamics.name(), &d, wall.as_secs_f64() * 1e3);
+    let obj = Py::new(py, PyDesign { report })?.into_any();
+    let message = format!("design incomplete: {why}");
+    match (code, check) {
+        (Some(4), true) => Err(Failure::Integrator(message).into_pyerr(py, None)),
+        (Some(_), true) => Err(Failure::NotConverged {
+            message,
+            reason: why,
+            residual_norm: f64::NAN,
+        }
+        .into_pyerr(py, Some(obj))),
+        _ => Ok(obj),
+    }
 }
 
 #[pymethods]
@@ -470,16 +486,29 @@ pub fn py_region(
             progress,
             threads,
             cancel: Some(cancel.clone()),
+            ..SweepOptions::default()
         };
         region::sweep(&case, &spec, &opts(&csv), &opts(&map_csv))
     })?;
-    let s = result.map_err(|e| match e {
-        SweepFailure::Solve(e) => Failure::from(e).into_pyerr(py, None),
-        SweepFailure::Sweep(e) => Failure::from(e).into_pyerr(py, None),
-    })?;
+    let s = result.py_err(py)?;
     let report = RegionReport::from_sweep(&case, &s, shard_text);
     let converged = s.all_converged();
+    let failure = s.first_failure();
     let obj = Py::new(py, PyRegion { report, map_points })?.into_any();
+    // As the command's exit code: a point that failed outright first (4, 2 or 1 by its
+    // kind), then any point that did not converge (3).
+    if let (Some(f), true) = (failure, check) {
+        let message = f.to_string();
+        return Err(match f.exit_code() {
+            4 => Failure::Integrator(message),
+            2 => Failure::BadInput {
+                message,
+                field: None,
+            },
+            _ => Failure::Other(message),
+        }
+        .into_pyerr(py, None));
+    }
     if check && !converged {
         return Err(Failure::NotConverged {
             message: "some region points did not converge (see converged = false rows)".into(),

@@ -35,37 +35,52 @@ pub enum Failure {
 
 impl From<CaseError> for Failure {
     fn from(e: CaseError) -> Self {
-        let field = match &e {
-            CaseError::OutOfBounds { field, .. } | CaseError::Invalid { field, .. } => {
-                Some(field.clone())
-            }
-            CaseError::Io { .. } | CaseError::Parse { .. } => None,
-        };
         Failure::BadInput {
             message: one_line(&e.to_string()),
-            field,
+            field: e.field().map(str::to_string),
         }
     }
 }
 
 impl From<Error> for Failure {
+    /// By the CLI's exit code for the error, so that each Python exception stands for
+    /// one exit code.
     fn from(e: Error) -> Self {
+        let message = one_line(&e.to_string());
         match e {
             Error::Case(c) => c.into(),
-            Error::Ode(_) => Failure::Integrator(one_line(&e.to_string())),
-            Error::Other(_) => Failure::Other(one_line(&e.to_string())),
+            Error::NotConverged(n) => Failure::NotConverged {
+                message,
+                reason: n.reason,
+                residual_norm: n.residual_norm,
+            },
+            other => match other.exit_code() {
+                4 => Failure::Integrator(message),
+                _ => Failure::Other(message),
+            },
         }
     }
 }
 
 impl From<SweepError> for Failure {
+    /// Exit code 2 (a bad shard, files of another sweep) is `BadInput`, 5 `OutputError`.
     fn from(e: SweepError) -> Self {
-        match e {
-            SweepError::BadShard { .. } => Failure::BadInput {
-                message: one_line(&e.to_string()),
-                field: Some("shard".into()),
+        let message = one_line(&e.to_string());
+        match e.exit_code() {
+            2 => Failure::BadInput {
+                field: matches!(e, SweepError::BadShard { .. }).then(|| "shard".into()),
+                message,
             },
-            other => Failure::Output(one_line(&other.to_string())),
+            _ => Failure::Output(message),
+        }
+    }
+}
+
+impl From<smartdust::region::SweepFailure> for Failure {
+    fn from(e: smartdust::region::SweepFailure) -> Self {
+        match e {
+            smartdust::region::SweepFailure::Solve(e) => e.into(),
+            smartdust::region::SweepFailure::Sweep(e) => e.into(),
         }
     }
 }

@@ -39,7 +39,9 @@ def test_regress_region_equals_cli_json(case):
         assert v.shape == (11,), k
     assert b["index"].dtype == np.int64 and b["min_converged"].dtype == np.bool_
     assert list(b["a_pmin_min_mm_s2"]) == [row["a_pmin_min_mm_s2"] for row in cli["rows"]]
-    np.testing.assert_array_equal(b["n"], np.linspace(1.0, 2.0, 11))
+    assert list(b["n"]) == [row["n"] for row in cli["rows"]]
+    # The grid is evenly spaced on [n_min, n_max] (to rounding: the crate computes it).
+    np.testing.assert_allclose(b["n"], np.linspace(1.0, 2.0, 11), rtol=0, atol=1e-15)
     # mm/s²: a_max = a* at every n, a_min = a*/n (README: to 1e-9).
     np.testing.assert_allclose(b["a_pmin_max_mm_s2"], r.a_star_mm_s2, rtol=1e-9)
     np.testing.assert_allclose(b["a_pmin_min_mm_s2"], r.a_star_mm_s2 / b["n"], rtol=1e-9)

@@ -63,11 +63,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
     let d = design::design(&base, &q)?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let failed = d.failure_exit_code().map(|code| {
-        let why = [&d.lower, &d.upper]
-            .iter()
-            .find(|e| e.error_kind.is_some())
-            .and_then(|e| e.reason.clone())
-            .unwrap_or_default();
+        let why = d.failure_reason().unwrap_or_default();
         Failure::reported(code, format!("design incomplete: {why}"))
     });
     if json {
