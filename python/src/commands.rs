@@ -577,7 +577,7 @@ impl PyRegion {
     fn on_time_map<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let cells = &self.report.on_time_map;
         let m = self.map_points;
-        if cells.is_empty() || m == 0 || cells.len() % m != 0 {
+        if cells.is_empty() || m == 0 || !cells.len().is_multiple_of(m) {
             return Ok(None);
         }
         let shape = (cells.len() / m, m);
