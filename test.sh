@@ -12,8 +12,10 @@ export PIP_DISABLE_PIP_VERSION_CHECK=1
 
 echo "== cargo test --release"
 cargo test --release
-# The CLI the Python tests compare against (cargo test built it; a no-op then).
-cargo build --release --bin smartdust
+# The CLI the Python tests compare against: `cargo test` built it for the CLI tests
+# (a separate `cargo build` would compile the crate again without the dev-dependencies'
+# features).
+[ -x target/release/smartdust ] || cargo build --release --bin smartdust
 
 echo "== Python: virtual environment $VENV"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"

@@ -87,7 +87,9 @@ def sharded_region(out: Path, shards: int = 4) -> dict:
     ax.plot([case.n], [case.a_pmin_mm_s2], "r*", ms=12, label=case.name)
     ax.set_xlabel("n = a_pmax / a_pmin")
     ax.set_ylabel("a_pmin (mm/s²)")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(f"{case.name}'s orbit: region S and min on-time map ({shards} shards merged)")
+    # Lower left is empty (below a*/n), so the legend hides no map cell.
+    ax.legend(loc="lower left", fontsize=8)
     fig.tight_layout()
     path = out / "spsd1_region.png"
     fig.savefig(path, dpi=110)
