@@ -14,16 +14,17 @@ from conftest import assert_same_report, cli_error_line, run_cli, shipped_cases,
 @pytest.mark.parametrize("path", shipped_cases(), ids=lambda p: p.stem)
 def test_regress_solve_equals_cli_json(path):
     code, cli, err = run_cli("solve", str(path), "--json")
-    case = smartdust.load_case(path)
     if code == 2:
-        # SPSD2 / SPSD3: outside the admissible interval; same one-line message.
+        # SPSD2 / SPSD3: outside the admissible interval (raised by solve); the seed00*
+        # cases of `smartdust fly`: not a planar case (raised by load_case). The same
+        # one-line message either way.
         with pytest.raises(smartdust.BadInput) as e:
-            case.solve()
+            smartdust.load_case(path).solve()
         assert str(e.value) == cli_error_line(err)
-        assert e.value.field == cli["field"]
+        assert e.value.field == cli.get("field")
         return
     assert code == 0, err
-    sol = case.solve()
+    sol = smartdust.load_case(path).solve()
     assert_same_report(sol.to_dict(), cli)
     assert sol.status == cli["status"] == "converged"
     assert sol.converged
