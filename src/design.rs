@@ -82,6 +82,57 @@ impl Design {
             None
         }
     }
+
+    /// Why the first failed end failed (see [`Design::failure_exit_code`]).
+    pub fn failure_reason(&self) -> Option<String> {
+        [&self.lower, &self.upper]
+            .iter()
+            .find(|e| e.error_kind.is_some())
+            .map(|e| e.reason.clone().unwrap_or_default())
+    }
+}
+
+impl DesignQuery {
+    /// A query searching `ra_re_range`, by default from `1.05 r_p` to lunar distance.
+    /// Without a range, `r_p` must leave room for that default search (`--rp-re` named).
+    pub fn new(
+        n: f64,
+        a_pmin_mm_s2: f64,
+        rp_re: f64,
+        ra_re_range: Option<[f64; 2]>,
+        r_star_re: f64,
+    ) -> Result<Self, CaseError> {
+        let ra_re_range = match ra_re_range {
+            Some(r) => r,
+            None if rp_re.is_finite() && rp_re * 1.05 >= LUNAR_DISTANCE_RE => {
+                return Err(CaseError::bounds(
+                    "--rp-re",
+                    rp_re,
+                    format!(
+                        "< {:.4} for the default search 1.05·r_p to lunar distance ({LUNAR_DISTANCE_RE} R⊕); give --ra-re-range LO,HI to search elsewhere",
+                        LUNAR_DISTANCE_RE / 1.05
+                    ),
+                ))
+            }
+            None => [rp_re * 1.05, LUNAR_DISTANCE_RE],
+        };
+        Ok(Self {
+            n,
+            a_pmin_mm_s2,
+            rp_re,
+            ra_re_range,
+            r_star_re,
+        })
+    }
+}
+
+/// The case that supplies constants, dynamics and tolerances when the user gives none:
+/// the defaults of a case file (paper dynamics, rtol = atol = 1e-12, Adams).
+pub fn default_base_case() -> Result<Case, CaseError> {
+    Case::from_toml_str(
+        "[orbit]\nrp_re = 11.0\nra_re = 23.0\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n",
+        "built-in defaults",
+    )
 }
 
 /// Illinois stops when `|a*(r_a) − target| ≤ F_TOL_REL_EARLY · target`; the end is

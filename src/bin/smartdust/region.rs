@@ -1,32 +1,13 @@
 //! `smartdust region`: the admissible region S, and the on-time map inside it.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use smartdust::case::Case;
-use smartdust::propagate::Scaled;
-use smartdust::region::{self, OnTimeRow, RegionRow, RegionSetup};
-use smartdust::report::region::{RegionReport, SweepStatsReport};
+use smartdust::region::{self, OnTimeRow, RegionRow, SweepSpec};
+use smartdust::report::region::RegionReport;
 use smartdust::sweep::{self, Shard, SweepOptions};
 
-use smartdust::error::CaseError;
-
 use crate::common::{place_figures, print_json, Failure};
-
-/// Most worker threads `--threads` accepts.
-const MAX_THREADS: usize = 256;
-
-/// Whether two output paths name the same file (as given, or once made absolute).
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    let abs = |p: &std::path::Path| {
-        let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-        match (p.parent(), p.file_name()) {
-            (Some(d), Some(f)) => d.canonicalize().map(|d| d.join(f)).unwrap_or(p.clone()),
-            _ => p,
-        }
-    };
-    a == b || abs(a) == abs(b)
-}
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -69,12 +50,12 @@ pub struct Args {
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = Case::from_path(&a.case)?;
-    let ns = region::n_grid(a.n_min, a.n_max, a.points)?;
-    let cells = if a.on_time_map {
-        region::on_time_grid(a.n_min, a.n_max, a.map_points)?
-    } else {
-        Vec::new()
-    };
+    // The grids are checked before the shard, as the command always has (region::sweep
+    // checks them again).
+    region::n_grid(a.n_min, a.n_max, a.points)?;
+    if a.on_time_map {
+        region::on_time_grid(a.n_min, a.n_max, a.map_points)?;
+    }
     let shard: Option<Shard> = match &a.shard {
         Some(s) => Some(
             s.parse()
@@ -82,130 +63,43 @@ pub fn run(a: Args) -> Result<(), Failure> {
         ),
         None => None,
     };
-    if let Some(t) = a.threads {
-        if !(1..=MAX_THREADS).contains(&t) {
-            return Err(
-                CaseError::bounds("--threads", t as f64, format!("in [1, {MAX_THREADS}]")).into(),
-            );
-        }
-    }
-    if let (Some(c), Some(m)) = (&a.csv, &a.map_csv) {
-        if same_file(c, m) {
-            return Err(CaseError::invalid(
-                "--map-csv",
-                format!(
-                    "{} is also the --csv file: the two tables need two files",
-                    m.display()
-                ),
-            )
-            .into());
-        }
-    }
-    let start = Instant::now();
-    let setup = RegionSetup::new(&case)?;
-    // Everything that defines the sweep besides its points: a resumed CSV or journal
-    // written for another case, dynamics or n range is refused, not reused.
-    let case_json = serde_json::to_string(&case)?;
-    let opts = |csv: &Option<PathBuf>, what: String| SweepOptions {
+    let spec = SweepSpec {
+        n_min: a.n_min,
+        n_max: a.n_max,
+        points: a.points,
+        map_points: a.on_time_map.then_some(a.map_points),
+    };
+    let opts = |csv: &Option<PathBuf>| SweepOptions {
         shard,
         out_csv: csv.clone(),
         progress: !a.quiet,
         threads: a.threads,
-        description: format!("{what}; case {case_json}"),
+        ..SweepOptions::default()
     };
-    let boundary = format!(
-        "region boundary: n_min {}, n_max {}, points {}",
-        a.n_min, a.n_max, a.points
-    );
-    let map_what = format!(
-        "on-time map: n_min {}, n_max {}, map_points {}",
-        a.n_min, a.n_max, a.map_points
-    );
-    let rows = sweep::run(&ns, &opts(&a.csv, boundary), |_, &n| {
-        setup
-            .boundary_row(n)
-            .unwrap_or_else(|e| RegionRow::from_error(n, &e))
-    })?;
-    let map = if a.on_time_map {
-        // One continuation chain per n, downward in a_pmin (see region.rs).
-        sweep::run_chains(
-            &cells,
-            a.map_points,
-            &opts(&a.map_csv, map_what.clone()),
-            |_, &(n, f), prev| {
-                setup
-                    .on_time_cell(n, f, prev)
-                    .unwrap_or_else(|e| OnTimeRow::from_error(n, f, &e))
-            },
-        )?
-    } else {
-        Vec::new()
-    };
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let units = Scaled::from_case(&case).units;
-    let a_star_mm = units.accel_to_mm_s2(setup.a_star);
-    let all_converged =
-        rows.iter().all(|(_, r)| r.converged()) && map.iter().all(|(_, c)| c.converged);
-    // The first failed point's kind decides the exit code (integrator failure 4, …).
-    let failed = rows
-        .iter()
-        .filter_map(|(_, r)| {
-            r.error_kind
-                .as_deref()
-                .zip(r.error.as_deref())
-                .map(|e| (r.n, e))
-        })
-        .chain(map.iter().filter_map(|(_, c)| {
-            c.error_kind
-                .as_deref()
-                .zip(c.error.as_deref())
-                .map(|e| (c.n, e))
-        }))
-        .collect::<Vec<_>>();
+    let s = region::sweep(&case, &spec, &opts(&a.csv), &opts(&a.map_csv))?;
     if let Some(png) = &a.png {
         if shard.is_some() {
             eprintln!("note: --png skipped for a shard (plot the merged CSV's sweep unsharded)");
         } else {
-            draw(&case, png, &rows, &map, a.on_time_map)?;
+            draw(&case, png, &s.rows, &s.map, a.on_time_map)?;
         }
     }
     if a.json {
-        let stats = SweepStatsReport {
-            solves: setup.pilot_solves
-                + rows.iter().map(|(_, r)| r.solves).sum::<usize>()
-                + map.iter().map(|(_, c)| c.solves).sum::<usize>(),
-            rhs_evals: setup.pilot_rhs_evals
-                + rows.iter().map(|(_, r)| r.rhs_evals).sum::<usize>()
-                + map.iter().map(|(_, r)| r.rhs_evals).sum::<usize>(),
-            wall_ms,
-        };
-        print_json(&RegionReport::new(
-            &case,
-            a_star_mm,
-            setup.pilot_n,
-            a.shard.clone(),
-            &rows,
-            &map,
-            stats,
-        ))?;
+        print_json(&RegionReport::from_sweep(&case, &s, a.shard.clone()))?;
     } else {
-        print_table(&case, a_star_mm, &rows, &map, a.on_time_map, wall_ms);
+        print_table(
+            &case,
+            s.a_star_mm_s2,
+            &s.rows,
+            &s.map,
+            a.on_time_map,
+            s.wall_ms,
+        );
     }
-    if let Some(&(n, (kind, why))) = failed.first() {
-        let code = match kind {
-            "integrator_failure" => 4,
-            "bad_input" => 2,
-            _ => 1,
-        };
-        return Err(Failure::reported(
-            code,
-            format!(
-                "{} region point(s) failed ({kind}), first at n = {n}: {why}",
-                failed.len()
-            ),
-        ));
+    if let Some(f) = s.first_failure() {
+        return Err(Failure::reported(f.exit_code(), f.to_string()));
     }
-    if all_converged {
+    if s.all_converged() {
         Ok(())
     } else {
         Err(Failure::reported(
