@@ -58,9 +58,11 @@ fn regress_every_shipped_case_loads() {
     for entry in std::fs::read_dir("cases").unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {
-            // The 3D Earth-orbit cases of `smartdust fly` (seed00*.toml) have their own schema.
-            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
-            if name.is_some_and(|n| n.starts_with("seed00")) {
+            // The 3D Earth-orbit cases of `smartdust fly` (a top-level `epoch`) have their
+            // own schema.
+            let text = std::fs::read_to_string(&p).unwrap();
+            let table: toml::Table = toml::from_str(&text).unwrap();
+            if table.contains_key("epoch") {
                 smartdust::fly::FlyCase::from_path(&p)
                     .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             } else {
