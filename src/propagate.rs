@@ -79,6 +79,8 @@ pub struct StateSystem {
     pub om: f64,
     /// Current thrust magnitude in L/T².
     pub amag: f64,
+    /// Whether the extremum event of `ω − δ` is on (off when only the end state counts).
+    pub track_extrema: bool,
 }
 
 impl OdeSystem for StateSystem {
@@ -97,7 +99,7 @@ impl OdeSystem for StateSystem {
         dy.copy_from_slice(&f);
     }
     fn n_events(&self) -> usize {
-        1
+        usize::from(self.track_extrema)
     }
     fn event(&self, _i: usize, nu: f64, y: &[f64]) -> f64 {
         let f = rates(
@@ -140,10 +142,34 @@ pub fn fly<S: Stepper>(
     spsd: Spsd,
     law: &SwitchingLaw,
 ) -> Result<Flight, Error> {
+    fly_tracking(stepper, scaled, spsd, law, true)
+}
+
+/// The end of one revolution along `law`: `[a/a0, e, ω (rad), t (T)]` at `ν = 2π` and the
+/// integration work, without locating the extrema of `ω − δ` (cheaper than [`fly`] when
+/// only the end state counts, as in the secant iteration for `a*`).
+pub fn fly_end<S: Stepper>(
+    stepper: &mut S,
+    scaled: &Scaled,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+) -> Result<([f64; 4], Stats), Error> {
+    let f = fly_tracking(stepper, scaled, spsd, law, false)?;
+    Ok((f.x_f, f.stats))
+}
+
+fn fly_tracking<S: Stepper>(
+    stepper: &mut S,
+    scaled: &Scaled,
+    spsd: Spsd,
+    law: &SwitchingLaw,
+    track_extrema: bool,
+) -> Result<Flight, Error> {
     let mut sys = StateSystem {
         dynamics: scaled.dynamics,
         om: scaled.om,
         amag: spsd.magnitude(law.tau_after(0) as f64),
+        track_extrema,
     };
     let x0 = scaled.x0();
     stepper.restart(&sys, 0.0, &x0)?;

@@ -306,6 +306,14 @@ impl OdeSystem for PmpSystem {
         Some((self.switch_indicator(nu + d, &yp) - self.switch_indicator(nu - d, &ym)) / (2.0 * d))
     }
 
+    /// The switch indicator is a smooth function of the state and costates, so the steps
+    /// that resolve them resolve it too, and its rate is supplied: sampling the step ends
+    /// with the Hermite extremum check finds every switch (a pair inside one step as well)
+    /// at a quarter of the interpolations and indicator evaluations of four sub-intervals.
+    fn event_subintervals(&self) -> usize {
+        1
+    }
+
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {
             direction: Direction::Either,

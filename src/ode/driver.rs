@@ -8,8 +8,8 @@
 //! step at an event; after each accepted step `[t_a, t_b]` the driver
 //!
 //! 1. stores the step's dense output ([`Stepper::push_dense`]);
-//! 2. samples every event function `g_i` on it at `max(4, ⌈|t_b − t_a| / Δ_i⌉)` equal
-//!    sub-intervals, `Δ_i` = [`OdeSystem::event_max_check`] (Orekit's `maxCheckInterval`),
+//! 2. samples every event function `g_i` on it at `max(n, ⌈|t_b − t_a| / Δ_i⌉)` equal
+//!    sub-intervals, `n` = [`OdeSystem::event_subintervals`] (4 unless the system says), `Δ_i` = [`OdeSystem::event_max_check`] (Orekit's `maxCheckInterval`),
 //!    plus the interior extrema that a cubic Hermite model of `g_i` flags when the system
 //!    supplies [`OdeSystem::event_rate`];
 //! 3. locates each bracketed root by Illinois iteration on [`Stepper::state_in_step`] (the
@@ -26,9 +26,7 @@
 //! back, as DE and `ode113` do).
 
 use super::dense::DenseOutput;
-use super::events::{
-    crossing, extremum_candidates, locate_root, mask_width, order_samples, EVENT_SUBINTERVALS,
-};
+use super::events::{crossing, extremum_candidates, locate_root, mask_width, order_samples};
 use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
 
 /// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
@@ -199,6 +197,9 @@ impl<S: OdeSystem> OdeSystem for Shared<'_, S> {
     }
     fn event_max_check(&self, i: usize) -> f64 {
         self.0.event_max_check(i)
+    }
+    fn event_subintervals(&self) -> usize {
+        self.0.event_subintervals()
     }
 }
 
@@ -454,7 +455,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
     /// integration, ending at `tb`.
     fn sample_times(&mut self, dense: &DenseOutput, ta: f64, tb: f64, y_b: &[f64]) {
         let h = tb - ta;
-        let mut n_sub = EVENT_SUBINTERVALS;
+        let mut n_sub = self.sys.event_subintervals().max(1);
         for i in 0..self.n_ev {
             let d = self.sys.event_max_check(i);
             if d.is_finite() {

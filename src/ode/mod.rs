@@ -126,6 +126,15 @@ pub trait OdeSystem {
     fn event_max_check(&self, _i: usize) -> f64 {
         f64::INFINITY
     }
+    /// Number of equal sub-intervals of each step on which the event functions are sampled
+    /// (at least 1; the default 4). Fewer samples mean fewer interpolations and event
+    /// evaluations per step. Lower it only when every event function supplies
+    /// [`OdeSystem::event_rate`] and varies on the scale of the solution itself (which the
+    /// step-size control then resolves): the cubic Hermite check on the rates at both step
+    /// ends still separates two roots inside one step.
+    fn event_subintervals(&self) -> usize {
+        events::EVENT_SUBINTERVALS
+    }
     /// Direction and terminal flag of event function `i`.
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {

@@ -251,8 +251,10 @@ pub fn solve_linear(
         let mu = [u[0], u[1], u[2]];
         let a = if with_a { u[3] } else { a_pmin };
         let gc = gcoef(a);
-        let mut f = DVector::zeros(dim);
-        let mut jac = DMatrix::zeros(dim, dim);
+        // Fixed-size accumulators (no bounds-checked matrix indexing in the quadrature
+        // loop); the sums are formed in the same order as before.
+        let mut f = [0.0; 4];
+        let mut jac = [[0.0; 4]; 4];
         for k in 0..3 {
             f[k] = sens.psi_ref[k];
         }
@@ -274,10 +276,10 @@ pub fn solve_linear(
                     continue;
                 }
                 for i in 0..3 {
-                    jac[(k, i)] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
+                    jac[k][i] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
                 }
                 if with_a {
-                    jac[(k, 3)] += w * v[k] * (1.0 + tau * (n - 1.0));
+                    jac[k][3] += w * v[k] * (1.0 + tau * (n - 1.0));
                 }
             }
             if with_a {
@@ -286,12 +288,15 @@ pub fn solve_linear(
                     continue;
                 }
                 for i in 0..3 {
-                    jac[(3, i)] +=
+                    jac[3][i] +=
                         w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
                 }
             }
         }
-        (f, jac)
+        (
+            DVector::from_fn(dim, |k, _| f[k]),
+            DMatrix::from_fn(dim, dim, |k, i| jac[k][i]),
+        )
     };
     // Residual scale: ψ is dimensionless; the normalisation row is O(1).
     let mut u = vec![0.0; dim];

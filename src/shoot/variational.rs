@@ -58,21 +58,25 @@ impl<F: Flow> OdeSystem for Augmented<'_, F> {
         let (ys, phi) = y.split_at(d);
         let (dys, dphi) = dy.split_at_mut(d);
         self.flow.rhs_jacobian(t, ys, dys, jy, jp);
-        for i in 0..d {
-            let row = &mut dphi[i * m..(i + 1) * m];
-            row.iter_mut().for_each(|v| *v = 0.0);
-            for k in 0..d {
-                let a = jy[i * d + k];
+        if m == 0 {
+            return;
+        }
+        // Φ' = J_y Φ + J_p P, row by row; exact zeros of the Jacobians are skipped (the
+        // sums keep the order of k, so the result is the same either way).
+        let phi = &phi[..d * m];
+        for (i, (row, jy_i)) in dphi.chunks_exact_mut(m).zip(jy.chunks_exact(d)).enumerate() {
+            let jp_i = &jp[i * np..(i + 1) * np];
+            row.fill(0.0);
+            for (&a, phi_k) in jy_i.iter().zip(phi.chunks_exact(m)) {
                 if a != 0.0 {
-                    for (r, p) in row.iter_mut().zip(&phi[k * m..(k + 1) * m]) {
+                    for (r, p) in row.iter_mut().zip(phi_k) {
                         *r += a * p;
                     }
                 }
             }
-            for q in 0..np {
-                let a = jp[i * np + q];
+            for (&a, dp_q) in jp_i.iter().zip(self.dp.chunks_exact(m)) {
                 if a != 0.0 {
-                    for (r, p) in row.iter_mut().zip(&self.dp[q * m..(q + 1) * m]) {
+                    for (r, p) in row.iter_mut().zip(dp_q) {
                         *r += a * p;
                     }
                 }

@@ -655,6 +655,8 @@ fn regress_adams_order_cap_and_h_max() {
 /// model of `g` over the step flags the interior minimum and both roots are found.
 struct CloseRoots {
     with_rate: bool,
+    /// [`OdeSystem::event_subintervals`] (the default 4 when `None`).
+    subintervals: Option<usize>,
 }
 
 impl OdeSystem for CloseRoots {
@@ -673,6 +675,9 @@ impl OdeSystem for CloseRoots {
     fn event_rate(&self, _i: usize, _t: f64, y: &[f64], dy: &[f64]) -> Option<f64> {
         self.with_rate.then(|| 2.0 * (y[0] - 0.3) * dy[0])
     }
+    fn event_subintervals(&self) -> usize {
+        self.subintervals.unwrap_or(4)
+    }
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {
             direction: Direction::Either,
@@ -684,7 +689,10 @@ impl OdeSystem for CloseRoots {
 #[test]
 fn analytic_adams_event_rate_finds_roots_closer_than_the_sampling() {
     let run = |with_rate: bool| {
-        let sys = CloseRoots { with_rate };
+        let sys = CloseRoots {
+            with_rate,
+            subintervals: None,
+        };
         let mut a = Adams::new(Options::with_tol(1e-10)).unwrap();
         a.restart(&sys, 0.0, &[0.0]).unwrap();
         assert_eq!(a.advance(&sys, 1.0).unwrap(), Stop::Reached);
@@ -694,4 +702,35 @@ fn analytic_adams_event_rate_finds_roots_closer_than_the_sampling() {
     assert!(run(false).is_empty(), "{:?}", run(false));
     let found = run(true);
     assert_roots(&found, &[0.3 - 1e-3, 0.3 + 1e-3]);
+}
+
+/// With the event sampled at the step ends only (`event_subintervals() == 1`, as the
+/// switching function of the SPSD shooting is), the Hermite check on the rates still
+/// separates the close pair, through both the stepper and the trajectory driver; without
+/// the rate the pair is missed, as with four sub-intervals.
+#[test]
+fn analytic_step_end_sampling_with_rates_finds_the_close_pair() {
+    let run = |with_rate: bool| {
+        let sys = CloseRoots {
+            with_rate,
+            subintervals: Some(1),
+        };
+        let mut a = Adams::new(Options::with_tol(1e-10)).unwrap();
+        a.restart(&sys, 0.0, &[0.0]).unwrap();
+        assert_eq!(a.advance(&sys, 1.0).unwrap(), Stop::Reached);
+        log_times(&a)
+    };
+    assert!(run(false).is_empty(), "{:?}", run(false));
+    assert_roots(&run(true), &[0.3 - 1e-3, 0.3 + 1e-3]);
+    let mut sys = CloseRoots {
+        with_rate: true,
+        subintervals: Some(1),
+    };
+    let mut st = Adams::new(Options::with_tol(1e-10)).unwrap();
+    let tr = smartdust::ode::solve_dense_with(&mut st, &mut sys, 0.0, &[0.0], 1.0, |_, _, _, _| {
+        smartdust::ode::Action::Continue
+    })
+    .unwrap();
+    let t: Vec<f64> = tr.events.iter().map(|e| e.t).collect();
+    assert_roots(&t, &[0.3 - 1e-3, 0.3 + 1e-3]);
 }

@@ -3,9 +3,7 @@
 
 use super::Adams;
 use crate::ode::dense::adams_intrp;
-use crate::ode::events::{
-    crossing, extremum_candidates, locate_root, mask_width, order_samples, EVENT_SUBINTERVALS,
-};
+use crate::ode::events::{crossing, extremum_candidates, locate_root, mask_width, order_samples};
 use crate::ode::{EventHit, OdeSystem};
 
 impl Adams {
@@ -24,8 +22,8 @@ impl Adams {
     }
 
     /// Event detection on the step just accepted, `[t_prev, t_base]`: the event functions
-    /// are sampled at `EVENT_SUBINTERVALS − 1` interior points of the interpolant and at the
-    /// end; every bracketed root is located on the interpolant and roots are handled in `t`
+    /// are sampled at [`OdeSystem::event_subintervals`]` − 1` interior points of the
+    /// interpolant, at the extrema the Hermite check flags, and at the end; every bracketed root is located on the interpolant and roots are handled in `t`
     /// order. Non-terminal roots go to the log; the first terminal root is returned with the
     /// stepper positioned there.
     pub(super) fn handle_events<S: OdeSystem>(&mut self, sys: &S) -> Option<EventHit> {
@@ -45,12 +43,13 @@ impl Adams {
         'sub: for s in 0..n_samples {
             let tb = self.sample_t[s];
             if s + 1 == n_samples {
-                sample.copy_from_slice(&self.y_base);
+                // The values at the step end were taken by `flag_extrema`.
+                self.g_next.copy_from_slice(&self.g_end);
             } else {
                 self.intrp(tb, &mut sample);
-            }
-            for i in 0..n_ev {
-                self.g_next[i] = sys.event(i, tb, &sample);
+                for i in 0..n_ev {
+                    self.g_next[i] = sys.event(i, tb, &sample);
+                }
             }
             self.hits.clear();
             for i in 0..n_ev {
@@ -112,19 +111,22 @@ impl Adams {
     /// Fills `sample_t` with the sub-interval ends of the last step, plus the interior
     /// extrema of event functions whose cubic Hermite model (values and rates at both step
     /// ends) says they may touch or cross zero between two samples of equal sign. Also
-    /// advances `gr_prev` to the step end.
+    /// takes the event values at the step end into `g_end` and advances `gr_prev` there.
     pub(super) fn flag_extrema<S: OdeSystem>(&mut self, sys: &S, buf: &mut [f64]) {
         let (t0, t1) = (self.t_prev, self.t_base);
         let h = t1 - t0;
+        let n_sub = sys.event_subintervals().max(1);
         self.sample_t.clear();
-        for s in 1..=EVENT_SUBINTERVALS {
-            self.sample_t.push(if s == EVENT_SUBINTERVALS {
+        for s in 1..=n_sub {
+            self.sample_t.push(if s == n_sub {
                 t1
             } else {
-                t0 + h * (s as f64 / EVENT_SUBINTERVALS as f64)
+                t0 + h * (s as f64 / n_sub as f64)
             });
         }
         for i in 0..self.g_prev.len() {
+            let g1 = sys.event(i, t1, &self.y_base);
+            self.g_end[i] = g1;
             let gr1 = sys
                 .event_rate(i, t1, &self.y_base, &self.yp)
                 .unwrap_or(f64::NAN);
@@ -133,7 +135,6 @@ impl Adams {
             if !(m0.is_finite() && gr1.is_finite()) {
                 continue;
             }
-            let g1 = sys.event(i, t1, &self.y_base);
             let m1 = gr1 * h;
             for sx in extremum_candidates(g0, m0, g1, m1).into_iter().flatten() {
                 let te = t0 + sx * h;

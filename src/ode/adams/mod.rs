@@ -157,6 +157,8 @@ pub struct Adams {
     /// Event values at `t_base` (or at the restart point).
     g_prev: Vec<f64>,
     g_next: Vec<f64>,
+    /// Event values at the end of the last accepted step.
+    g_end: Vec<f64>,
     /// Event rates `dg/dt` at `t_base` (NaN when the system supplies none).
     gr_prev: Vec<f64>,
     /// Sample times inside the current step (sub-interval ends plus flagged extrema).
@@ -230,6 +232,7 @@ impl Adams {
             attempts: 0,
             g_prev: Vec::new(),
             g_next: Vec::new(),
+            g_end: Vec::new(),
             gr_prev: Vec::new(),
             sample_t: Vec::new(),
             hits: Vec::new(),
@@ -348,6 +351,7 @@ impl Stepper for Adams {
         if self.g_prev.len() != n_ev {
             self.g_prev = vec![0.0; n_ev];
             self.g_next = vec![0.0; n_ev];
+            self.g_end = vec![0.0; n_ev];
             self.gr_prev = vec![f64::NAN; n_ev];
             self.hits = Vec::with_capacity(n_ev);
         }

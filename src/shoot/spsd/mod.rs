@@ -53,13 +53,14 @@ pub fn a_star(
         tau0: 0,
         switches_rad: vec![],
     };
-    let fly = |a: f64, stats: &mut SolveStats| -> Result<Flight, Error> {
+    // Only the end state counts here: no extremum events.
+    let fly = |a: f64, stats: &mut SolveStats| -> Result<[f64; 4], Error> {
         let mut st = opts.stepper()?;
-        let f = propagate::fly(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
-        stats.add(f.stats);
-        Ok(f)
+        let (x_f, st) = propagate::fly_end(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
+        stats.add(st);
+        Ok(x_f)
     };
-    let psi = |f: &Flight| f.x_f[2] - scaled.om * f.x_f[3];
+    let psi = |x_f: &[f64; 4]| x_f[2] - scaled.om * x_f[3];
     // ω(2π) − Ω⊕ t(2π) is nearly linear in a: the secant starts from a = 0 (ω stays 0,
     // t = 2π) and from the analytic estimate of eq (39) in canonical units.
     let e0 = scaled.e0;
@@ -69,7 +70,7 @@ pub fn a_star(
     // or |ψ| ≤ 1e-14; at most 11 updates.
     let tol =
         RootTolerance::new(1e-14, 1e-11, 11).map_err(|e| ShootError::Solver(e.to_string()))?;
-    let mut last: Option<Flight> = None;
+    let mut last: Option<[f64; 4]> = None;
     let f0 = -scaled.om * std::f64::consts::TAU;
     let root = roots::secant_from(
         |a: f64| -> Result<f64, Error> {
@@ -96,10 +97,11 @@ pub fn a_star(
         }
         .into());
     }
-    let fl = last.ok_or(ShootError::Solver("a*: no flight".into()))?;
+    let x_f = last.ok_or(ShootError::Solver("a*: no flight".into()))?;
+    let r = scaled.terminal_residual(&x_f);
     Ok(Admissible {
         a_star: root.x,
-        residual_norm: fl.residual_norm,
+        residual_norm: (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt(),
         secant_iterations: root.iterations,
         status: root.status,
     })
