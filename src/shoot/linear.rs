@@ -255,9 +255,7 @@ pub fn solve_linear(
         // loop); the sums are formed in the same order as before.
         let mut f = [0.0; 4];
         let mut jac = [[0.0; 4]; 4];
-        for k in 0..3 {
-            f[k] = sens.psi_ref[k];
-        }
+        f[..3].copy_from_slice(&sens.psi_ref);
         if with_a {
             f[3] = -2.0;
         }
