@@ -93,7 +93,9 @@ fn regress_spsd1_solve_work_counts() {
     );
     assert_eq!(
         got,
-        (14, 9011, 34, 3, 3),
+        // Was (14, 9011, 34, 3, 3): the switching function is now sampled at step ends
+        // only (with its rate) and the a* secant flights locate no extremum events.
+        (14, 9101, 18, 3, 3),
         "SPSD1 work (integrations, rhs_evals, events, iterations, jacobians) changed: update \
          this snapshot if intended and record before/after"
     );
