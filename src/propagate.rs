@@ -6,7 +6,7 @@
 //! there. `max |ω − δ|` is found from the roots of `d(ω − δ)/dν` located as events on the
 //! dense output, plus the values at the switches and the ends (where `ω − δ` has kinks).
 
-use crate::case::{IntegratorKind, SolverSettings};
+use crate::case::{Case, IntegratorKind, SolverSettings};
 use crate::error::{CaseError, Error};
 use crate::model::{cartesian, rates, Dynamics};
 use crate::ode::{Adams, Direction, Dop853, EventSpec, OdeSystem, Options, Stats, Stepper, Stop};
@@ -238,6 +238,40 @@ pub fn fly_with(
         IntegratorKind::Adams => fly(&mut Adams::new(opts)?, scaled, spsd, law),
         IntegratorKind::Dop853 => fly(&mut Dop853::new(opts)?, scaled, spsd, law),
     }
+}
+
+/// Flies `law` for one revolution with the case's smart dust (or a sail's equivalent
+/// one): what `smartdust propagate` does. Returns the `a_pmin` flown (mm/s²) and the flight.
+///
+/// # Errors
+/// A `steered_sail` case (it has a cone-angle law, not a switching law) or a case without
+/// `a_pmin` / `a_c` is refused naming the field; integration failures.
+pub fn fly_case(
+    case: &Case,
+    law: &SwitchingLaw,
+    kind: IntegratorKind,
+) -> Result<(f64, Flight), Error> {
+    flies_switching_laws(case)?;
+    let a_pmin_mm_s2 = case.a_pmin_mm_s2()?;
+    let scaled = Scaled::from_case(case);
+    let spsd = Spsd {
+        n: case.thrust.n,
+        a_pmin: scaled.units.accel_from_mm_s2(a_pmin_mm_s2),
+    };
+    let flight = fly_with(kind, &case.solver, &scaled, spsd, law)?;
+    Ok((a_pmin_mm_s2, flight))
+}
+
+/// Refuses a `steered_sail` case, naming `thrust.model`: it has a cone-angle law, not a
+/// switching law to fly.
+pub fn flies_switching_laws(case: &Case) -> Result<(), CaseError> {
+    if case.model == crate::case::ThrustKind::SteeredSail {
+        return Err(CaseError::invalid(
+            "thrust.model",
+            "propagate flies switching laws; a steered_sail has a cone-angle law (use solve or plot)",
+        ));
+    }
+    Ok(())
 }
 
 /// The Cartesian check system: thrust magnitude fixed per segment, one terminal event at
