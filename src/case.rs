@@ -749,7 +749,7 @@ fn validate_solver(raw: Option<RawSolver>) -> Result<SolverSettings, CaseError> 
 
 /// Folds a toml error (several lines with a source snippet) into one line with its line
 /// number.
-fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+pub(crate) fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().trim().replace('\n', " ");
     match e.span() {
         Some(span) => {

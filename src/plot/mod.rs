@@ -64,6 +64,7 @@ fn ensure_font(path: &Path) -> Result<(), PlotError> {
 mod analytic;
 mod axes;
 mod chart;
+pub mod mission;
 mod region;
 mod render;
 mod trajectory;

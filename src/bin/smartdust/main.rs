@@ -9,6 +9,7 @@ mod common;
 mod design;
 mod ephem;
 mod merge;
+mod mission;
 mod plot;
 mod propagate;
 mod region;
@@ -53,6 +54,8 @@ enum Command {
     Propagate(propagate::Args),
     /// Geocentric Sun and Moon (analytic series) at ISO-8601 UTC epochs.
     Ephem(ephem::Args),
+    /// A year of smart-dust guidance in the real sky: re-solve at every perigee, fly in the full model.
+    Mission(mission::Args),
 }
 
 impl Command {
@@ -66,6 +69,7 @@ impl Command {
             Command::Solve(_) => "solve",
             Command::Propagate(_) => "propagate",
             Command::Ephem(_) => "ephem",
+            Command::Mission(_) => "mission",
         }
     }
 
@@ -78,6 +82,7 @@ impl Command {
             Command::Solve(a) => a.json,
             Command::Propagate(a) => a.json,
             Command::Ephem(a) => a.json,
+            Command::Mission(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -92,6 +97,7 @@ impl Command {
             Command::Solve(a) => solve::run(a),
             Command::Propagate(a) => propagate::run(a),
             Command::Ephem(a) => ephem::run(a),
+            Command::Mission(a) => mission::run(a),
         }
     }
 }
