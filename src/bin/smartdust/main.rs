@@ -55,6 +55,7 @@ enum Command {
     /// Geocentric Sun and Moon (analytic series) at ISO-8601 UTC epochs.
     Ephem(ephem::Args),
     /// A year of smart-dust guidance in the real sky: re-solve at every perigee, fly in the full model.
+    #[command(allow_negative_numbers = true)]
     Mission(mission::Args),
 }
 
