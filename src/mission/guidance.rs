@@ -593,10 +593,7 @@ fn plan(
                     let end = [y[0], y[1], y[2] - r.scaled.om * y[3]];
                     return Some((s.lambda0, sched, end));
                 }
-                why.push(format!(
-                    "[{k_ae}, {k_w}]: residual {:.2e}",
-                    s.residual_norm
-                ));
+                why.push(format!("[{k_ae}, {k_w}]: residual {:.2e}", s.residual_norm));
             }
             Err(e) => why.push(format!("[{k_ae}, {k_w}]: {e}")),
         }
@@ -685,8 +682,14 @@ pub fn run(
                         Some([miss[0] * w.a0_km, miss[1], miss[2].to_degrees()]);
                     plan_info.engine_rhs_evals += pred.stats.rhs_evals;
                     let mut info = PlanInfo::default();
-                    let again =
-                        plan(&rev, *lam, &settings.resolve, &settings.targets, &miss, &mut info);
+                    let again = plan(
+                        &rev,
+                        *lam,
+                        &settings.resolve,
+                        &settings.targets,
+                        &miss,
+                        &mut info,
+                    );
                     plan_info.absorb(&info);
                     if again.is_some() {
                         planned = again;

@@ -39,12 +39,7 @@ pub struct MissionPlot {
 }
 
 /// The files [`mission_figures`] writes, in order.
-pub const MISSION_FILES: [&str; 4] = [
-    "apse_error.png",
-    "elements.png",
-    "on_time.png",
-    "polar.png",
-];
+pub const MISSION_FILES: [&str; 4] = ["apse_error.png", "elements.png", "on_time.png", "polar.png"];
 
 const SIZE_PX: (u32, u32) = (1200, 800);
 const ELEMENTS_PX: (u32, u32) = (1200, 1100);
@@ -101,13 +96,9 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
         "apse-line error [deg]",
     );
     apse.series.push(
-        Series::line(
-            "at each perigee",
-            p.series(|r| r.apse_error_deg),
-            BLUE,
-        )
-        .line_markers(Marker::Circle)
-        .marker_size(3),
+        Series::line("at each perigee", p.series(|r| r.apse_error_deg), BLUE)
+            .line_markers(Marker::Circle)
+            .marker_size(3),
     );
     apse.series.push(
         Series::line(
@@ -138,13 +129,18 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
     }
 
     let mut a = day_chart("Semimajor axis at each perigee", "a [km]");
-    a.series
-        .push(Series::line("a", p.series(|r| r.a_km), BLUE).line_markers(Marker::Circle).marker_size(2));
-    a.ref_lines
-        .push(RefLine::horizontal(p.a0_km, "a0", GREY));
+    a.series.push(
+        Series::line("a", p.series(|r| r.a_km), BLUE)
+            .line_markers(Marker::Circle)
+            .marker_size(2),
+    );
+    a.ref_lines.push(RefLine::horizontal(p.a0_km, "a0", GREY));
     let mut e = day_chart("Eccentricity at each perigee", "e [-]");
-    e.series
-        .push(Series::line("e", p.series(|r| r.e), ORANGE).line_markers(Marker::Circle).marker_size(2));
+    e.series.push(
+        Series::line("e", p.series(|r| r.e), ORANGE)
+            .line_markers(Marker::Circle)
+            .marker_size(2),
+    );
     e.ref_lines.push(RefLine::horizontal(p.e0, "e0", GREY));
     let mut inc = day_chart("Inclination to the ecliptic of J2000", "i [deg]");
     inc.series.push(

@@ -58,7 +58,22 @@ fn regress_every_shipped_case_loads() {
     for entry in std::fs::read_dir("cases").unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {
-            Case::from_path(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            // The 3D Earth-orbit cases of `smartdust fly` (seed00*.toml) have their own schema.
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            if name.as_ref().is_some_and(|n| n.starts_with("seed00")) {
+                smartdust::fly::FlyCase::from_path(&p)
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            } else if name
+                .as_ref()
+                .is_some_and(|n| n.starts_with("spsd1_real_sky"))
+            {
+                // `smartdust mission` cases.
+                let text = std::fs::read_to_string(&p).unwrap();
+                smartdust::mission::MissionCase::from_toml_str(&text, &p.display().to_string())
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            } else {
+                Case::from_path(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            }
         }
     }
 }

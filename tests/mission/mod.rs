@@ -44,7 +44,11 @@ fn smartdust(args: &[&str]) -> (i32, String, String) {
 fn design_on_fraction() -> f64 {
     let text = std::fs::read_to_string("cases/spsd1_exact.toml").unwrap();
     let case = Case::from_toml_str(&text, "spsd1_exact").unwrap();
-    smartdust::shoot::solve(&case).unwrap().law.law().on_fraction()
+    smartdust::shoot::solve(&case)
+        .unwrap()
+        .law
+        .law()
+        .on_fraction()
 }
 
 #[test]
@@ -67,11 +71,19 @@ fn analytic_ideal_sky_without_perturbations_repeats_the_seed_002_law() {
     assert!(rep.max_apse_error_deg < 1e-6, "{}", rep.max_apse_error_deg);
     for r in &rep.per_revolution {
         assert_eq!(r.status, "converged");
-        assert!((r.on_fraction - on).abs() < 1e-6, "{} vs {on}", r.on_fraction);
+        assert!(
+            (r.on_fraction - on).abs() < 1e-6,
+            "{} vs {on}",
+            r.on_fraction
+        );
         assert!((r.e - 12.0 / 34.0).abs() < 1e-9);
         assert!(r.eclipse_minutes == 0.0 && r.i_ecliptic_deg < 1e-9);
         // Revolution length: seed 002's t_f = 4.212 d.
-        assert!((r.duration_days - 4.2121).abs() < 1e-3, "{}", r.duration_days);
+        assert!(
+            (r.duration_days - 4.2121).abs() < 1e-3,
+            "{}",
+            r.duration_days
+        );
     }
 }
 
@@ -109,7 +121,10 @@ fn regress_resumed_run_continues_bit_for_bit() {
     }
     assert_eq!(resumed.final_e, straight.final_e);
     // The shadow is crossed near apogee on every revolution.
-    assert!(straight.per_revolution.iter().all(|r| r.eclipse_minutes > 60.0));
+    assert!(straight
+        .per_revolution
+        .iter()
+        .all(|r| r.eclipse_minutes > 60.0));
 }
 
 #[test]
@@ -162,8 +177,14 @@ fn regress_mission_bad_input_exits_2_naming_the_field() {
     std::fs::create_dir_all(&dir).unwrap();
     let cases = [
         (CASE.replace("n = 1.8", "n = 2.5"), "thrust.n"),
-        (CASE.replace("rp_re = 11.0", "rp_re = 11.0\nperigee = 1"), "perigee"),
-        (CASE.replace("a_pmin_mm_s2 = 0.0794", "a_pmin_mm_s2 = -1"), "thrust.a_pmin_mm_s2"),
+        (
+            CASE.replace("rp_re = 11.0", "rp_re = 11.0\nperigee = 1"),
+            "perigee",
+        ),
+        (
+            CASE.replace("a_pmin_mm_s2 = 0.0794", "a_pmin_mm_s2 = -1"),
+            "thrust.a_pmin_mm_s2",
+        ),
         (CASE.replace("2026-03-20T00:00:00Z", "2026-13-20"), "epoch"),
         (CASE.replace("\"ideal\"", "\"fake\""), "sky.ephemeris"),
     ];
@@ -177,8 +198,13 @@ fn regress_mission_bad_input_exits_2_naming_the_field() {
     }
     let good = dir.join("good.toml");
     std::fs::write(&good, CASE).unwrap();
-    for (flag, value) in [("--days", "-1"), ("--perturbations", "wind"), ("--model-passes", "9")] {
-        let (code, _, err) = smartdust(&["mission", good.to_str().unwrap(), flag, value, "--quiet"]);
+    for (flag, value) in [
+        ("--days", "-1"),
+        ("--perturbations", "wind"),
+        ("--model-passes", "9"),
+    ] {
+        let (code, _, err) =
+            smartdust(&["mission", good.to_str().unwrap(), flag, value, "--quiet"]);
         assert_eq!(code, 2, "{flag}: {err}");
         assert!(err.contains(flag), "{flag} not named in {err}");
     }

@@ -8,6 +8,7 @@ mod analytic;
 mod common;
 mod design;
 mod ephem;
+mod fly;
 mod merge;
 mod mission;
 mod plot;
@@ -57,6 +58,9 @@ enum Command {
     /// A year of smart-dust guidance in the real sky: re-solve at every perigee, fly in the full model.
     #[command(allow_negative_numbers = true)]
     Mission(mission::Args),
+    /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
+    #[command(allow_negative_numbers = true)]
+    Fly(fly::Args),
 }
 
 impl Command {
@@ -71,6 +75,7 @@ impl Command {
             Command::Propagate(_) => "propagate",
             Command::Ephem(_) => "ephem",
             Command::Mission(_) => "mission",
+            Command::Fly(_) => "fly",
         }
     }
 
@@ -84,6 +89,7 @@ impl Command {
             Command::Propagate(a) => a.json,
             Command::Ephem(a) => a.json,
             Command::Mission(a) => a.json,
+            Command::Fly(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -99,6 +105,7 @@ impl Command {
             Command::Propagate(a) => propagate::run(a),
             Command::Ephem(a) => ephem::run(a),
             Command::Mission(a) => mission::run(a),
+            Command::Fly(a) => fly::run(a),
         }
     }
 }
