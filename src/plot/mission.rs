@@ -44,6 +44,8 @@ pub const MISSION_FILES: [&str; 4] = ["apse_error.png", "elements.png", "on_time
 const SIZE_PX: (u32, u32) = (1200, 800);
 const ELEMENTS_PX: (u32, u32) = (1200, 1100);
 const POLAR_PX: (u32, u32) = (1000, 1000);
+/// Degrees of apse error per unit of radius in the polar figure.
+const POLAR_DEG_PER_UNIT: f64 = 5.0;
 
 impl MissionPlot {
     fn validate(&self, path: &Path) -> Result<(), PlotError> {
@@ -165,48 +167,62 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
             .marker_size(2),
     );
 
-    // Polar: unit circle of the Sun directions, the perigee directions inside it.
+    // Polar: the Sun direction on the unit circle; the perigee direction at radius
+    // 1 + (apse error)/POLAR_DEG_PER_UNIT, so that a degree shows.
     let mut polar = LineChart::new(
-        "Perigee direction (radius 0.8) and Sun direction (radius 1), ecliptic of J2000",
-        "x (towards the J2000 equinox)",
+        format!(
+            "Perigee direction vs Sun direction over the run (radius 1 + apse error / {POLAR_DEG_PER_UNIT}°)"
+        ),
+        "x, ecliptic of J2000 (towards the equinox)",
         "y",
     );
     let at = |lon_deg: f64, rad: f64| {
         let (s, c) = lon_deg.to_radians().sin_cos();
         (rad * c, rad * s)
     };
+    polar.series.push(Series::line(
+        "Sun direction (radius 1)",
+        (0..=360).map(|d| at(f64::from(d), 1.0)).collect(),
+        ORANGE,
+    ));
     polar.series.push(
         Series::line(
-            "Sun direction at each perigee",
-            p.rows.iter().map(|r| at(r.sun_lon_deg, 1.0)).collect(),
-            ORANGE,
-        )
-        .markers(Marker::Circle)
-        .marker_size(4),
-    );
-    polar.series.push(
-        Series::line(
-            "perigee direction",
-            p.rows.iter().map(|r| at(r.perigee_lon_deg, 0.8)).collect(),
+            "perigee, at its apse error",
+            p.rows
+                .iter()
+                .map(|r| {
+                    at(
+                        r.perigee_lon_deg,
+                        1.0 + r.apse_error_deg / POLAR_DEG_PER_UNIT,
+                    )
+                })
+                .collect(),
             BLUE,
         )
         .markers(Marker::Ring)
         .marker_size(4),
     );
-    if let (Some(f), Some(l)) = (p.rows.first(), p.rows.last()) {
+    for (k, c) in [(1.0, GREY), (-1.0, GREY)] {
+        polar.series.push(
+            Series::line(
+                if k > 0.0 { "±1° of apse error" } else { "" },
+                (0..=360)
+                    .map(|d| at(f64::from(d), 1.0 + k / POLAR_DEG_PER_UNIT))
+                    .collect(),
+                c,
+            )
+            .dashed(),
+        );
+    }
+    if let Some(f) = p.rows.first() {
         polar.series.push(Series::line(
-            "start",
-            vec![(0.0, 0.0), at(f.perigee_lon_deg, 0.8)],
+            "Sun at the start",
+            vec![(0.0, 0.0), at(f.sun_lon_deg, 1.0)],
             GREEN,
         ));
-        polar.series.push(Series::line(
-            "end",
-            vec![(0.0, 0.0), at(l.perigee_lon_deg, 0.8)],
-            RED,
-        ));
     }
-    polar.x_range = Some((-1.3, 1.3));
-    polar.y_range = Some((-1.3, 1.3));
+    polar.x_range = Some((-1.6, 1.6));
+    polar.y_range = Some((-1.6, 1.6));
     polar.legend = LegendPos::UpperRight;
 
     [
