@@ -778,7 +778,7 @@ impl SolverSettings {
 
 /// Folds a toml error (several lines with a source snippet) into one line with its line
 /// number.
-fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+pub(crate) fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().trim().replace('\n', " ");
     match e.span() {
         Some(span) => {

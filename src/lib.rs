@@ -10,6 +10,7 @@ pub mod engine;
 pub mod error;
 pub mod fly;
 pub mod force;
+pub mod mission;
 pub mod model;
 pub mod numerics;
 pub mod ocp;

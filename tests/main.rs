@@ -10,6 +10,7 @@ mod direct;
 mod dynamics;
 mod engine;
 mod fly;
+mod mission;
 mod ode;
 mod plots;
 mod property;

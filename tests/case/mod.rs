@@ -58,9 +58,19 @@ fn regress_every_shipped_case_loads() {
     for entry in std::fs::read_dir("cases").unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            if name
+                .as_ref()
+                .is_some_and(|n| n.starts_with("spsd1_real_sky"))
+            {
+                // `smartdust mission` cases.
+                smartdust::mission::MissionCase::from_toml_str(&text, &p.display().to_string())
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                continue;
+            }
             // The 3D Earth-orbit cases of `smartdust fly` (a top-level `epoch`) have their
             // own schema.
-            let text = std::fs::read_to_string(&p).unwrap();
             let table: toml::Table = toml::from_str(&text).unwrap();
             if table.contains_key("epoch") {
                 smartdust::fly::FlyCase::from_path(&p)

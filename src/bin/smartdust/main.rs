@@ -10,6 +10,7 @@ mod design;
 mod ephem;
 mod fly;
 mod merge;
+mod mission;
 mod plot;
 mod propagate;
 mod region;
@@ -54,6 +55,9 @@ enum Command {
     Propagate(propagate::Args),
     /// Geocentric Sun and Moon (analytic series) at ISO-8601 UTC epochs.
     Ephem(ephem::Args),
+    /// A year of smart-dust guidance in the real sky: re-solve at every perigee, fly in the full model.
+    #[command(allow_negative_numbers = true)]
+    Mission(mission::Args),
     /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
     #[command(allow_negative_numbers = true)]
     Fly(fly::Args),
@@ -70,6 +74,7 @@ impl Command {
             Command::Solve(_) => "solve",
             Command::Propagate(_) => "propagate",
             Command::Ephem(_) => "ephem",
+            Command::Mission(_) => "mission",
             Command::Fly(_) => "fly",
         }
     }
@@ -83,6 +88,7 @@ impl Command {
             Command::Solve(a) => a.json,
             Command::Propagate(a) => a.json,
             Command::Ephem(a) => a.json,
+            Command::Mission(a) => a.json,
             Command::Fly(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
@@ -98,6 +104,7 @@ impl Command {
             Command::Solve(a) => solve::run(a),
             Command::Propagate(a) => propagate::run(a),
             Command::Ephem(a) => ephem::run(a),
+            Command::Mission(a) => mission::run(a),
             Command::Fly(a) => fly::run(a),
         }
     }
