@@ -9,6 +9,7 @@ pub mod direct;
 pub mod engine;
 pub mod error;
 pub mod force;
+pub mod mintime;
 pub mod model;
 pub mod numerics;
 pub mod ocp;

@@ -9,6 +9,7 @@ mod costates;
 mod direct;
 mod dynamics;
 mod engine;
+mod mintime;
 mod ode;
 mod plots;
 mod property;

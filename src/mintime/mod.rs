@@ -1,0 +1,25 @@
+//! Minimum-time GEO sail transfers with eclipses, solved indirectly (seed 001, Kelly &
+//! Bevilacqua; issue 11).
+//!
+//! Layers, each tested on its own (`tests/mintime/`):
+//! - [`meoe`]: MEOE geometry and rates in the true longitude, generic over num-dual;
+//! - [`generated`]: the sympy-derived MEOE part of the Hamiltonian's partials
+//!   (`tools/derive_geo_costates.py`);
+//! - [`sky`]: the Sun and Moon tabulated with an analytic time derivative;
+//! - [`forces`]: 001's force model (degree-2 gravity, Sun, Moon, ideal sail, conical
+//!   shadow), generic over num-dual;
+//! - [`ocp`]: the sail law maximising `H`, the state–costate right-hand side and the
+//!   costate jumps at the shadow boundaries.
+
+pub mod flight;
+pub mod forces;
+#[rustfmt::skip]
+#[allow(clippy::all)]
+pub mod generated;
+pub mod meoe;
+pub mod ocp;
+pub mod sky;
+
+pub use forces::{seed001, GeoModel, Terms};
+pub use ocp::{Eval, GeoOcp, Jump, Steering};
+pub use sky::Sky;

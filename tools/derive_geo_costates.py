@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""Symbolic derivation of the MEOE part of the minimum-time GEO costates (seed 001, issue 11).
+
+Writes `src/mintime/generated.rs`.
+
+Requirements: Python 3.11 and sympy 1.14 (`pip install sympy==1.14.0`).
+
+Usage:
+    python3 tools/derive_geo_costates.py          # regenerate src/mintime/generated.rs
+    python3 tools/derive_geo_costates.py --check  # exit 1 if the committed file is stale
+
+State y = [p, f, g, h, k, t] with the true longitude L as independent variable
+(001 eqs 21-22), the corrected MEOE rates of spec/EARTH_ORBIT.md ("State forms"), the
+RTN perturbing acceleration D = [Dr, Dt, Dn] (km/s^2) held as symbols, costates
+lam = [lp, lf, lg, lh, lk, lt] and H = lam . dy/dL. The script emits
+
+    rates     F = dy/dL = [pdot, fdot, gdot, hdot, kdot, 1] / Ldot
+    dh_dy     dH/dy at fixed D (the explicit part; dH/dt = 0 at fixed D)
+    dh_dl     dH/dL at fixed D
+    dh_dd     dH/dD (the primer of the sail law, 001 eq 24 with B(x)^T lam)
+
+The perturbation's own dependence on (y, L) -- the RTN frame, gravity, Sun and Moon at
+the epoch t, the sail at fixed RTN normal -- is differentiated by num-dual through the
+generic code of src/mintime/ (chain rule in src/mintime/ocp.rs). The printer is the one
+of tools/derive_costates.py (every compound operand parenthesised). tests/mintime/
+checks every function against num-dual of the hand-written src/mintime/meoe.rs and
+against central differences.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import os
+import pathlib
+import sys
+import tempfile
+
+if os.environ.get("PYTHONHASHSEED") != "0":
+    os.environ["PYTHONHASHSEED"] = "0"
+    os.execv(sys.executable, [sys.executable, *sys.argv])
+
+import sympy as sp  # noqa: E402
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from derive_costates import flatten, rs, unflatten  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+OUT = ROOT / "src" / "mintime" / "generated.rs"
+
+P, F, G, H, K, T = sp.symbols("p f g h k t", real=True)
+LL, MU = sp.symbols("l mu", real=True)
+DR, DT, DN = sp.symbols("dr dt dn", real=True)
+LAM = sp.symbols("lp lf lg lh lk lt", real=True)
+Y = [P, F, G, H, K, T]
+D = [DR, DT, DN]
+
+BINDINGS = {
+    "p": "y[0]",
+    "f": "y[1]",
+    "g": "y[2]",
+    "h": "y[3]",
+    "k": "y[4]",
+    "t": "y[5]",
+    "dr": "d[0]",
+    "dt": "d[1]",
+    "dn": "d[2]",
+    "lp": "lam[0]",
+    "lf": "lam[1]",
+    "lg": "lam[2]",
+    "lh": "lam[3]",
+    "lk": "lam[4]",
+    "lt": "lam[5]",
+}
+
+
+def rates() -> list[sp.Expr]:
+    """dy/dL, the corrected rates of spec/EARTH_ORBIT.md divided by Ldot."""
+    s, c = sp.sin(LL), sp.cos(LL)
+    w = 1 + F * c + G * s
+    s2 = 1 + H**2 + K**2
+    q = sp.sqrt(P / MU)
+    hk = H * s - K * c
+    pdot = 2 * P / w * q * DT
+    fdot = q * (DR * s + ((w + 1) * c + F) * DT / w - hk * G * DN / w)
+    gdot = q * (-DR * c + ((w + 1) * s + G) * DT / w + hk * F * DN / w)
+    hdot = q * s2 * DN * c / (2 * w)
+    kdot = q * s2 * DN * s / (2 * w)
+    ldot = sp.sqrt(MU * P) * (w / P) ** 2 + q * hk * DN / w
+    return [pdot / ldot, fdot / ldot, gdot / ldot, hdot / ldot, kdot / ldot, 1 / ldot]
+
+
+def derive() -> dict[str, object]:
+    f = rates()
+    ham = sum(lam * fi for lam, fi in zip(LAM, f))
+    return {
+        "rates": f,
+        "dh_dy": [sp.diff(ham, yj) for yj in Y],
+        "dh_dl": sp.diff(ham, LL),
+        "dh_dd": [sp.diff(ham, dj) for dj in D],
+    }
+
+
+FUNCS = [
+    ("rates", "[f64; 6]", "`F = d[p, f, g, h, k, t]/dL` for the RTN perturbation `d` (km/s²).", False),
+    ("dh_dy", "[f64; 6]", "`∂H/∂y` at fixed `d`, `H = λ·F` (the last entry, `∂/∂t`, is 0).", True),
+    ("dh_dl", "f64", "`∂H/∂L` at fixed `d`.", True),
+    ("dh_dd", "[f64; 3]", "`∂H/∂d`: the primer `Bᵀλ/L̇` with the `L̇(d_n)` term (001 eq 24).", True),
+]
+
+
+def emit_fn(name: str, ret: str, doc: str, value: object, uses_lam: bool) -> str:
+    exprs = flatten(value)
+    subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
+    used = set()
+    for _, ex in subs:
+        used |= {str(s) for s in ex.free_symbols}
+    for ex in reduced:
+        used |= {str(s) for s in ex.free_symbols}
+    params = [
+        ("l", "f64", "l" in used),
+        ("y", "&[f64; 6]", bool(used & {"p", "f", "g", "h", "k", "t"})),
+        ("d", "&[f64; 3]", bool(used & {"dr", "dt", "dn"})),
+    ]
+    if uses_lam:
+        params.append(("lam", "&[f64; 6]", bool(used & set(map(str, LAM)))))
+    params.append(("mu", "f64", "mu" in used))
+    sig = ", ".join(f"{n if u else '_' + n}: {ty}" for n, ty, u in params)
+    lines = [f"/// {doc}", "#[inline]", f"pub fn {name}({sig}) -> {ret} {{"]
+    for sym in BINDINGS:
+        if sym in used:
+            lines.append(f"    let {sym} = {BINDINGS[sym]};")
+    for s, ex in subs:
+        lines.append(f"    let {s} = {rs(ex)};")
+    lines.append("    " + unflatten([rs(ex) for ex in reduced], value))
+    lines.append("}")
+    return "\n".join(lines)
+
+
+HEADER = """\
+// @generated by tools/derive_geo_costates.py — do not edit; regenerate with `python3 tools/derive_geo_costates.py`
+//! Generated MEOE part of the minimum-time GEO costates (seed 001 eqs 14–22, the corrected
+//! rates of spec/EARTH_ORBIT.md).
+//!
+//! State `y = [p, f, g, h, k, t]` (km, –, –, –, –, s) with the true longitude `l` as
+//! independent variable, RTN perturbation `d = [Δ_r, Δ_t, Δ_n]` (km/s²), costates
+//! `lam`, `H = λ·F`. Checked against num-dual and central differences in
+//! `tests/mintime/`.
+"""
+
+
+def generate() -> str:
+    d = derive()
+    fns = [emit_fn(name, ret, doc, d[name], uses_lam) for name, ret, doc, uses_lam in FUNCS]
+    body = "\n\n".join(fns)
+    return HEADER + "\n" + body + "\n"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="diff against the committed file")
+    args = ap.parse_args()
+    text = generate()
+    if args.check:
+        with tempfile.NamedTemporaryFile("w", suffix=".rs", delete=False) as tmp:
+            tmp.write(text)
+        old = OUT.read_text() if OUT.exists() else ""
+        new = pathlib.Path(tmp.name).read_text()
+        os.unlink(tmp.name)
+        if old != new:
+            diff = difflib.unified_diff(
+                old.splitlines(True), new.splitlines(True), str(OUT), "regenerated"
+            )
+            sys.stdout.writelines(list(diff)[:200])
+            print(f"{OUT} is stale; run python3 tools/derive_geo_costates.py", file=sys.stderr)
+            return 1
+        print(f"{OUT} is up to date")
+        return 0
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(text)
+    print(f"wrote {OUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
