@@ -74,7 +74,7 @@ impl OdeSystem for Flow<'_> {
     fn rhs(&self, l: f64, z: &[f64], dz: &mut [f64]) {
         let (y, lam) = split(z);
         let end = self.ocp.model.sky.t_end_s();
-        if !(y[5] <= end) {
+        if y[5].is_nan() || y[5] > end {
             self.failure
                 .borrow_mut()
                 .get_or_insert(FlightError::OutsideSky {

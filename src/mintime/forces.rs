@@ -20,7 +20,7 @@ use super::sky::Sky;
 /// `μ⊕` is 398 600.4418 km³/s², not the tabulated 398 600.436233: 001's distance unit
 /// DU = 42 164.169637 km = (μ/ω⊕²)^(1/3) holds for the former only (spec misprint 7).
 pub mod seed001 {
-    pub const MU_EARTH_KM3_S2: f64 = 398_600.4418;
+    pub const MU_EARTH_KM3_S2: f64 = 398_600.441_8;
     pub const R_EARTH_KM: f64 = 6378.1366;
     pub const MU_MOON_KM3_S2: f64 = 4902.800076;
     pub const R_MOON_KM: f64 = 1737.4;

@@ -166,7 +166,7 @@ impl GeoOcp {
             Steering::InPlane => {
                 let p = generated::dh_dd(l, y, &d0, lam, mu);
                 let sp = s[0].hypot(s[1]);
-                if !(sp > 1e-12) {
+                if sp.is_nan() || sp <= 1e-12 {
                     return Err(SteeringError::BadSunDirection { norm: sp });
                 }
                 let n = locally_optimal_normal(&[s[0] / sp, s[1] / sp, 0.0], &[p[0], p[1], 0.0])?;

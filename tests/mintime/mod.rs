@@ -6,6 +6,8 @@
 //! (`analytic_sky_*`), and the shadow jump conditions against the adjoint identity
 //! `λ·δy = const` across an eclipse (`fd_jump_*`).
 
+#![allow(clippy::needless_range_loop)]
+
 use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;
 use smartdust::astro::time::parse_epoch_utc;
