@@ -11,6 +11,8 @@
 //! - [`ocp`]: the sail law maximising `H`, the state–costate right-hand side and the
 //!   costate jumps at the shadow boundaries.
 
+pub mod cold;
+pub mod deorbit;
 pub mod flight;
 pub mod forces;
 #[rustfmt::skip]

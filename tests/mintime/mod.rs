@@ -303,3 +303,55 @@ fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
         );
     }
 }
+
+/// The first stage of the cold start, converged: minimum time from GEO to
+/// `p_f ≥ r_GEO + 250 km` (001 eq 48; `e_f` free, `κ = 0`) for A/m = 30 m²/kg in the full
+/// model with eclipses, from "raise p" costates at a 2 km raise walked up to 250 km.
+/// Checks convergence, the constraint, the multiplier's sign, `λ_t(L_f) = −1/T` and
+/// `H(L_f) = 0` (in the residual), and every costate jump.
+#[test]
+fn regress_p_raise_converges_from_a_cold_start() {
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase};
+    use smartdust::shoot::Status;
+    let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
+    let mut case = DeorbitCase::seed001(epoch, 30.0, ALL, 0.0);
+    case.max_days = 10.0;
+    case.targets.e_max = 1.0;
+    case.targets.kappa = 0.0;
+    let s = solve_deorbit_cold(&case).unwrap();
+    for p in &s.path {
+        eprintln!("{p:?}");
+    }
+    eprintln!(
+        "t_f {:.6} d, revs {:.6}, |r| {:.2e}, unknowns {:?}, crossings {:?}, stats {:?}",
+        s.t_f_days(),
+        s.revolutions(0.0),
+        s.residual_norm,
+        s.unknowns,
+        s.flown.crossings,
+        s.stats
+    );
+    assert_eq!(s.status, Status::Converged, "{:?}", s.path.last());
+    assert!(s.residual_norm <= case.tol, "{}", s.residual_norm);
+    assert!(
+        s.flown.y_f[0] >= case.targets.rp_min_km - 1e-6,
+        "p_f {}",
+        s.flown.y_f[0]
+    );
+    assert!(
+        s.unknowns.nu_rp > 0.0 && s.unknowns.nu_e == 0.0,
+        "{:?}",
+        s.unknowns
+    );
+    assert!(
+        (s.flown.lam_f[5] * 86400.0 + 1.0).abs() < 1e-8,
+        "{:?}",
+        s.flown.lam_f
+    );
+    assert!(s.flown.h_f.abs() < 1e-8, "H(L_f) {}", s.flown.h_f);
+    // A fraction of a revolution at this A/m, and not instantaneous.
+    assert!(s.t_f_days() > 0.1 && s.t_f_days() < 2.0, "{}", s.t_f_days());
+    for c in &s.flown.crossings {
+        assert!(c.h_residual < 1e-10, "{c:?}");
+    }
+}

@@ -1,0 +1,468 @@
+//! Cold start of the minimum-time deorbit: no user guess. A homotopy in the raise
+//! `δ = r_p,min − r_GEO` of the semi-latus rectum (001 eq 48, `κ = 0`) from a few km (where the extremal is a fraction of a
+//! revolution and the costates are those of "raise `p` as fast as possible", scaled so
+//! that `H = 0`) up to the target, the eccentricity constraint free; when the free
+//! solution ends with `e_f > e_max`, `e_max` is walked down from that `e_f` (where the
+//! constraint is active with `ν_e = 0`) to its target; then `κ` from 0 to the case's
+//! (1: the perigee `p/(1 + e)` of eq 43e); then, optionally, the sail's
+//! `A/m` from the large value solved first down to the case's. Every step is warm-started
+//! from the last converged one; a step that does not converge is halved (up to
+//! [`MAX_HALVINGS`] times). The path is returned step by step.
+
+use std::time::Instant;
+
+use nalgebra::DVector;
+
+use super::deorbit::{
+    flight_options, ActiveSet, DeorbitFlown, DeorbitShooting, Targets, Unknowns, COST_SCALE_S,
+    RP_SCALE_KM,
+};
+use super::forces::{seed001, GeoModel, Terms};
+use super::ocp::{GeoOcp, Steering};
+use crate::astro::time::Epoch;
+use crate::error::Error;
+use crate::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Status};
+
+/// Halvings of a continuation step before the walk gives up.
+pub const MAX_HALVINGS: usize = 6;
+
+/// A deorbit case (001 eq 43).
+#[derive(Debug, Clone)]
+pub struct DeorbitCase {
+    pub epoch: Epoch,
+    pub area_to_mass_m2_kg: f64,
+    /// `A/m` the homotopy starts from (≥ the case's; equal: no `A/m` stage).
+    pub start_area_to_mass_m2_kg: f64,
+    pub terms: Terms,
+    pub steering: Steering,
+    pub l0_rad: f64,
+    pub targets: Targets,
+    /// Integration tolerance of every flight.
+    pub rtol: f64,
+    /// Residual tolerance of every Gauss–Newton solve (scaled residual norm).
+    pub tol: f64,
+    /// Longest transfer the ephemeris table covers, days.
+    pub max_days: f64,
+}
+
+impl DeorbitCase {
+    /// 001's deorbit from GEO at `epoch`: `e_f ≤ 0.003`, `r_p ≥ r_GEO + 250 km`.
+    pub fn seed001(epoch: Epoch, area_to_mass_m2_kg: f64, terms: Terms, l0_rad: f64) -> Self {
+        DeorbitCase {
+            epoch,
+            area_to_mass_m2_kg,
+            start_area_to_mass_m2_kg: area_to_mass_m2_kg,
+            terms,
+            steering: Steering::InPlane,
+            l0_rad,
+            targets: Targets {
+                e_max: 0.003,
+                rp_min_km: seed001::r_geo_km() + 250.0,
+                kappa: 1.0,
+            },
+            rtol: 1e-11,
+            tol: 1e-8,
+            max_days: 150.0,
+        }
+    }
+    fn ocp(&self, area_to_mass: f64) -> GeoOcp {
+        GeoOcp {
+            model: GeoModel::seed001(
+                self.epoch,
+                area_to_mass,
+                self.terms,
+                self.max_days * 86_400.0,
+            ),
+            steering: self.steering,
+        }
+    }
+    fn y0(&self) -> [f64; 6] {
+        [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0]
+    }
+}
+
+/// One step of the homotopy path.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PathStep {
+    /// `delta_rp_km`, `e_max` or `area_to_mass_m2_kg`.
+    pub parameter: &'static str,
+    pub value: f64,
+    pub converged: bool,
+    pub iterations: u64,
+    pub residual_norm: f64,
+    pub t_f_days: f64,
+    pub revolutions: f64,
+}
+
+/// A converged (or best) deorbit extremal.
+#[derive(Debug, Clone)]
+pub struct DeorbitSolution {
+    pub unknowns: Unknowns,
+    pub flown: DeorbitFlown,
+    pub residual: DVector<f64>,
+    pub residual_norm: f64,
+    pub status: Status,
+    pub active: ActiveSet,
+    pub targets: Targets,
+    pub area_to_mass_m2_kg: f64,
+    pub path: Vec<PathStep>,
+    pub stats: SolveStats,
+}
+
+impl DeorbitSolution {
+    pub fn t_f_days(&self) -> f64 {
+        self.flown.y_f[5] / COST_SCALE_S
+    }
+    pub fn revolutions(&self, l0: f64) -> f64 {
+        (self.flown.l_f - l0) / std::f64::consts::TAU
+    }
+}
+
+struct Here {
+    u: Unknowns,
+    flown: DeorbitFlown,
+    residual: DVector<f64>,
+    norm: f64,
+    status: Status,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn solve_at(
+    ocp: &GeoOcp,
+    case: &DeorbitCase,
+    targets: Targets,
+    active: ActiveSet,
+    guess: &Unknowns,
+    stats: &mut SolveStats,
+) -> Result<Here, Error> {
+    let pb = DeorbitShooting {
+        ocp,
+        l0: case.l0_rad,
+        y0: case.y0(),
+        targets,
+        active,
+        ode: flight_options(case.rtol),
+    };
+    let gn = GaussNewton {
+        tol: case.tol,
+        rank_rtol: 1e-13,
+        max_iterations: 25,
+        jacobian: JacobianKind::Forward,
+        fd_step: 1e-7,
+    };
+    let s = solve_problem(&pb, pb.scale_unknowns(guess), &gn, stats)?;
+    Ok(Here {
+        u: pb.unscale(&s.unknowns),
+        flown: s.shot.flown,
+        residual: s.shot.residual,
+        norm: s.residual_norm,
+        status: s.status,
+    })
+}
+
+/// The initial guess at a small perigee raise `delta_km`: costates of "maximise `p`"
+/// scaled so that `H(L₀) = 0`, `λ_t = −1/T`, the final longitude from the initial `dp/dL`.
+fn small_raise_guess(ocp: &GeoOcp, case: &DeorbitCase, delta_km: f64) -> Result<Unknowns, Error> {
+    let y0 = case.y0();
+    let l0 = case.l0_rad;
+    let dir = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let lit = !case.terms.shadow || ocp.model.shadow_function(&y0, l0) >= 0.0;
+    let e = ocp
+        .eval(l0, &y0, &dir, lit)
+        .map_err(|_| crate::shoot::ShootError::Unphysical {
+            what: "initial sail primer",
+            value: 0.0,
+        })?;
+    let dp_dl = e.f[0];
+    if !(dp_dl > 0.0) {
+        return Err(crate::shoot::ShootError::Unphysical {
+            what: "initial dp/dL of the p-raising law (start in shadow?), km/rad",
+            value: dp_dl,
+        }
+        .into());
+    }
+    // H = s·dp/dL + λ_t·dt/dL = 0.
+    let s = e.f[5] / (COST_SCALE_S * dp_dl);
+    Ok(Unknowns {
+        lam0: [s, 0.0, 0.0, 0.0, 0.0, -1.0 / COST_SCALE_S],
+        l_f: l0 + 1.2 * delta_km / dp_dl,
+        nu_e: 0.0,
+        nu_rp: s * RP_SCALE_KM,
+    })
+}
+
+fn record(
+    path: &mut Vec<PathStep>,
+    parameter: &'static str,
+    value: f64,
+    h: &Here,
+    it: u64,
+    l0: f64,
+) {
+    path.push(PathStep {
+        parameter,
+        value,
+        converged: h.status == Status::Converged,
+        iterations: it,
+        residual_norm: h.norm,
+        t_f_days: h.flown.y_f[5] / COST_SCALE_S,
+        revolutions: (h.flown.l_f - l0) / std::f64::consts::TAU,
+    });
+}
+
+/// Walks one parameter from `from` to `to` in at most `steps` equal steps, halving a
+/// failed step; `make` builds (ocp, targets, active) at a parameter value, `guess`
+/// adjusts the last unknowns to the new value.
+#[allow(clippy::too_many_arguments)]
+fn walk(
+    case: &DeorbitCase,
+    name: &'static str,
+    from: f64,
+    to: f64,
+    steps: usize,
+    start: Here,
+    make: &dyn Fn(f64) -> (GeoOcp, Targets, ActiveSet),
+    guess: &dyn Fn(&Unknowns, f64, f64) -> Unknowns,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+) -> Result<(Here, f64, bool), Error> {
+    let mut here = start;
+    let mut at = from;
+    let step0 = (to - from) / steps.max(1) as f64;
+    let mut step = step0;
+    let mut halvings = 0;
+    while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
+        let next = if (to - at).abs() <= step.abs() * 1.0000001 {
+            to
+        } else {
+            at + step
+        };
+        let (ocp, targets, active) = make(next);
+        let g = guess(&here.u, at, next);
+        let it0 = stats.iterations;
+        let trial = solve_at(&ocp, case, targets, active, &g, stats);
+        match trial {
+            Ok(h) if h.status == Status::Converged => {
+                record(path, name, next, &h, stats.iterations - it0, case.l0_rad);
+                here = h;
+                at = next;
+                if halvings == 0 {
+                    step = (step * 1.5).clamp(-step0.abs(), step0.abs());
+                }
+                halvings = 0;
+            }
+            other => {
+                if let Ok(h) = &other {
+                    record(path, name, next, h, stats.iterations - it0, case.l0_rad);
+                }
+                halvings += 1;
+                if halvings > MAX_HALVINGS {
+                    return Ok((here, at, false));
+                }
+                step *= 0.5;
+            }
+        }
+    }
+    Ok((here, at, true))
+}
+
+/// Solves the deorbit of `case` from a cold start (see the module docs).
+///
+/// # Errors
+/// [`Error`] when the first small-raise solve cannot even be flown; a walk that stops
+/// returns the last converged extremal with [`Status::NotConverged`].
+pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
+    let t0 = Instant::now();
+    let mut stats = SolveStats::default();
+    let mut path = Vec::new();
+    let am0 = case.start_area_to_mass_m2_kg.max(case.area_to_mass_m2_kg);
+    let r_geo = seed001::r_geo_km();
+    let delta_target = case.targets.rp_min_km - r_geo;
+    let free_e = ActiveSet { e: false, rp: true };
+    let big = 1e3;
+    let targets_at = |d: f64| Targets {
+        e_max: big,
+        rp_min_km: r_geo + d,
+        kappa: 0.0,
+    };
+    let ocp0 = case.ocp(am0);
+    let delta0 = delta_target.min(2.0);
+    let g0 = small_raise_guess(&ocp0, case, delta0)?;
+    let it0 = stats.iterations;
+    let first = solve_at(&ocp0, case, targets_at(delta0), free_e, &g0, &mut stats)?;
+    record(
+        &mut path,
+        "delta_rp_km",
+        delta0,
+        &first,
+        stats.iterations - it0,
+        case.l0_rad,
+    );
+    let finish = |here: Here, active, targets, am, path, mut stats: SolveStats, ok: bool| {
+        stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let status = if ok && here.status == Status::Converged {
+            Status::Converged
+        } else {
+            Status::NotConverged("the homotopy stopped before its target (see path)".into())
+        };
+        DeorbitSolution {
+            unknowns: here.u,
+            flown: here.flown,
+            residual: here.residual,
+            residual_norm: here.norm,
+            status,
+            active,
+            targets,
+            area_to_mass_m2_kg: am,
+            path,
+            stats,
+        }
+    };
+    if first.status != Status::Converged {
+        return Ok(finish(
+            first,
+            free_e,
+            targets_at(delta0),
+            am0,
+            path,
+            stats,
+            false,
+        ));
+    }
+    // Stage 1: the perigee raise, e free. L_f scales with δ.
+    let l0 = case.l0_rad;
+    let scale_lf = move |u: &Unknowns, a: f64, b: f64| Unknowns {
+        l_f: l0 + (u.l_f - l0) * b / a,
+        ..*u
+    };
+    let make1 = |d: f64| (case.ocp(am0), targets_at(d), free_e);
+    let steps = ((delta_target / delta0).log2().ceil() as usize).max(1) * 2;
+    let (here, at, ok) = walk(
+        case,
+        "delta_rp_km",
+        delta0,
+        delta_target,
+        steps,
+        first,
+        &make1,
+        &scale_lf,
+        &mut path,
+        &mut stats,
+    )?;
+    if !ok {
+        return Ok(finish(
+            here,
+            free_e,
+            targets_at(at),
+            am0,
+            path,
+            stats,
+            false,
+        ));
+    }
+    let keep = |u: &Unknowns, _: f64, _: f64| *u;
+    // Stage 2: the eccentricity bound, walked down from the free e_f.
+    let e_free = here.flown.y_f[1].hypot(here.flown.y_f[2]);
+    let mut active = free_e;
+    let mut targets = Targets {
+        e_max: case.targets.e_max.max(e_free),
+        rp_min_km: case.targets.rp_min_km,
+        kappa: 0.0,
+    };
+    let mut here = here;
+    if e_free > case.targets.e_max {
+        active = ActiveSet { e: true, rp: true };
+        let both = active;
+        let make2 = |em: f64| {
+            (
+                case.ocp(am0),
+                Targets {
+                    e_max: em,
+                    rp_min_km: case.targets.rp_min_km,
+                    kappa: 0.0,
+                },
+                both,
+            )
+        };
+        let (h, at, ok) = walk(
+            case,
+            "e_max",
+            e_free,
+            case.targets.e_max,
+            4,
+            here,
+            &make2,
+            &keep,
+            &mut path,
+            &mut stats,
+        )?;
+        targets.e_max = at;
+        here = h;
+        if !ok {
+            return Ok(finish(here, active, targets, am0, path, stats, false));
+        }
+    }
+    // Stage 2b: from the semi-latus rectum to the perigee, κ: 0 → 1 (with e_f pinned at
+    // e_max this only moves the p target by the factor 1 + κ e_max).
+    let (t2, a2) = (targets, active);
+    let make2b = move |k: f64| (case.ocp(am0), Targets { kappa: k, ..t2 }, a2);
+    if case.targets.kappa > 0.0 {
+        let (h, at, ok) = walk(
+            case,
+            "kappa",
+            0.0,
+            case.targets.kappa,
+            2,
+            here,
+            &make2b,
+            &keep,
+            &mut path,
+            &mut stats,
+        )?;
+        here = h;
+        targets.kappa = at;
+        if !ok {
+            return Ok(finish(here, active, targets, am0, path, stats, false));
+        }
+    }
+    // Stage 3: A/m down to the case's (more revolutions).
+    let mut am = am0;
+    if case.area_to_mass_m2_kg < am0 {
+        let t3 = targets;
+        let a3 = active;
+        let make3 = |a: f64| (case.ocp(a), t3, a3);
+        // Transfer time ~ 1/a_c: costates and L_f scale with A/m⁻¹.
+        let scale_am = move |u: &Unknowns, a: f64, b: f64| Unknowns {
+            l_f: l0 + (u.l_f - l0) * a / b,
+            lam0: [
+                u.lam0[0] * a / b,
+                u.lam0[1] * a / b,
+                u.lam0[2] * a / b,
+                u.lam0[3] * a / b,
+                u.lam0[4] * a / b,
+                u.lam0[5],
+            ],
+            nu_e: u.nu_e * a / b,
+            nu_rp: u.nu_rp * a / b,
+        };
+        let steps = ((am0 / case.area_to_mass_m2_kg).log2().ceil() as usize).max(1) * 2;
+        let (h, at, ok) = walk(
+            case,
+            "area_to_mass_m2_kg",
+            am0,
+            case.area_to_mass_m2_kg,
+            steps,
+            here,
+            &make3,
+            &scale_am,
+            &mut path,
+            &mut stats,
+        )?;
+        here = h;
+        am = at;
+        if !ok {
+            return Ok(finish(here, active, targets, am, path, stats, false));
+        }
+    }
+    Ok(finish(here, active, targets, am, path, stats, true))
+}
