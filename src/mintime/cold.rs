@@ -174,7 +174,7 @@ fn small_raise_guess(ocp: &GeoOcp, case: &DeorbitCase, delta_km: f64) -> Result<
             value: 0.0,
         })?;
     let dp_dl = e.f[0];
-    if !(dp_dl > 0.0) {
+    if dp_dl.is_nan() || dp_dl <= 0.0 {
         return Err(crate::shoot::ShootError::Unphysical {
             what: "initial dp/dL of the p-raising law (start in shadow?), km/rad",
             value: dp_dl,

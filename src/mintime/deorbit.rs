@@ -136,12 +136,11 @@ impl DeorbitShooting<'_> {
     /// The nine scaled residuals of the module docs.
     pub fn residual(&self, x: &Unknowns, d: &DeorbitFlown) -> DVector<f64> {
         let y = &d.y_f;
-        let (e, rp, drp) = rp_and_grad(y, self.targets.kappa);
+        let (_, rp, drp) = rp_and_grad(y, self.targets.kappa);
         let em2 = self.targets.e_max * self.targets.e_max;
         let psi_e = (y[1] * y[1] + y[2] * y[2]) / em2 - 1.0;
         let dpsi_e = [0.0, 2.0 * y[1] / em2, 2.0 * y[2] / em2];
         let psi_r = (self.targets.rp_min_km - rp) / RP_SCALE_KM;
-        let _ = e;
         let mut r = Vec::with_capacity(9);
         r.push(if self.active.e { psi_e } else { x.nu_e });
         r.push(if self.active.rp { psi_r } else { x.nu_rp });
@@ -184,7 +183,7 @@ impl ShootingProblem for DeorbitShooting<'_> {
         stats: &mut SolveStats,
     ) -> Result<Shot<DeorbitFlown>, Error> {
         let x = self.unscale(u);
-        if !(x.l_f > self.l0) || x.lam0.iter().any(|v| !v.is_finite()) {
+        if x.l_f.is_nan() || x.l_f <= self.l0 || x.lam0.iter().any(|v| !v.is_finite()) {
             return Err(ShootError::Unphysical {
                 what: "final true longitude minus initial, rad",
                 value: x.l_f - self.l0,

@@ -256,10 +256,9 @@ impl GeoOcp {
         let mut lam_after = *lam;
         let mut pi = 0.0;
         let mut passes = 0;
-        let mut after = before;
         for k in 0..50 {
             passes = k + 1;
-            after = self.eval(l, y, &lam_after, !lit_before)?;
+            let after = self.eval(l, y, &lam_after, !lit_before)?;
             let df: [f64; 6] = std::array::from_fn(|j| before.f[j] - after.f[j]);
             let rate = dot6(&sy, &after.f) + sl;
             let next_pi = dot6(lam, &df) / rate;
@@ -271,7 +270,6 @@ impl GeoOcp {
             }
         }
         let after_final = self.eval(l, y, &lam_after, !lit_before)?;
-        let _ = after;
         let h_residual = (after_final.h - (before.h - pi * sl)).abs() / before.h.abs().max(1e-300);
         Ok(Jump {
             pi,
