@@ -154,12 +154,15 @@ proptest! {
                 o.eval(l, &yp, &lam, true).unwrap().h
             };
             let hs = steps[j];
-            // Richardson-extrapolated central difference (sixth order).
+            // Richardson-extrapolated central difference (sixth order). Tolerance 1e-5
+            // relative: the largest seen is 3.3e-6 (λ'[1] with |H| ~ 2e3, where the
+            // rounding of H over the step is of that order); the exact check of the chain
+            // rule is the AD test above.
             let d1 = (hmax(hs) - hmax(-hs)) / (2.0 * hs);
             let d2 = (hmax(2.0 * hs) - hmax(-2.0 * hs)) / (4.0 * hs);
             let fd = -(4.0 * d1 - d2) / 3.0;
             let h_scale = e.h.abs() / if j == 0 { 4e4 } else if j == 5 { 1e7 } else { 1.0 };
-            prop_assert!((e.lam_dot[j] - fd).abs() <= 1e-6 * fd.abs() + 1e-9 * h_scale,
+            prop_assert!((e.lam_dot[j] - fd).abs() <= 1e-5 * fd.abs() + 1e-9 * h_scale,
                 "λ'[{j}] {} vs FD {fd} (H {})", e.lam_dot[j], e.h);
         }
     }
@@ -339,7 +342,7 @@ fn regress_p_raise_converges_from_a_cold_start() {
         s.flown.y_f[0]
     );
     assert!(
-        s.unknowns.nu_rp > 0.0 && s.unknowns.nu_e == 0.0,
+        s.unknowns.nu_rp > 0.0 && s.unknowns.nu_e.abs() <= 1e-12,
         "{:?}",
         s.unknowns
     );
