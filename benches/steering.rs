@@ -3,7 +3,15 @@
 //! ΔR = 1.21, ΔΛ = 1° on the semi-major-axis domain R ∈ [1/4, 55]) and McInnes' law, on
 //! 1000 fixed random geometries with λ̂ = v̂. Median ns per call over 15 repetitions.
 //!
+//! The exact optimum is timed twice in the same run: as it is now (slope-root outer
+//! search) and the pre-change baseline (`steering_baseline/nested_brent.rs`), with the
+//! work each did (circle solves per call) and the largest value the new method loses to
+//! the baseline over the sample (negative = never worse).
+//!
 //! Run: `cargo bench --bench steering`
+
+#[path = "steering_baseline/mod.rs"]
+mod steering_baseline;
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -77,6 +85,36 @@ fn main() {
             black_box(sol.best.n_hat);
         }
     });
+    let mut inner_old = 0usize;
+    let baseline = time_per_call(geo.len(), || {
+        inner_old = 0;
+        for (s, v, r) in &geo {
+            let p = steering_baseline::nested_brent::FullProblem::new(
+                s,
+                v,
+                v,
+                r * fm.c_d_face_on(),
+                1.0,
+                fm,
+            )
+            .expect("problem");
+            let sol = p.solve();
+            inner_old += sol.inner_solves;
+            black_box(sol.best.n_hat);
+        }
+    });
+    let (mut worst_loss, mut fallbacks) = (f64::NEG_INFINITY, 0usize);
+    for (s, v, r) in &geo {
+        let a = r * fm.c_d_face_on();
+        let new = FullProblem::new(s, v, v, a, 1.0, fm)
+            .expect("problem")
+            .solve();
+        let old = steering_baseline::nested_brent::FullProblem::new(s, v, v, a, 1.0, fm)
+            .expect("problem")
+            .solve();
+        fallbacks += new.fallbacks;
+        worst_loss = worst_loss.max((old.best.value - new.best.value) / (a + fm.c_d_face_on()));
+    }
     let point = time_per_call(geo.len(), || {
         for (s, v, r) in &geo {
             black_box(table.lookup(s, v, v, *r).expect("lookup").n_hat);
@@ -88,8 +126,14 @@ fn main() {
         }
     });
     println!(
-        "exact full-dynamics optimum: median {exact:.0} ns per call ({:.0} circle solves per call)",
-        inner as f64 / geo.len() as f64
+        "exact full-dynamics optimum: median {exact:.0} ns per call ({:.1} circle solves, {:.3} Brent fallbacks per call)",
+        inner as f64 / geo.len() as f64,
+        fallbacks as f64 / geo.len() as f64
+    );
+    println!(
+        "baseline (nested Brent, before): median {baseline:.0} ns per call ({:.1} circle solves per call); \
+         largest relative value lost by the new method: {worst_loss:.1e}",
+        inner_old as f64 / geo.len() as f64
     );
     println!(
         "POINT lookup ({} entries, {} kB, built in {build_s:.2} s on {} threads): median {point:.0} ns per call",
