@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use smartdust::case::Case;
-use smartdust::design::{self, DesignQuery, LUNAR_DISTANCE_RE};
+use smartdust::design::{self, DesignQuery};
 use smartdust::error::CaseError;
 use smartdust::report::design::DesignReport;
 
@@ -42,19 +42,8 @@ pub fn run(a: Args) -> Result<(), Failure> {
         json,
     } = a;
     let range = match ra_re_range.as_deref() {
-        None if rp_re.is_finite() && rp_re * 1.05 >= LUNAR_DISTANCE_RE => {
-            return Err(CaseError::bounds(
-                "--rp-re",
-                rp_re,
-                format!(
-                    "< {:.4} for the default search 1.05·r_p to lunar distance ({LUNAR_DISTANCE_RE} R⊕); give --ra-re-range LO,HI to search elsewhere",
-                    LUNAR_DISTANCE_RE / 1.05
-                ),
-            )
-            .into())
-        }
-        None => [rp_re * 1.05, LUNAR_DISTANCE_RE],
-        Some([lo, hi]) => [*lo, *hi],
+        None => None,
+        Some([lo, hi]) => Some([*lo, *hi]),
         Some(other) => {
             return Err(CaseError::invalid(
                 "--ra-re-range",
@@ -65,28 +54,16 @@ pub fn run(a: Args) -> Result<(), Failure> {
     };
     let base = match &case {
         Some(p) => Case::from_path(p)?,
-        None => Case::from_toml_str(
-            "[orbit]\nrp_re = 11.0\nra_re = 23.0\n[thrust]\nmodel = \"spsd\"\nn = 1.8\n[problem]\nkind = \"max_a_pmin\"\n",
-            "built-in defaults",
-        )?,
+        None => design::default_base_case()?,
     };
-    let q = DesignQuery {
-        n,
-        a_pmin_mm_s2,
-        rp_re,
-        ra_re_range: range,
-        r_star_re,
-    };
+    let q = DesignQuery::new(n, a_pmin_mm_s2, rp_re, range, r_star_re)?;
+    let range = q.ra_re_range;
     design::validate(&q)?;
     let start = Instant::now();
     let d = design::design(&base, &q)?;
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let failed = d.failure_exit_code().map(|code| {
-        let why = [&d.lower, &d.upper]
-            .iter()
-            .find(|e| e.error_kind.is_some())
-            .and_then(|e| e.reason.clone())
-            .unwrap_or_default();
+        let why = d.failure_reason().unwrap_or_default();
         Failure::reported(code, format!("design incomplete: {why}"))
     });
     if json {
