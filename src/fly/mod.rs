@@ -30,6 +30,7 @@ pub mod build;
 pub mod case;
 pub mod control;
 pub mod presets;
+mod validate;
 
 pub use case::FlyCase;
 
