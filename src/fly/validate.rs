@@ -7,7 +7,6 @@ use super::case::{
     RunTable, SailModel, SailTable, ShadowTable,
 };
 use super::presets::Constants;
-
 use crate::astro::time::Epoch;
 use crate::engine::system::{StateForm, Terminal};
 use crate::error::CaseError;
