@@ -30,3 +30,20 @@ pub const OMEGA_SUN_DEG_DAY: f64 = 0.9856;
 ///
 /// Source: derived from [`OMEGA_SUN_DEG_DAY`] and [`DAY_S`].
 pub const OMEGA_SUN_RAD_S: f64 = OMEGA_SUN_DEG_DAY * (std::f64::consts::PI / 180.0) / DAY_S;
+
+/// IAU 2015 Resolution B3 nominal solar radius, km.
+///
+/// Source: IAU 2015 Resolution B3, R⊙ = 695 700 km.
+pub const R_SUN_NOMINAL_KM: f64 = 695_700.0;
+
+/// Mean lunar radius, km.
+///
+/// Source: IAU WG on Cartographic Coordinates and Rotational Elements (Archinal et al.
+/// 2011), R☾ = 1737.4 km.
+pub const R_MOON_KM: f64 = 1737.4;
+
+/// Earth's J2 (unnormalised), EGM96, used where a seed prints none.
+///
+/// Source: Lemoine et al. 1998 (NASA/TP-1998-206861), `C̄20 = −4.841 653 717 36e−4`,
+/// `J2 = −√5 C̄20`.
+pub const J2_EGM96: f64 = 1.082_626_683_553e-3;

@@ -12,17 +12,10 @@ use crate::error::CaseError;
 /// Speed of light in vacuum, km/s (SI definition, exact).
 pub const SPEED_OF_LIGHT_KM_S: f64 = 299_792.458;
 
-/// IAU 2015 Resolution B3 nominal solar radius, km.
-pub const R_SUN_NOMINAL_KM: f64 = 695_700.0;
-
 /// IAU 2015 Resolution B3 nominal total solar irradiance, W/m².
 pub const TSI_NOMINAL_W_M2: f64 = 1361.0;
 
-/// Mean lunar radius, km (IAU WG on Cartographic Coordinates, Archinal et al. 2011).
-pub const R_MOON_KM: f64 = 1737.4;
-
-/// EGM96 J2 (unnormalised, `−C20`), used where a seed prints none (Lemoine et al. 1998).
-pub const J2_EGM96: f64 = 1.082_626_683_55e-3;
+pub use crate::constants::{J2_EGM96, R_MOON_KM, R_SUN_NOMINAL_KM};
 
 /// EGM96 J3 (unnormalised, `−C30`) (Lemoine et al. 1998).
 pub const J3_EGM96: f64 = -2.532_656_485_33e-6;

@@ -24,12 +24,12 @@
 //! - [`guidance`]: the loop, its per-revolution rows, checkpoints and the year's summary.
 
 pub mod case;
+mod flight;
 pub mod guidance;
 pub mod resolve;
 pub mod sky;
 
 pub use case::{MissionCase, Perturbations, Sky};
-pub use guidance::{
-    run, Checkpoint, FailurePolicy, MissionReport, MissionSettings, RevolutionRow, Schedule,
-};
+pub use flight::Schedule;
+pub use guidance::{run, Checkpoint, FailurePolicy, MissionReport, MissionSettings, RevolutionRow};
 pub use resolve::{resolve, Law, ResolveOptions, Resolved, Revolution};

@@ -24,7 +24,8 @@ use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
 use crate::ode::{AnyStepper, Options, Stats, Stepper, Stop};
 use crate::propagate::Scaled;
-use crate::shoot::variational::{self, Flow};
+use crate::shoot::spsd::costate::PmpFlow;
+use crate::shoot::variational;
 use crate::shoot::{
     solve_problem, GaussNewton, JacobianKind, ShootError, ShootingProblem, Shot, SolveStats,
 };
@@ -223,44 +224,6 @@ impl Problem<'_> {
     }
 }
 
-/// The state–costate system with `τ` fixed per segment, for the variational equations.
-struct Segments {
-    sys: PmpSystem,
-    tau0: u8,
-    tau: f64,
-}
-
-impl Flow for Segments {
-    fn dim(&self) -> usize {
-        DIM
-    }
-    fn n_params(&self) -> usize {
-        1
-    }
-    fn set_segment(&mut self, k: usize) {
-        let t = if k.is_multiple_of(2) {
-            self.tau0
-        } else {
-            1 - self.tau0
-        };
-        self.tau = f64::from(t);
-        self.sys.control = Control::Fixed(self.tau);
-    }
-    fn rhs_jacobian(&self, t: f64, y: &[f64], f: &mut [f64], jy: &mut [f64], jp: &mut [f64]) {
-        let mut j = [[0.0; DIM]; DIM];
-        let mut p = [0.0; DIM];
-        self.sys.rhs_jacobian(t, y, self.tau, f, &mut j, &mut p);
-        for (i, row) in j.iter().enumerate() {
-            jy[i * DIM..(i + 1) * DIM].copy_from_slice(row);
-        }
-        jp.copy_from_slice(&p);
-    }
-    fn switch_gradient(&self, _k: usize, t: f64, y: &[f64]) -> (Vec<f64>, Vec<f64>, f64) {
-        let (gy, gp, gt) = self.sys.indicator_gradient(t, y);
-        (gy.to_vec(), vec![gp], gt)
-    }
-}
-
 impl ShootingProblem for Problem<'_> {
     type Flown = Law;
 
@@ -285,7 +248,7 @@ impl ShootingProblem for Problem<'_> {
     ) -> Option<Result<DMatrix<f64>, Error>> {
         Some((|| {
             let lam0 = self.lam(u);
-            let mut flow = Segments {
+            let mut flow = PmpFlow {
                 sys: self.base,
                 tau0: at.flown.tau0,
                 tau: 0.0,

@@ -242,11 +242,12 @@ impl CostateProblem<'_> {
 }
 
 /// The state–costate system with `τ` prescribed per segment, for the variational
-/// equations; parameter `p = [a_pmin]`.
-struct PmpFlow {
-    sys: PmpSystem,
-    tau0: u8,
-    tau: f64,
+/// equations; parameter `p = [a_pmin]`. Shared by every SPSD shooting problem (the
+/// design-orbit solve here and the mission's re-solve from an osculating state).
+pub(crate) struct PmpFlow {
+    pub(crate) sys: PmpSystem,
+    pub(crate) tau0: u8,
+    pub(crate) tau: f64,
 }
 
 impl Flow for PmpFlow {
