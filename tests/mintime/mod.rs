@@ -146,7 +146,11 @@ proptest! {
         // theorem (the normal held fixed in λ') as well as the derivatives.
         let o = ocp(if plane { Steering::InPlane } else { Steering::Unrestricted });
         let e = o.eval(l, &y, &lam, true).unwrap();
-        let steps = [1e-3, 1e-7, 1e-7, 1e-7, 1e-7, 1.0];
+        let steps = [1e-3, 1e-5, 1e-5, 1e-5, 1e-5, 1.0];
+        // H is a sum of terms λ_j·f_j far larger than H itself (2.3e4 against 9.2e3 in a
+        // case proptest found); its rounding over a step is of order ε·Σ|λ_j f_j|, so the
+        // steps in the MEOE angles are 1e-5 (1e-7 left a rounding error of 1.3e-4 in λ'[3]).
+        let terms: f64 = (0..6).map(|j| (lam[j] * e.f[j]).abs()).sum();
         for j in 0..6 {
             let hmax = |s: f64| {
                 let mut yp = y;
@@ -155,14 +159,13 @@ proptest! {
             };
             let hs = steps[j];
             // Richardson-extrapolated central difference (sixth order). Tolerance 1e-5
-            // relative: the largest seen is 3.3e-6 (λ'[1] with |H| ~ 2e3, where the
-            // rounding of H over the step is of that order); the exact check of the chain
-            // rule is the AD test above.
+            // relative plus the rounding of H over the step, 64 ε Σ|λ_j f_j| / h; the exact
+            // check of the chain rule is the AD test above.
             let d1 = (hmax(hs) - hmax(-hs)) / (2.0 * hs);
             let d2 = (hmax(2.0 * hs) - hmax(-2.0 * hs)) / (4.0 * hs);
             let fd = -(4.0 * d1 - d2) / 3.0;
-            let h_scale = e.h.abs() / if j == 0 { 4e4 } else if j == 5 { 1e7 } else { 1.0 };
-            prop_assert!((e.lam_dot[j] - fd).abs() <= 1e-5 * fd.abs() + 1e-9 * h_scale,
+            let rounding = 64.0 * f64::EPSILON * terms / hs;
+            prop_assert!((e.lam_dot[j] - fd).abs() <= 1e-5 * fd.abs() + rounding,
                 "λ'[{j}] {} vs FD {fd} (H {})", e.lam_dot[j], e.h);
         }
     }
