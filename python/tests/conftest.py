@@ -54,3 +54,40 @@ def assert_same_report(py: Dict[str, Any], cli: Dict[str, Any]) -> None:
 
 def shipped_cases() -> List[Path]:
     return sorted(CASES.glob("*.toml"))
+
+
+try:  # Python >= 3.11
+    import tomllib as _toml
+except ImportError:  # pragma: no cover - older Pythons
+    try:
+        import tomli as _toml  # type: ignore[no-redef]
+    except ImportError:
+        _toml = None  # type: ignore[assignment]
+
+#: The planar problems of `smartdust solve` (src/case.rs, ``[problem] kind``).
+PLANAR_KINDS = {"min_on_time", "min_a_pmin", "max_a_pmin", "min_a_c"}
+
+
+def case_kind(path: Path) -> str:
+    """What a shipped case file is, read from its TOML as the crate reads it:
+
+    * ``"min_time"``: ``[problem] kind = "min_time_..."`` (the Earth-orbit minimum-time
+      solves, minutes each; tested by their own binding's tests);
+    * ``"planar"``: no top-level ``epoch`` (src/case.rs has none) — a `smartdust solve` case;
+    * ``"mission"``: an ``epoch`` and a ``[thrust]`` table (src/mission/case.rs);
+    * ``"fly"``: an ``epoch`` otherwise — a 3D case of `smartdust fly` (src/fly/case.rs
+      requires ``name``, ``epoch`` and ``[orbit]``).
+
+    Skips the calling test when no TOML reader is available (Python < 3.11 without tomli).
+    """
+    if _toml is None:
+        pytest.skip("needs tomllib (Python >= 3.11) or tomli to classify case files")
+    with open(path, "rb") as f:
+        doc = _toml.load(f)
+    problem = doc.get("problem")
+    kind = problem.get("kind") if isinstance(problem, dict) else None
+    if isinstance(kind, str) and kind.startswith("min_time"):
+        return "min_time"
+    if "epoch" not in doc:
+        return "planar"
+    return "mission" if "thrust" in doc else "fly"

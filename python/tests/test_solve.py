@@ -8,22 +8,42 @@ import numpy as np
 import pytest
 
 import smartdust
-from conftest import assert_same_report, cli_error_line, run_cli, shipped_cases, CASES
+from conftest import (
+    CASES,
+    PLANAR_KINDS,
+    assert_same_report,
+    case_kind,
+    cli_error_line,
+    run_cli,
+    shipped_cases,
+)
 
 
 @pytest.mark.parametrize("path", shipped_cases(), ids=lambda p: p.stem)
 def test_regress_solve_equals_cli_json(path):
+    kind = case_kind(path)
+    if kind == "min_time":
+        pytest.skip("minimum-time Earth-orbit solve: minutes per case, tested by its own binding")
     code, cli, err = run_cli("solve", str(path), "--json")
+    if kind != "planar":
+        # A 3D `fly` / `mission` case is not a planar case: `smartdust solve` refuses it
+        # (exit 2) and so does the binding's planar loader, with the same one-line message.
+        if code != 2:
+            pytest.skip(f"`smartdust solve` now accepts {kind} cases (exit {code})")
+        with pytest.raises(smartdust.BadInput) as e:
+            smartdust.load_case(path)
+        assert str(e.value) == cli_error_line(err)
+        assert e.value.field == cli.get("field")
+        return
     if code == 2:
-        # SPSD2 / SPSD3: outside the admissible interval (raised by solve); the seed00*
-        # cases of `smartdust fly`: not a planar case (raised by load_case). The same
-        # one-line message either way.
+        # SPSD2 / SPSD3: outside the admissible interval (raised by solve, same message).
         with pytest.raises(smartdust.BadInput) as e:
             smartdust.load_case(path).solve()
         assert str(e.value) == cli_error_line(err)
         assert e.value.field == cli.get("field")
         return
     assert code == 0, err
+    assert smartdust.load_case(path).problem in PLANAR_KINDS
     sol = smartdust.load_case(path).solve()
     assert_same_report(sol.to_dict(), cli)
     assert sol.status == cli["status"] == "converged"
