@@ -28,4 +28,5 @@ echo "== pytest python/tests"
 
 echo "== examples/python"
 "$VENV/bin/python" examples/python/spsd1.py --out examples/python/out
+"$VENV/bin/python" examples/python/fly_geo.py --out examples/python/out
 "$VENV/bin/python" examples/python/run_notebook.py examples/python/spsd1.ipynb

@@ -7,8 +7,11 @@
 mod case;
 mod commands;
 mod convert;
+mod ephem;
 mod errors;
+mod fly;
 mod interrupt;
+mod mission;
 mod solve;
 
 use pyo3::prelude::*;
@@ -23,7 +26,15 @@ fn _smartdust(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<commands::PyAnalytic>()?;
     m.add_class::<commands::PyDesign>()?;
     m.add_class::<commands::PyRegion>()?;
+    m.add_class::<fly::PyFlyCase>()?;
+    m.add_class::<fly::PyFlyResult>()?;
+    m.add_class::<mission::PyMissionCase>()?;
+    m.add_class::<mission::PyMissionResult>()?;
+    m.add_class::<ephem::PyEphemeris>()?;
     m.add_function(wrap_pyfunction!(case::load_case, m)?)?;
+    m.add_function(wrap_pyfunction!(fly::py_fly, m)?)?;
+    m.add_function(wrap_pyfunction!(mission::py_mission, m)?)?;
+    m.add_function(wrap_pyfunction!(ephem::py_ephem, m)?)?;
     m.add_function(wrap_pyfunction!(commands::py_propagate, m)?)?;
     m.add_function(wrap_pyfunction!(commands::py_analytic, m)?)?;
     m.add_function(wrap_pyfunction!(commands::py_design, m)?)?;

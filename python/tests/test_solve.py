@@ -27,11 +27,12 @@ def test_regress_solve_equals_cli_json(path):
     code, cli, err = run_cli("solve", str(path), "--json")
     if kind != "planar":
         # A 3D `fly` / `mission` case is not a planar case: `smartdust solve` refuses it
-        # (exit 2) and so does the binding's planar loader, with the same one-line message.
+        # (exit 2) and so does the binding's planar loader, with the same one-line message
+        # (load_case alone reads it as a FlyCase / MissionCase: test_fly, test_mission).
         if code != 2:
             pytest.skip(f"`smartdust solve` now accepts {kind} cases (exit {code})")
         with pytest.raises(smartdust.BadInput) as e:
-            smartdust.load_case(path)
+            smartdust.load_case(path, kind="planar")
         assert str(e.value) == cli_error_line(err)
         assert e.value.field == cli.get("field")
         return

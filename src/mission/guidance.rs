@@ -83,6 +83,43 @@ impl MissionSettings {
         }
     }
 
+    /// The command line's overrides (`--days`, `--perturbations`, `--open-loop`,
+    /// `--model-passes`), validated as `smartdust mission` and the Python binding take them.
+    ///
+    /// # Errors
+    /// [`CaseError`] naming the option and its bound (`--days` in
+    /// [`bounds::DAYS`](super::case::bounds::DAYS), `--model-passes` in `[0, 3]`) or the
+    /// unknown perturbation.
+    pub fn with_overrides(
+        mut self,
+        days: Option<f64>,
+        perturbations: Option<&str>,
+        open_loop: bool,
+        model_passes: usize,
+    ) -> Result<Self, crate::error::CaseError> {
+        use crate::error::CaseError;
+        if let Some(d) = days {
+            let [lo, hi] = super::case::bounds::DAYS;
+            if !(d.is_finite() && (lo..=hi).contains(&d)) {
+                return Err(CaseError::bounds("--days", d, format!("in [{lo}, {hi}]")));
+            }
+            self.days = d;
+        }
+        if let Some(p) = perturbations {
+            self.perturbations = Perturbations::parse_list("--perturbations", p)?;
+        }
+        self.open_loop = open_loop;
+        if model_passes > 3 {
+            return Err(CaseError::bounds(
+                "--model-passes",
+                model_passes as f64,
+                "in [0, 3]",
+            ));
+        }
+        self.model_passes = model_passes;
+        Ok(self)
+    }
+
     /// A one-line description of everything that decides the result: the checkpoint
     /// journal of a run is only resumed under the same key.
     pub fn key(&self) -> String {

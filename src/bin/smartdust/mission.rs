@@ -5,7 +5,6 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use smartdust::case::MAX_CASE_FILE_BYTES;
 use smartdust::error::{CaseError, Error};
 use smartdust::mission::{self, Checkpoint, MissionCase, MissionReport, MissionSettings};
 
@@ -56,32 +55,6 @@ struct JournalHeader {
 }
 
 const JOURNAL_KIND: &str = "smartdust mission checkpoints";
-
-fn read_case(path: &Path) -> Result<MissionCase, CaseError> {
-    use std::io::Read;
-    let label = smartdust::case::escape_controls(&path.display().to_string());
-    let io = |what: String| CaseError::Io {
-        path: label.clone(),
-        what,
-    };
-    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_CASE_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| io(e.to_string()))?;
-    if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
-        return Err(io(format!(
-            "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
-        )));
-    }
-    let text = String::from_utf8(bytes).map_err(|e| {
-        io(format!(
-            "not UTF-8 text (byte {})",
-            e.utf8_error().valid_up_to()
-        ))
-    })?;
-    MissionCase::from_toml_str(&text, &label)
-}
 
 /// The checkpoints of an existing journal written under `key` (a last line cut short by
 /// an interruption is dropped), or none if the file does not exist or is empty.
@@ -287,23 +260,13 @@ fn plot_input(s: &MissionSettings, rep: &MissionReport) -> MissionPlot {
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
-    let case = read_case(&a.case)?;
-    let mut settings = MissionSettings::new(case);
-    if let Some(d) = a.days {
-        let [lo, hi] = mission::case::bounds::DAYS;
-        if !(d.is_finite() && (lo..=hi).contains(&d)) {
-            return Err(CaseError::bounds("--days", d, format!("in [{lo}, {hi}]")).into());
-        }
-        settings.days = d;
-    }
-    if let Some(p) = &a.perturbations {
-        settings.perturbations = mission::Perturbations::parse_list("--perturbations", p)?;
-    }
-    settings.open_loop = a.open_loop;
-    if a.model_passes > 3 {
-        return Err(CaseError::bounds("--model-passes", a.model_passes as f64, "in [0, 3]").into());
-    }
-    settings.model_passes = a.model_passes;
+    let case = MissionCase::from_path(&a.case)?;
+    let settings = MissionSettings::new(case).with_overrides(
+        a.days,
+        a.perturbations.as_deref(),
+        a.open_loop,
+        a.model_passes,
+    )?;
     let key = settings.key();
     let resume = match &a.journal {
         Some(p) => read_journal(p, &key)?,

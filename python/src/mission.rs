@@ -1,0 +1,315 @@
+//! `mission` and the `MissionCase` / `MissionResult` classes: smart-dust guidance flown in
+//! the Earth-orbit engine, re-solved at every perigee, as `smartdust mission CASE --json`.
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use serde_json::Value;
+
+use smartdust::error::Error;
+use smartdust::mission::{self, MissionCase, MissionReport, MissionSettings};
+
+use crate::case::{load_any, CaseKind, Loaded};
+use crate::convert::json_to_py;
+use crate::errors::{Failure, IntoPyResult};
+use crate::interrupt::detached;
+use crate::solve::report_dict;
+
+/// A validated mission case (``smartdust mission``'s case file: ``epoch``, ``[orbit]``
+/// with ``rp_re`` / ``ra_re``, ``[thrust]``, ``[sky]``, ``[perturbations]``, ``[run]``).
+///
+/// Made by :func:`smartdust.load_case` for a file with a top-level ``epoch`` and a
+/// ``[thrust]`` table (or with ``kind="mission"``); immutable. Run it with
+/// :func:`smartdust.mission`.
+#[pyclass(name = "MissionCase", module = "smartdust", frozen)]
+#[derive(Clone)]
+pub struct PyMissionCase {
+    pub case: MissionCase,
+    /// Where it came from (the file path, ``<string>`` or ``<dict>``).
+    #[pyo3(get)]
+    pub source: String,
+}
+
+#[pymethods]
+impl PyMissionCase {
+    /// ``"mission"``.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        CaseKind::Mission.name()
+    }
+    #[getter]
+    fn name(&self) -> &str {
+        &self.case.name
+    }
+    /// The epoch as given, ISO-8601 UTC.
+    #[getter]
+    fn epoch(&self) -> &str {
+        &self.case.epoch_utc
+    }
+    /// ``run.days``: how long :func:`smartdust.mission` runs unless ``days`` is given.
+    #[getter]
+    fn days(&self) -> f64 {
+        self.case.days
+    }
+    /// The validated case as a dict (``rp_re``, ``ra_re``, ``n``, ``a_pmin_mm_s2``,
+    /// ``sky``, ``perturbations``, ``days``, ``engine_tol`` …).
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        report_dict(py, &self.case)
+    }
+    fn __repr__(&self) -> String {
+        let c = &self.case;
+        format!(
+            "MissionCase(name={:?}, epoch={:?}, rp_re={}, ra_re={}, n={}, a_pmin_mm_s2={}, days={})",
+            c.name, c.epoch_utc, c.rp_re, c.ra_re, c.n, c.a_pmin_mm_s2, c.days
+        )
+    }
+}
+
+/// The case `mission` was given: a `MissionCase`, or anything `load_case` reads as one.
+fn mission_case(py: Python<'_>, case: &Bound<'_, PyAny>) -> PyResult<MissionCase> {
+    if let Ok(c) = case.cast::<PyMissionCase>() {
+        return Ok(c.get().case.clone());
+    }
+    match load_any(py, case, Some(CaseKind::Mission))? {
+        Loaded::Mission(c) => Ok(c.case),
+        _ => Err(
+            Failure::Other("load_case(kind='mission') returned another kind".into())
+                .into_pyerr(py, None),
+        ),
+    }
+}
+
+/// Runs a smart-dust mission, as ``smartdust mission CASE --json``: every revolution
+/// re-solved at its perigee and flown in the engine with the chosen perturbations.
+///
+/// ``case``: a :class:`MissionCase`, or a path, TOML text or dict read as one.
+/// ``days`` (revolutions start until then; bound ``[0.001, 3660]``, named ``--days``),
+/// ``perturbations`` (``"none"``, ``"all"`` or a comma-separated list of ``shadow``,
+/// ``j2``, ``sun``, ``moon``, ``distance_scaling``), ``open_loop`` and ``model_passes``
+/// (0 to 3) are the CLI's options of the same names.
+///
+/// Returns a :class:`MissionResult`. When some revolution had no converged re-solve the
+/// CLI exits 3: here :class:`NotConverged` is raised with the same message and the result
+/// as its ``solution``, unless ``check=False``. The GIL is released; Ctrl-C stops the run
+/// after the revolution in flight and raises ``KeyboardInterrupt``.
+#[pyfunction]
+#[pyo3(name = "mission", signature = (case, *, days = None, perturbations = None, open_loop = false, model_passes = 0, check = true))]
+#[allow(clippy::too_many_arguments)]
+pub fn py_mission(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    days: Option<f64>,
+    perturbations: Option<String>,
+    open_loop: bool,
+    model_passes: usize,
+    check: bool,
+) -> PyResult<Py<PyAny>> {
+    let case = mission_case(py, case)?;
+    let settings = MissionSettings::new(case)
+        .with_overrides(days, perturbations.as_deref(), open_loop, model_passes)
+        .py_err(py)?;
+    let report = detached(py, |cancel| {
+        mission::run(&settings, &[], &mut |_| {
+            if cancel.is_set() {
+                Err(Error::Other("interrupted".into()))
+            } else {
+                Ok(())
+            }
+        })
+    })?
+    .py_err(py)?;
+    let failed = report.failed_revolutions;
+    let revolutions = report.revolutions;
+    let result = Py::new(py, PyMissionResult { report })?.into_any();
+    if check && failed > 0 {
+        let message = format!(
+            "{failed} of {revolutions} revolutions had no converged re-solve (the loop flew the previous law on them)"
+        );
+        return Err(Failure::NotConverged {
+            reason: message.clone(),
+            message,
+            residual_norm: f64::NAN,
+        }
+        .into_pyerr(py, Some(result)));
+    }
+    Ok(result)
+}
+
+/// A mission run: the summary of ``smartdust mission --json`` as attributes, and every
+/// revolution as NumPy columns (:meth:`revolutions`).
+#[pyclass(name = "MissionResult", module = "smartdust", frozen)]
+pub struct PyMissionResult {
+    report: MissionReport,
+}
+
+/// A column of JSON values as NumPy when it is numeric (integers → int64; floats, with
+/// `null` as NaN → float64), else as a list.
+fn column(py: Python<'_>, values: &[&Value]) -> PyResult<Py<PyAny>> {
+    if values.iter().all(|v| v.is_u64() || v.is_i64()) {
+        let v: Vec<i64> = values.iter().filter_map(|v| v.as_i64()).collect();
+        if v.len() == values.len() {
+            return Ok(PyArray1::from_vec(py, v).into_any().unbind());
+        }
+    }
+    if values.iter().all(|v| v.is_number() || v.is_null()) && values.iter().any(|v| v.is_f64()) {
+        let v: Vec<f64> = values
+            .iter()
+            .map(|v| v.as_f64().unwrap_or(f64::NAN))
+            .collect();
+        return Ok(PyArray1::from_vec(py, v).into_any().unbind());
+    }
+    let items = values
+        .iter()
+        .map(|v| json_to_py(py, v))
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok(PyList::new(py, items)?.into_any().unbind())
+}
+
+#[pymethods]
+impl PyMissionResult {
+    #[getter]
+    fn name(&self) -> &str {
+        &self.report.name
+    }
+    #[getter]
+    fn epoch(&self) -> &str {
+        &self.report.epoch
+    }
+    #[getter]
+    fn sky(&self) -> &str {
+        &self.report.sky
+    }
+    #[getter]
+    fn perturbations(&self) -> &str {
+        &self.report.perturbations
+    }
+    #[getter]
+    fn open_loop(&self) -> bool {
+        self.report.open_loop
+    }
+    #[getter]
+    fn model_passes(&self) -> usize {
+        self.report.model_passes
+    }
+    #[getter]
+    fn dynamics(&self) -> &str {
+        &self.report.dynamics
+    }
+    #[getter]
+    fn days(&self) -> f64 {
+        self.report.days
+    }
+    #[getter]
+    fn n(&self) -> f64 {
+        self.report.n
+    }
+    #[getter]
+    fn a_pmin_mm_s2(&self) -> f64 {
+        self.report.a_pmin_mm_s2
+    }
+    #[getter]
+    fn revolutions(&self) -> usize {
+        self.report.revolutions
+    }
+    #[getter]
+    fn resumed_revolutions(&self) -> usize {
+        self.report.resumed_revolutions
+    }
+    #[getter]
+    fn max_apse_error_deg(&self) -> f64 {
+        self.report.max_apse_error_deg
+    }
+    #[getter]
+    fn max_apse_error_in_revolution_deg(&self) -> f64 {
+        self.report.max_apse_error_in_revolution_deg
+    }
+    #[getter]
+    fn mean_on_fraction(&self) -> f64 {
+        self.report.mean_on_fraction
+    }
+    #[getter]
+    fn mean_on_time_fraction(&self) -> f64 {
+        self.report.mean_on_time_fraction
+    }
+    #[getter]
+    fn failed_revolutions(&self) -> usize {
+        self.report.failed_revolutions
+    }
+    #[getter]
+    fn eclipse_hours(&self) -> f64 {
+        self.report.eclipse_hours
+    }
+    #[getter]
+    fn final_a_km(&self) -> f64 {
+        self.report.final_a_km
+    }
+    #[getter]
+    fn final_e(&self) -> f64 {
+        self.report.final_e
+    }
+    #[getter]
+    fn final_i_ecliptic_deg(&self) -> f64 {
+        self.report.final_i_ecliptic_deg
+    }
+    #[getter]
+    fn final_apse_error_deg(&self) -> f64 {
+        self.report.final_apse_error_deg
+    }
+    #[getter]
+    fn resolve_tol(&self) -> f64 {
+        self.report.resolve_tol
+    }
+    #[getter]
+    fn engine_tol(&self) -> f64 {
+        self.report.engine_tol
+    }
+    #[getter]
+    fn engine_rhs_evals(&self) -> usize {
+        self.report.engine_rhs_evals
+    }
+    #[getter]
+    fn solve_rhs_evals(&self) -> usize {
+        self.report.solve_rhs_evals
+    }
+    #[getter]
+    fn wall_ms(&self) -> f64 {
+        self.report.wall_ms
+    }
+    /// The dict ``smartdust mission --json`` prints.
+    fn to_dict(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        report_dict(py, &self.report)
+    }
+
+    /// Every revolution (the JSON's ``per_revolution`` rows, the ``--csv`` columns) as
+    /// columns of the same names and units: numeric keys as NumPy arrays of length
+    /// ``revolutions`` (int64 for counts, float64 otherwise, NaN where the JSON has
+    /// null), the others (``perigee_epoch``, ``status``, ``law_flown``,
+    /// ``switches_deg`` …) as lists.
+    fn per_revolution<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let v = smartdust::report::to_json(&self.report.per_revolution)
+            .map_err(|e| Failure::Other(e.to_string()).into_pyerr(py, None))?;
+        let rows: Vec<&serde_json::Map<String, Value>> = v
+            .as_array()
+            .map(|a| a.iter().filter_map(Value::as_object).collect())
+            .unwrap_or_default();
+        let d = PyDict::new(py);
+        if let Some(first) = rows.first() {
+            for key in first.keys() {
+                let col: Vec<&Value> = rows
+                    .iter()
+                    .map(|r| r.get(key).unwrap_or(&Value::Null))
+                    .collect();
+                d.set_item(key, column(py, &col)?)?;
+            }
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        let r = &self.report;
+        format!(
+            "MissionResult(name={:?}, days={}, revolutions={}, max_apse_error_deg={}, failed_revolutions={})",
+            r.name, r.days, r.revolutions, r.max_apse_error_deg, r.failed_revolutions
+        )
+    }
+}
