@@ -123,6 +123,7 @@ pub fn build(case: &FlyCase, days: f64) -> Result<FlySetup, CaseError> {
         })),
     }
     let mut averaging = None;
+    let mut law_drag = None;
     if let Some(d) = &case.drag {
         let am = case.area_to_mass_m2_kg.ok_or_else(|| {
             CaseError::invalid(
@@ -150,10 +151,34 @@ pub fn build(case: &FlyCase, days: f64) -> Result<FlySetup, CaseError> {
                 nodes_per_segment: nps,
             });
         }
+        law_drag = Some(drag.clone());
         terms.push(Box::new(drag));
     }
-    let attitude = case.control.attitude(&LawContext { constants: c })?;
+    let attitude = case.control.attitude(&LawContext {
+        constants: c,
+        sail: &case.sail,
+        distance_exponent: if case.distance_scaling { 2 } else { 0 },
+        drag: law_drag.as_ref(),
+        drag_spec: case.drag.as_ref(),
+        frame: case.frame,
+    })?;
     let form = case.run.state_form;
+    let mut terminal = case.run.terminal;
+    if let Some(t) = case.control.target() {
+        let (slot, run_key) = match t.element {
+            crate::steering::names::Element::Eccentricity => {
+                (&mut terminal.target_e, "run.target_e")
+            }
+            _ => (&mut terminal.target_a_km, "run.target_a_km"),
+        };
+        if slot.is_some() {
+            return Err(CaseError::invalid(
+                format!("control.{}", t.key()),
+                format!("{run_key} is set too: give the target once"),
+            ));
+        }
+        *slot = Some(t.value);
+    }
     let system = EngineSystem::new(
         form,
         c.mu_km3_s2,
@@ -176,7 +201,7 @@ pub fn build(case: &FlyCase, days: f64) -> Result<FlySetup, CaseError> {
             sun_km: c.r_sun_km,
             moon_km: c.r_moon_km,
         },
-        case.run.terminal,
+        terminal,
         0.0,
     );
     let (r, v) = kepler::to_cartesian(&case.elements, c.mu_km3_s2);

@@ -50,6 +50,10 @@ pub struct Flown {
     pub last: Keplerian,
     /// The integrator's round-off warning, if it fired (tolerance below round-off).
     pub roundoff_rtol_min: Option<f64>,
+    /// The control's target was already met at the start: nothing was flown.
+    pub target_met_at_start: bool,
+    /// The steering law's work and regime counts (`name`, count), when the law keeps them.
+    pub law_counts: Vec<(&'static str, u64)>,
 }
 
 impl Flown {
@@ -74,6 +78,15 @@ pub fn fly(
     }
     let mut setup = build::build(case, days)?;
     let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
+    if let Some(target) = case.control.target() {
+        let now = match target.element {
+            crate::steering::names::Element::Eccentricity => case.elements.e,
+            _ => case.elements.a_km,
+        };
+        if target.met_by(now) {
+            return Ok(not_flown(case, &mut setup, term_names, days));
+        }
+    }
     let dop = case.run.integrator == case::Integrator::Dop853;
     let mut stepper = AnyStepper::new(dop, setup.options.clone())?;
     let result = run_until(
@@ -92,6 +105,76 @@ pub fn fly(
         initial,
         last,
         roundoff_rtol_min: stepper.roundoff_limit().map(|l| l.rtol_min),
+        target_met_at_start: false,
+        law_counts: setup.system.attitude.counts(),
         result,
     })
+}
+
+/// The zero-length result of a case whose target is met at the start: the initial state,
+/// its shadow state and one sample, no integration.
+fn not_flown(
+    case: &FlyCase,
+    setup: &mut build::FlySetup,
+    term_names: Vec<&'static str>,
+    days: f64,
+) -> Flown {
+    use crate::engine::run::{Eclipse, Sample, TerminalReason};
+    use crate::engine::system::Snapshot;
+    use crate::force::shadow;
+    let sys = &mut setup.system;
+    let s = Snapshot {
+        t_s: 0.0,
+        r_km: setup.r0_km,
+        v_km_s: setup.v0_km_s,
+    };
+    let sun = sys.ephemeris.sun_km(0.0);
+    let moon = sys.ephemeris.moon_km(0.0);
+    for k in 0..sys.shadow.n_functions() {
+        sys.inside[k] = shadow::function(sys.shadow, k, &s.r_km, &sun, &moon, &sys.radii) < 0.0;
+    }
+    let eclipsed = shadow::eclipsed(sys.shadow, &sys.inside);
+    let env = sys.environment(&s);
+    let sample = Sample {
+        t_s: 0.0,
+        r_km: s.r_km,
+        v_km_s: s.v_km_s,
+        eclipsed,
+        shadow_factor: env.shadow_factor,
+        accel_km_s2: sys.term_magnitudes(&s),
+    };
+    let eclipses = if eclipsed {
+        vec![Eclipse {
+            entry_s: 0.0,
+            exit_s: None,
+            started_inside: true,
+        }]
+    } else {
+        Vec::new()
+    };
+    let reason = match case.control.target().map(|t| t.element) {
+        Some(crate::steering::names::Element::Eccentricity) => TerminalReason::TargetE,
+        _ => TerminalReason::TargetA,
+    };
+    let initial = build::elements_in_frame(case, &s.r_km, &s.v_km_s);
+    Flown {
+        result: RunResult {
+            reason,
+            initial: s,
+            last: s,
+            eclipses,
+            samples: vec![sample],
+            stats: Default::default(),
+            steps: 0,
+            reflown_steps: 0,
+            wall_ms: 0.0,
+        },
+        term_names,
+        days_requested: days,
+        initial,
+        last: initial,
+        roundoff_rtol_min: None,
+        target_met_at_start: true,
+        law_counts: sys.attitude.counts(),
+    }
 }

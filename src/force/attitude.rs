@@ -56,6 +56,10 @@ pub trait AttitudeLaw: Send + Sync + std::fmt::Debug {
     fn name(&self) -> &'static str;
     /// Unit normal (inertial). `env.normal` is not yet set when this is called.
     fn normal(&self, env: &Environment, s_hat: &V3, r: &V3, v: &V3) -> V3;
+    /// Work and regime counts since the law was built (`name`, count), for reports.
+    fn counts(&self) -> Vec<(&'static str, u64)> {
+        Vec::new()
+    }
 }
 
 /// The attitude of a run.
@@ -89,6 +93,14 @@ impl Attitude {
                 frame.name()
             ),
             Attitude::Law(l) => l.name().into(),
+        }
+    }
+
+    /// A law's work and regime counts (empty for the built-in attitudes).
+    pub fn counts(&self) -> Vec<(&'static str, u64)> {
+        match self {
+            Attitude::Law(l) => l.counts(),
+            _ => Vec::new(),
         }
     }
 

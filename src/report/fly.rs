@@ -131,6 +131,9 @@ pub struct FlyModel {
     pub constants: crate::fly::presets::Constants,
     /// The smallest feasible rtol when the requested one was below round-off.
     pub roundoff_rtol_min: Option<f64>,
+    /// The steering law's calls by regime and its fallbacks (laws that count them only).
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub law_counts: std::collections::BTreeMap<&'static str, u64>,
 }
 
 /// `smartdust fly --json`.
@@ -155,6 +158,9 @@ pub struct FlyReport {
     pub eclipses: Eclipses,
     pub stats: FlyStats,
     pub model: FlyModel,
+    /// Said when something unusual decided the run (a target met at the start).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// `x` wrapped into (−180, 180].
@@ -242,11 +248,20 @@ impl FlyReport {
                 distance_scaling: case.distance_scaling,
                 shadow: case.shadow.name(),
                 shadow_max_check_s: case.max_check_s,
-                attitude: case.control.name().to_string(),
+                attitude: case.control.describe(),
                 terms: f.term_names.clone(),
                 constants: case.constants.clone(),
                 roundoff_rtol_min: f.roundoff_rtol_min,
+                law_counts: f.law_counts.iter().copied().collect(),
             },
+            note: f.target_met_at_start.then(|| {
+                let t = case.control.target();
+                format!(
+                    "target already met at the start ({} = {}): nothing flown",
+                    t.map_or("target", |t| t.key()),
+                    t.map_or(f64::NAN, |t| t.value)
+                )
+            }),
         }
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! `attitude = sun_pointing | fixed | locally_optimal | drag_aware | blended | piecewise`,
 //! `primer = a | e | i | rp` with an optional `-` to decrease the element,
-//! `drag_regime = auto | srp | aero | full`, `full_method = exact | point`.
+//! `drag_regime = auto | srp | aero | full`, `optimum = exact | point`.
 //! An unknown name is a [`CaseError::Invalid`] naming the `control.*` field and listing the
 //! accepted names.
 
@@ -143,7 +143,7 @@ impl FromStr for DragRegime {
     }
 }
 
-/// `[control] full_method`: how the full-dynamics normal is found.
+/// `[control] optimum`: how the full-dynamics normal is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FullMethod {
     /// [`super::full_optimum`] at every call.
@@ -158,7 +158,7 @@ impl FromStr for FullMethod {
         Ok(match s {
             "exact" => FullMethod::Exact,
             "point" => FullMethod::Point,
-            _ => return Err(unknown("control.full_method", s, "exact, point")),
+            _ => return Err(unknown("control.optimum", s, "exact, point")),
         })
     }
 }

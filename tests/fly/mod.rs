@@ -3,6 +3,7 @@
 
 mod cases;
 mod events;
+mod laws;
 mod schema;
 
 use std::process::Command;

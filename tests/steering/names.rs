@@ -43,10 +43,7 @@ fn analytic_unknown_names_are_errors_naming_the_field() {
             "control.drag_regime",
             "SRP".parse::<DragRegime>().unwrap_err(),
         ),
-        (
-            "control.full_method",
-            "grid".parse::<FullMethod>().unwrap_err(),
-        ),
+        ("control.optimum", "grid".parse::<FullMethod>().unwrap_err()),
     ];
     for (field, err) in cases {
         let msg = err.to_string();

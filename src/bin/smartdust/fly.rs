@@ -223,6 +223,17 @@ fn print_summary(r: &FlyReport, csv: Option<&Path>, png: Option<&Path>) {
         "  work         : {} rhs evaluations, {} steps ({} rejected), {} restarts, {} events, {:.1} ms",
         s.rhs_evals, s.steps, s.rejected_steps, s.restarts, s.events_located, s.wall_ms
     );
+    if !m.law_counts.is_empty() {
+        let c: Vec<String> = m
+            .law_counts
+            .iter()
+            .map(|(k, v)| format!("{k} {v}"))
+            .collect();
+        println!("  law          : {}", c.join(", "));
+    }
+    if let Some(n) = &r.note {
+        println!("  note         : {n}");
+    }
     if let Some(p) = csv {
         println!("  csv          : {} ({} rows)", p.display(), s.samples);
     }
