@@ -1,13 +1,24 @@
 //! Cold start of the minimum-time deorbit: no user guess. A homotopy in the raise
-//! `δ = r_p,min − r_GEO` of the semi-latus rectum (001 eq 48, `κ = 0`) from a few km (where the extremal is a fraction of a
-//! revolution and the costates are those of "raise `p` as fast as possible", scaled so
-//! that `H = 0`) up to the target, the eccentricity constraint free; when the free
-//! solution ends with `e_f > e_max`, `e_max` is walked down from that `e_f` (where the
-//! constraint is active with `ν_e = 0`) to its target; then `κ` from 0 to the case's
-//! (1: the perigee `p/(1 + e)` of eq 43e); then, optionally, the sail's
-//! `A/m` from the large value solved first down to the case's. Every step is warm-started
-//! from the last converged one; a step that does not converge is halved (up to
-//! [`MAX_HALVINGS`] times). The path is returned step by step.
+//! `δ = r_p,min − r_GEO` of the semi-latus rectum (001 eq 48, `κ = 0`) from a few km (where
+//! the extremal is a fraction of a revolution and the costates are those of "raise `p` as
+//! fast as possible", scaled so that `H = 0`) up to the target, the eccentricity constraint
+//! free; then, optionally, the sail's `A/m` from the large value solved first down to the
+//! case's; then, when the free solution ends with `e_f > e_max`, `e_max` is walked down
+//! from that `e_f` (where the constraint is active with `ν_e = 0`) to its target; then `κ`
+//! from 0 to the case's (1: the perigee `p/(1 + e)` of eq 43e). Every step is warm-started
+//! from the last converged one; a step that does not converge is halved.
+//!
+//! **Folds.** Each parameter's branch of extremals can end at a fold: the measured case is
+//! the free-`e` raise at A/m = 1 m²/kg, whose branch folds at δ ≈ 9.21 km after 0.60
+//! revolutions (the condition number of the shooting Jacobian climbs from ~1e3 through
+//! 1e7 to 1e13 while the steps halve towards the fold), and the `e_max` walk at
+//! A/m = 30 m²/kg, which stalls at `e_max` = 0.004695 (0.65 revolutions) with `ν_e` and
+//! `λ(L₀)` growing without bound. No local continuation passes a fold; the walk detects
+//! it ([`FOLD_CONDITION`], or [`MAX_HALVINGS`] / [`MAX_FAILURES`]) and looks for the
+//! neighbouring branch at the same parameter value with the final longitude's guess moved
+//! on by [`BRANCH_JUMPS_REV`] revolutions (001's Algorithm 1 searches its revolution count
+//! `N` for the same reason). The path, with each step's condition number, crossings and
+//! jumps, is returned step by step.
 
 use std::time::Instant;
 
@@ -23,8 +34,15 @@ use crate::astro::time::Epoch;
 use crate::error::Error;
 use crate::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Status};
 
-/// Halvings of a continuation step before the walk gives up.
+/// Halvings of a continuation step before the walk looks for another branch.
 pub const MAX_HALVINGS: usize = 6;
+/// Failed steps of one walk before it looks for another branch.
+pub const MAX_FAILURES: usize = 12;
+/// Jacobian condition number above which the last extremal is taken to sit at a fold of
+/// the path (measured: 1e1–1e5 along a regular path, rising through 1e7 to 1e13 at its folds).
+pub const FOLD_CONDITION: f64 = 1e7;
+/// Revolutions added to the final longitude when looking for the next branch.
+pub const BRANCH_JUMPS_REV: [f64; 4] = [0.25, 0.5, 1.0, 1.5];
 
 /// A deorbit case (001 eq 43).
 #[derive(Debug, Clone)]
@@ -43,6 +61,8 @@ pub struct DeorbitCase {
     pub tol: f64,
     /// Longest transfer the ephemeris table covers, days.
     pub max_days: f64,
+    /// Called with every step of the path as it is taken (progress on a terminal).
+    pub progress: Option<fn(&PathStep)>,
 }
 
 impl DeorbitCase {
@@ -63,6 +83,7 @@ impl DeorbitCase {
             rtol: 1e-11,
             tol: 1e-8,
             max_days: 150.0,
+            progress: None,
         }
     }
     fn ocp(&self, area_to_mass: f64) -> GeoOcp {
@@ -92,6 +113,14 @@ pub struct PathStep {
     pub residual_norm: f64,
     pub t_f_days: f64,
     pub revolutions: f64,
+    /// Condition number `σ_max/σ_min` of the last Jacobian of the (scaled) shooting
+    /// function: it grows without bound at a fold of the path.
+    pub jacobian_condition: f64,
+    /// Shadow boundaries crossed by the extremal.
+    pub crossings: usize,
+    /// Revolutions added to the final longitude's guess when this step jumped from a
+    /// fold to a neighbouring branch (0: an ordinary step).
+    pub branch_jump_revs: f64,
 }
 
 /// A converged (or best) deorbit extremal.
@@ -124,6 +153,7 @@ struct Here {
     residual: DVector<f64>,
     norm: f64,
     status: Status,
+    condition: f64,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -146,7 +176,7 @@ fn solve_at(
     let gn = GaussNewton {
         tol: case.tol,
         rank_rtol: 1e-13,
-        max_iterations: 25,
+        max_iterations: 15,
         jacobian: JacobianKind::Forward,
         fd_step: 1e-7,
     };
@@ -157,6 +187,7 @@ fn solve_at(
         residual: s.shot.residual,
         norm: s.residual_norm,
         status: s.status,
+        condition: condition(&s.rank.singular_values),
     })
 }
 
@@ -191,15 +222,27 @@ fn small_raise_guess(ocp: &GeoOcp, case: &DeorbitCase, delta_km: f64) -> Result<
     })
 }
 
+fn condition(sv: &[f64]) -> f64 {
+    let max = sv.iter().copied().fold(0.0, f64::max);
+    let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
+    if min > 0.0 {
+        max / min
+    } else {
+        f64::INFINITY
+    }
+}
+
 fn record(
     path: &mut Vec<PathStep>,
     parameter: &'static str,
     value: f64,
     h: &Here,
     it: u64,
-    l0: f64,
+    branch_jump_revs: f64,
+    case: &DeorbitCase,
 ) {
-    path.push(PathStep {
+    let l0 = case.l0_rad;
+    let step = PathStep {
         parameter,
         value,
         converged: h.status == Status::Converged,
@@ -207,7 +250,14 @@ fn record(
         residual_norm: h.norm,
         t_f_days: h.flown.y_f[5] / COST_SCALE_S,
         revolutions: (h.flown.l_f - l0) / std::f64::consts::TAU,
-    });
+        jacobian_condition: h.condition,
+        crossings: h.flown.crossings.len(),
+        branch_jump_revs,
+    };
+    if let Some(f) = case.progress {
+        f(&step);
+    }
+    path.push(step);
 }
 
 /// Walks one parameter from `from` to `to` in at most `steps` equal steps, halving a
@@ -231,6 +281,7 @@ fn walk(
     let step0 = (to - from) / steps.max(1) as f64;
     let mut step = step0;
     let mut halvings = 0;
+    let mut failures = 0;
     while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
         let next = if (to - at).abs() <= step.abs() * 1.0000001 {
             to
@@ -243,7 +294,7 @@ fn walk(
         let trial = solve_at(&ocp, case, targets, active, &g, stats);
         match trial {
             Ok(h) if h.status == Status::Converged => {
-                record(path, name, next, &h, stats.iterations - it0, case.l0_rad);
+                record(path, name, next, &h, stats.iterations - it0, 0.0, case);
                 here = h;
                 at = next;
                 if halvings == 0 {
@@ -253,17 +304,62 @@ fn walk(
             }
             other => {
                 if let Ok(h) = &other {
-                    record(path, name, next, h, stats.iterations - it0, case.l0_rad);
+                    record(path, name, next, h, stats.iterations - it0, 0.0, case);
                 }
                 halvings += 1;
-                if halvings > MAX_HALVINGS {
-                    return Ok((here, at, false));
+                failures += 1;
+                let fold = here.condition > FOLD_CONDITION;
+                if fold || halvings > MAX_HALVINGS || failures > MAX_FAILURES {
+                    // A fold (or a step that will not shrink through): this branch of
+                    // extremals ends near `at`. Look for the neighbouring branch at the
+                    // same parameter value, one more part of a revolution later.
+                    match jump_branch(case, name, next, &ocp, targets, active, &g, path, stats)? {
+                        Some(h) => {
+                            here = h;
+                            at = next;
+                            step = 0.25 * step0;
+                            halvings = 0;
+                            failures = 0;
+                            continue;
+                        }
+                        None => return Ok((here, at, false)),
+                    }
                 }
                 step *= 0.5;
             }
         }
     }
     Ok((here, at, true))
+}
+
+/// Tries the extremals that end [`BRANCH_JUMPS_REV`] revolutions later than `g` at the
+/// parameter value `value`, returns the first that converges.
+#[allow(clippy::too_many_arguments)]
+fn jump_branch(
+    case: &DeorbitCase,
+    name: &'static str,
+    value: f64,
+    ocp: &GeoOcp,
+    targets: Targets,
+    active: ActiveSet,
+    g: &Unknowns,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+) -> Result<Option<Here>, Error> {
+    for dn in BRANCH_JUMPS_REV {
+        let guess = Unknowns {
+            l_f: g.l_f + dn * std::f64::consts::TAU,
+            ..*g
+        };
+        let it0 = stats.iterations;
+        if let Ok(h) = solve_at(ocp, case, targets, active, &guess, stats) {
+            record(path, name, value, &h, stats.iterations - it0, dn, case);
+            if h.status == Status::Converged {
+                return Ok(Some(h));
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// Solves the deorbit of `case` from a cold start (see the module docs).
@@ -296,7 +392,8 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         delta0,
         &first,
         stats.iterations - it0,
-        case.l0_rad,
+        0.0,
+        case,
     );
     let finish = |here: Here, active, targets, am, path, mut stats: SolveStats, ok: bool| {
         stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -360,76 +457,17 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             false,
         ));
     }
-    let keep = |u: &Unknowns, _: f64, _: f64| *u;
-    // Stage 2: the eccentricity bound, walked down from the free e_f.
-    let e_free = here.flown.y_f[1].hypot(here.flown.y_f[2]);
-    let mut active = free_e;
-    let mut targets = Targets {
-        e_max: case.targets.e_max.max(e_free),
-        rp_min_km: case.targets.rp_min_km,
-        kappa: 0.0,
-    };
-    let mut here = here;
-    if e_free > case.targets.e_max {
-        active = ActiveSet { e: true, rp: true };
-        let both = active;
-        let make2 = |em: f64| {
-            (
-                case.ocp(am0),
-                Targets {
-                    e_max: em,
-                    rp_min_km: case.targets.rp_min_km,
-                    kappa: 0.0,
-                },
-                both,
-            )
-        };
-        let (h, at, ok) = walk(
-            case,
-            "e_max",
-            e_free,
-            case.targets.e_max,
-            4,
-            here,
-            &make2,
-            &keep,
-            &mut path,
-            &mut stats,
-        )?;
-        targets.e_max = at;
-        here = h;
-        if !ok {
-            return Ok(finish(here, active, targets, am0, path, stats, false));
-        }
-    }
-    // Stage 2b: from the semi-latus rectum to the perigee, κ: 0 → 1 (with e_f pinned at
-    // e_max this only moves the p target by the factor 1 + κ e_max).
-    let (t2, a2) = (targets, active);
-    let make2b = move |k: f64| (case.ocp(am0), Targets { kappa: k, ..t2 }, a2);
-    if case.targets.kappa > 0.0 {
-        let (h, at, ok) = walk(
-            case,
-            "kappa",
-            0.0,
-            case.targets.kappa,
-            2,
-            here,
-            &make2b,
-            &keep,
-            &mut path,
-            &mut stats,
-        )?;
-        here = h;
-        targets.kappa = at;
-        if !ok {
-            return Ok(finish(here, active, targets, am0, path, stats, false));
-        }
-    }
-    // Stage 3: A/m down to the case's (more revolutions).
+    // Stage 2: A/m down to the case's (more revolutions), e still free. Before the
+    // eccentricity walk, not after it: at a few revolutions the bound e_f ≤ e_max meets a
+    // fold of the path (at A/m = 30 the walk stalls at e_max = 0.004695 with the Jacobian's
+    // condition growing without bound: a smaller e_f needs another revolution, a jump in
+    // L_f no local continuation makes), while at many revolutions the reachable e_f varies
+    // smoothly with the time allowed.
     let mut am = am0;
+    let mut here = here;
     if case.area_to_mass_m2_kg < am0 {
-        let t3 = targets;
-        let a3 = active;
+        let t3 = targets_at(delta_target);
+        let a3 = free_e;
         let make3 = |a: f64| (case.ocp(a), t3, a3);
         // Transfer time ~ 1/a_c: costates and L_f scale with A/m⁻¹.
         let scale_am = move |u: &Unknowns, a: f64, b: f64| Unknowns {
@@ -460,6 +498,78 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         )?;
         here = h;
         am = at;
+        if !ok {
+            return Ok(finish(
+                here,
+                free_e,
+                targets_at(delta_target),
+                am,
+                path,
+                stats,
+                false,
+            ));
+        }
+    }
+    let keep = |u: &Unknowns, _: f64, _: f64| *u;
+    // Stage 3: the eccentricity bound, walked down from the free e_f.
+    let e_free = here.flown.y_f[1].hypot(here.flown.y_f[2]);
+    let mut active = free_e;
+    let mut targets = Targets {
+        e_max: case.targets.e_max.max(e_free),
+        rp_min_km: case.targets.rp_min_km,
+        kappa: 0.0,
+    };
+    if e_free > case.targets.e_max {
+        active = ActiveSet { e: true, rp: true };
+        let both = active;
+        let make2 = |em: f64| {
+            (
+                case.ocp(am),
+                Targets {
+                    e_max: em,
+                    rp_min_km: case.targets.rp_min_km,
+                    kappa: 0.0,
+                },
+                both,
+            )
+        };
+        let (h, at, ok) = walk(
+            case,
+            "e_max",
+            e_free,
+            case.targets.e_max,
+            4,
+            here,
+            &make2,
+            &keep,
+            &mut path,
+            &mut stats,
+        )?;
+        targets.e_max = at;
+        here = h;
+        if !ok {
+            return Ok(finish(here, active, targets, am, path, stats, false));
+        }
+    }
+    // Stage 4: from the semi-latus rectum to the perigee, κ: 0 → 1 (with e_f pinned at
+    // e_max this only moves the p target by the factor 1 + κ e_max).
+    let (t2, a2) = (targets, active);
+    let make2b = move |k: f64| (case.ocp(am), Targets { kappa: k, ..t2 }, a2);
+    if case.targets.kappa > 0.0 {
+        let (h, at, ok) = walk(
+            case,
+            "kappa",
+            0.0,
+            case.targets.kappa,
+            2,
+            here,
+            &make2b,
+            &keep,
+            &mut path,
+            &mut stats,
+        )?;
+        here = h;
+        targets.kappa = at;
         if !ok {
             return Ok(finish(here, active, targets, am, path, stats, false));
         }

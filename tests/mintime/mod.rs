@@ -361,3 +361,52 @@ fn regress_p_raise_converges_from_a_cold_start() {
         assert!(c.h_residual < 1e-10, "{c:?}");
     }
 }
+
+/// The free-eccentricity perigee raise at A/m = 1 m²/kg without eclipses, walked from a
+/// 2 km raise to 12 km: its branch of extremals folds near 9.2 km (0.6 revolutions, the
+/// Jacobian's condition number through 1e7 while the steps halve) and the walk jumps to
+/// the neighbouring branch that ends about a revolution after the start. Checks that the
+/// fold is detected, that a jump is taken and converges, and the necessary conditions at
+/// the end (in the residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
+#[test]
+fn regress_raise_fold_is_crossed_by_a_branch_jump() {
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FOLD_CONDITION};
+    use smartdust::shoot::Status;
+    let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
+    let terms = Terms {
+        shadow: false,
+        ..ALL
+    };
+    let mut case = DeorbitCase::seed001(epoch, 1.0, terms, 0.0);
+    case.max_days = 5.0;
+    case.targets.e_max = 1.0;
+    case.targets.kappa = 0.0;
+    case.targets.rp_min_km = seed001::r_geo_km() + 12.0;
+    let s = solve_deorbit_cold(&case).unwrap();
+    for p in &s.path {
+        eprintln!("{p:?}");
+    }
+    assert_eq!(s.status, Status::Converged, "{:?}", s.path.last());
+    assert!(s.residual_norm <= case.tol, "{}", s.residual_norm);
+    let jump = s
+        .path
+        .iter()
+        .position(|p| p.branch_jump_revs > 0.0 && p.converged)
+        .expect("a converged branch jump");
+    assert!(
+        s.path[..jump]
+            .iter()
+            .any(|p| p.converged && p.jacobian_condition > FOLD_CONDITION),
+        "no fold before the jump"
+    );
+    // Before the jump: under 0.6 revolutions; after it: over one.
+    assert!(s.path[..jump]
+        .iter()
+        .filter(|p| p.converged)
+        .all(|p| p.revolutions < 0.6));
+    assert!(s.revolutions(0.0) > 1.0, "{}", s.revolutions(0.0));
+    assert!(s.flown.y_f[0] >= case.targets.rp_min_km - 1e-6);
+    assert!(s.unknowns.nu_rp > 0.0);
+    assert!((s.flown.lam_f[5] * 86400.0 + 1.0).abs() < 1e-8);
+    assert!(s.flown.h_f.abs() < 1e-8, "H(L_f) {}", s.flown.h_f);
+}
