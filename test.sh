@@ -19,9 +19,12 @@ cargo test --release
 
 echo "== Python: virtual environment $VENV"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
-"$VENV/bin/python" -m pip install -q maturin numpy pytest matplotlib nbclient nbformat ipykernel
+"$VENV/bin/python" -m pip install -q maturin numpy pytest matplotlib nbclient nbformat ipykernel mypy
 # Exactly what a user runs: pip builds the abi3 wheel with maturin (python/pyproject.toml).
 "$VENV/bin/python" -m pip install -q ./python
+
+echo "== stubtest: python/smartdust/_smartdust.pyi against the built extension"
+"$VENV/bin/python" -m mypy.stubtest smartdust._smartdust
 
 echo "== pytest python/tests"
 "$VENV/bin/python" -m pytest python/tests -q -p no:cacheprovider

@@ -31,7 +31,7 @@ def main() -> None:
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
 
-    case = smartdust.load_case(CASE)  # a FlyCase: the file has an epoch and no [thrust]
+    case = smartdust.load_case(CASE, kind="fly")  # a FlyCase (the file has an epoch, no [thrust])
     f = smartdust.fly(case, days=args.days)
     print(f"{f.name}: {f.days_flown} days, {f.terminal_reason}; Δa {f.delta_a_km:+.3f} km, "
           f"Δe {f.delta_e:+.2e}, {f.eclipses['count']} eclipses "

@@ -1,17 +1,53 @@
 """Type stubs of the compiled extension (``python/src/*.rs``)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import (
+    Any,
+    Dict,
+    List,
+    Literal,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+    final,
+    overload,
+)
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "__version__",
+    "Case",
+    "Solution",
+    "SteeredSolution",
+    "Flight",
+    "Analytic",
+    "Design",
+    "Region",
+    "FlyCase",
+    "FlyResult",
+    "MissionCase",
+    "MissionResult",
+    "Ephemeris",
+    "load_case",
+    "fly",
+    "mission",
+    "ephem",
+    "propagate",
+    "analytic",
+    "design",
+    "region",
+]
 
-FloatArray = npt.NDArray[np.float64]
-IntArray = npt.NDArray[np.int64]
-BoolArray = npt.NDArray[np.bool_]
+_FloatArray = npt.NDArray[np.float64]
+_IntArray = npt.NDArray[np.int64]
+_BoolArray = npt.NDArray[np.bool_]
 
+@final
 class Case:
     """A validated planar case (see :func:`load_case`)."""
 
@@ -46,6 +82,7 @@ class Case:
     ) -> Union["Solution", "SteeredSolution"]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class Solution:
     """A solved switching law (SPSD, Sun-pointing or panel sail)."""
 
@@ -105,9 +142,10 @@ class Solution:
     def singular_values(self) -> List[float]: ...
     @property
     def stats(self) -> Dict[str, Union[int, float]]: ...
-    def trajectory(self, samples: int = 1441) -> Dict[str, FloatArray]: ...
+    def trajectory(self, samples: int = 1441) -> Dict[str, _FloatArray]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class SteeredSolution:
     """The attitude-steered ideal sail's least ``a_c`` and its cone-angle law."""
 
@@ -134,9 +172,10 @@ class SteeredSolution:
     @property
     def jacobian_rank(self) -> int: ...
     @property
-    def alpha(self) -> Dict[str, FloatArray]: ...
+    def alpha(self) -> Dict[str, _FloatArray]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class Flight:
     """One revolution along a given switching law (:func:`propagate`)."""
 
@@ -162,6 +201,7 @@ class Flight:
     def stats(self) -> Dict[str, Union[int, float]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class Analytic:
     """Seed 002 Section 3 for one orbit (:func:`analytic`)."""
 
@@ -184,11 +224,12 @@ class Analytic:
     @property
     def delta_t_sp_days(self) -> float: ...
     @property
-    def g_table(self) -> Dict[str, FloatArray]: ...
+    def g_table(self) -> Dict[str, _FloatArray]: ...
     @property
-    def ra_sweep(self) -> Dict[str, FloatArray]: ...
+    def ra_sweep(self) -> Dict[str, _FloatArray]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class Design:
     """The admissible apogee interval of a smart dust (:func:`design`)."""
 
@@ -205,9 +246,10 @@ class Design:
     @property
     def delta_t_sp_days_at_max(self) -> Optional[float]: ...
     @property
-    def scan(self) -> Dict[str, FloatArray]: ...
+    def scan(self) -> Dict[str, _FloatArray]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class Region:
     """The admissible region and the on-time map (:func:`region`)."""
 
@@ -216,17 +258,30 @@ class Region:
     @property
     def status(self) -> str: ...
     @property
-    def boundary(self) -> Dict[str, Union[FloatArray, IntArray, BoolArray]]: ...
+    def boundary(self) -> Dict[str, Union[_FloatArray, _IntArray, _BoolArray]]: ...
     @property
-    def on_time_map(self) -> Optional[Dict[str, Union[FloatArray, IntArray, BoolArray]]]: ...
+    def on_time_map(self) -> Optional[Dict[str, Union[_FloatArray, _IntArray, _BoolArray]]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
-CaseSource = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+_CaseSource = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
+@overload
+def load_case(source: _CaseSource, *, kind: Literal["planar"]) -> Case: ...
+@overload
+def load_case(source: _CaseSource, *, kind: Literal["fly"]) -> "FlyCase": ...
+@overload
+def load_case(source: _CaseSource, *, kind: Literal["mission"]) -> "MissionCase": ...
+@overload
 def load_case(
-    source: CaseSource, *, kind: Optional[str] = None
-) -> Union[Case, "FlyCase", "MissionCase"]: ...
+    source: _CaseSource, *, kind: Optional[str] = None
+) -> Union[Case, "FlyCase", "MissionCase"]:
+    """A validated case from a path, TOML text or dict: a planar :class:`Case` (no
+    ``epoch``), a 3D :class:`FlyCase` (an ``epoch``) or a :class:`MissionCase` (an
+    ``epoch`` and a ``[thrust]`` table); ``kind`` forces one. Raises :class:`BadInput`
+    with the CLI's message, naming the field."""
+    ...
 
+@final
 class FlyCase:
     """A validated 3D Earth-orbit case of ``smartdust fly`` (see :func:`load_case`)."""
 
@@ -253,6 +308,7 @@ class FlyCase:
     @property
     def problem(self) -> Optional[Dict[str, Any]]: ...
 
+@final
 class FlyResult:
     """A flown 3D case (``smartdust fly --json``); ``trajectory()`` is the ``--csv``."""
 
@@ -291,15 +347,29 @@ class FlyResult:
     @property
     def model(self) -> Dict[str, Any]: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    def trajectory(self) -> Dict[str, npt.NDArray[Any]]: ...
+    def trajectory(self) -> Dict[str, npt.NDArray[Any]]:
+        """The ``--csv`` columns, one row per sample (``n = stats["samples"]``): ``epoch_utc``
+        (str), ``t_days``, ``a_km``, ``e``, ``i_deg``, ``raan_deg``, ``argp_deg``, ``nu_deg``
+        (osculating, in :attr:`frame`), ``r_km``, ``eclipse`` (bool), ``shadow_factor``,
+        ``accel_<term>_km_s2`` per force term, each of shape ``(n,)``; and ``r_vec_km``
+        (km), ``v_vec_km_s`` (km/s) of shape ``(n, 3)`` in :attr:`frame`."""
+        ...
 
 def fly(
-    case: Union[FlyCase, CaseSource],
+    case: Union[FlyCase, _CaseSource],
     *,
     days: Optional[float] = None,
     shadow: Optional[str] = None,
-) -> FlyResult: ...
+) -> FlyResult:
+    """Flies a 3D case with the Earth-orbit engine, as ``smartdust fly CASE --json``.
 
+    ``days`` overrides ``run.days`` (``--days``, in ``(0, 36525]``); ``shadow`` overrides
+    ``shadow.model`` (``--shadow``). The GIL is released; Ctrl-C raises
+    ``KeyboardInterrupt``. Raises :class:`BadInput` naming the field,
+    :class:`IntegratorFailure` when the integration breaks down."""
+    ...
+
+@final
 class MissionCase:
     """A validated mission case of ``smartdust mission`` (see :func:`load_case`)."""
 
@@ -315,49 +385,90 @@ class MissionCase:
     def days(self) -> float: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class MissionResult:
     """A mission run (``smartdust mission --json``)."""
 
-    name: str
-    epoch: str
-    sky: str
-    perturbations: str
-    open_loop: bool
-    model_passes: int
-    dynamics: str
-    days: float
-    n: float
-    a_pmin_mm_s2: float
-    revolutions: int
-    resumed_revolutions: int
-    max_apse_error_deg: float
-    max_apse_error_in_revolution_deg: float
-    mean_on_fraction: float
-    mean_on_time_fraction: float
-    failed_revolutions: int
-    eclipse_hours: float
-    final_a_km: float
-    final_e: float
-    final_i_ecliptic_deg: float
-    final_apse_error_deg: float
-    resolve_tol: float
-    engine_tol: float
-    engine_rhs_evals: int
-    solve_rhs_evals: int
-    wall_ms: float
+    @property
+    def name(self) -> str: ...
+    @property
+    def epoch(self) -> str: ...
+    @property
+    def sky(self) -> str: ...
+    @property
+    def perturbations(self) -> str: ...
+    @property
+    def open_loop(self) -> bool: ...
+    @property
+    def model_passes(self) -> int: ...
+    @property
+    def dynamics(self) -> str: ...
+    @property
+    def days(self) -> float: ...
+    @property
+    def n(self) -> float: ...
+    @property
+    def a_pmin_mm_s2(self) -> float: ...
+    @property
+    def revolutions(self) -> int: ...
+    @property
+    def resumed_revolutions(self) -> int: ...
+    @property
+    def max_apse_error_deg(self) -> float: ...
+    @property
+    def max_apse_error_in_revolution_deg(self) -> float: ...
+    @property
+    def mean_on_fraction(self) -> float: ...
+    @property
+    def mean_on_time_fraction(self) -> float: ...
+    @property
+    def failed_revolutions(self) -> int: ...
+    @property
+    def eclipse_hours(self) -> float: ...
+    @property
+    def final_a_km(self) -> float: ...
+    @property
+    def final_e(self) -> float: ...
+    @property
+    def final_i_ecliptic_deg(self) -> float: ...
+    @property
+    def final_apse_error_deg(self) -> float: ...
+    @property
+    def resolve_tol(self) -> float: ...
+    @property
+    def engine_tol(self) -> float: ...
+    @property
+    def engine_rhs_evals(self) -> int: ...
+    @property
+    def solve_rhs_evals(self) -> int: ...
+    @property
+    def wall_ms(self) -> float: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    def per_revolution(self) -> Dict[str, Any]: ...
+    def per_revolution(self) -> Dict[str, Union[_IntArray, _FloatArray, List[Any]]]:
+        """The JSON's ``per_revolution`` rows as columns of length :attr:`revolutions`:
+        counts as int64 arrays, other numbers as float64 arrays (NaN for null), the rest
+        (``perigee_epoch``, ``status``, ``switches_deg`` ...) as lists."""
+        ...
 
 def mission(
-    case: Union[MissionCase, CaseSource],
+    case: Union[MissionCase, _CaseSource],
     *,
     days: Optional[float] = None,
     perturbations: Optional[str] = None,
     open_loop: bool = False,
     model_passes: int = 0,
     check: bool = True,
-) -> MissionResult: ...
+) -> MissionResult:
+    """Runs a smart-dust mission, as ``smartdust mission CASE --json``: every revolution
+    re-solved at its perigee and flown in the engine.
 
+    The options are the CLI's (``--days`` in ``[0.001, 3660]``, ``--perturbations`` as
+    ``none``, ``all`` or a comma-separated list, ``--open-loop``, ``--model-passes`` in
+    ``[0, 3]``). A revolution without a converged re-solve raises :class:`NotConverged`
+    (the CLI's exit 3) carrying the result, unless ``check=False``."""
+    ...
+
+@final
 class Ephemeris:
     """Geocentric Sun and Moon positions (``smartdust ephem --json``)."""
 
@@ -366,13 +477,13 @@ class Ephemeris:
     @property
     def epoch(self) -> npt.NDArray[np.str_]: ...
     @property
-    def sun_km(self) -> FloatArray: ...
+    def sun_km(self) -> _FloatArray: ...
     @property
-    def moon_km(self) -> FloatArray: ...
+    def moon_km(self) -> _FloatArray: ...
     @property
-    def sun_distance_au(self) -> FloatArray: ...
+    def sun_distance_au(self) -> _FloatArray: ...
     @property
-    def moon_distance_km(self) -> FloatArray: ...
+    def moon_distance_km(self) -> _FloatArray: ...
     @property
     def model(self) -> Dict[str, str]: ...
     def to_dict(self) -> Dict[str, Any]: ...
@@ -380,7 +491,13 @@ class Ephemeris:
 
 def ephem(
     epochs: Any, *, frame: str = "eme2000", sun: str = "analytic"
-) -> Ephemeris: ...
+) -> Ephemeris:
+    """Geocentric Sun and Moon at UTC epochs (one, or a sequence of ISO strings,
+    ``datetime``s or ``numpy.datetime64``s), as ``smartdust ephem --json``; positions
+    ``(n, 3)`` in km in ``frame`` (``eme2000`` or ``ecliptic_j2000``); ``sun`` is
+    ``analytic`` or ``two_body``. :class:`BadInput` names ``epochs[i]``, ``frame`` or
+    ``sun``."""
+    ...
 def propagate(
     case: Case,
     switches_deg: Sequence[float],

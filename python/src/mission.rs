@@ -167,110 +167,143 @@ fn column(py: Python<'_>, values: &[&Value]) -> PyResult<Py<PyAny>> {
 
 #[pymethods]
 impl PyMissionResult {
+    /// The case name.
     #[getter]
     fn name(&self) -> &str {
         &self.report.name
     }
+    /// Start epoch, ISO-8601 UTC.
     #[getter]
     fn epoch(&self) -> &str {
         &self.report.epoch
     }
+    /// ``real`` (Meeus' Sun and Moon at the epoch) or ``ideal`` (seed 002's Sun at
+    /// 1 au moving uniformly in the ecliptic, the Moon on a circular orbit).
     #[getter]
     fn sky(&self) -> &str {
         &self.report.sky
     }
+    /// The perturbations flown, as the CLI prints them (``none`` or a list of
+    /// ``shadow``, ``j2``, ``sun``, ``moon``, ``distance_scaling``).
     #[getter]
     fn perturbations(&self) -> &str {
         &self.report.perturbations
     }
+    /// True: the design law flown every revolution, no re-solve.
     #[getter]
     fn open_loop(&self) -> bool {
         self.report.open_loop
     }
+    /// Full-model correction passes per revolution (0 to 3).
     #[getter]
     fn model_passes(&self) -> usize {
         self.report.model_passes
     }
+    /// The re-solves' planar dynamics (``exact``).
     #[getter]
     fn dynamics(&self) -> &str {
         &self.report.dynamics
     }
+    /// Revolutions start until this many days after the epoch.
     #[getter]
     fn days(&self) -> f64 {
         self.report.days
     }
+    /// The smart dust's ``thrust.n`` (dimensionless).
     #[getter]
     fn n(&self) -> f64 {
         self.report.n
     }
+    /// The smart dust's ``thrust.a_pmin_mm_s2``, mm/s².
     #[getter]
     fn a_pmin_mm_s2(&self) -> f64 {
         self.report.a_pmin_mm_s2
     }
+    /// Revolutions flown (perigee to perigee).
     #[getter]
     fn revolutions(&self) -> usize {
         self.report.revolutions
     }
+    /// Revolutions taken from a checkpoint journal (0 from Python, which
+    /// keeps none).
     #[getter]
     fn resumed_revolutions(&self) -> usize {
         self.report.resumed_revolutions
     }
+    /// Largest ``|apse error|`` at the perigees, deg, the last one included (apse
+    /// error: the perigee's ecliptic longitude minus the Sun's, wrapped into (−180, 180]).
     #[getter]
     fn max_apse_error_deg(&self) -> f64 {
         self.report.max_apse_error_deg
     }
+    /// Largest ``|apse error|`` on the 30-min samples inside the revolutions,
+    /// deg.
     #[getter]
     fn max_apse_error_in_revolution_deg(&self) -> f64 {
         self.report.max_apse_error_in_revolution_deg
     }
+    /// Mean of the per-revolution on-fraction in true anomaly (seed 002 eq 24).
     #[getter]
     fn mean_on_fraction(&self) -> f64 {
         self.report.mean_on_fraction
     }
+    /// Mean of the per-revolution on-fraction in time.
     #[getter]
     fn mean_on_time_fraction(&self) -> f64 {
         self.report.mean_on_time_fraction
     }
+    /// Revolutions whose re-solve did not converge (the loop flew the previous
+    /// law on them; > 0 raises :class:`NotConverged` unless ``check=False``).
     #[getter]
     fn failed_revolutions(&self) -> usize {
         self.report.failed_revolutions
     }
+    /// Hours in the Earth's shadow over the run.
     #[getter]
     fn eclipse_hours(&self) -> f64 {
         self.report.eclipse_hours
     }
+    /// Final osculating semi-major axis, km.
     #[getter]
     fn final_a_km(&self) -> f64 {
         self.report.final_a_km
     }
+    /// Final osculating eccentricity.
     #[getter]
     fn final_e(&self) -> f64 {
         self.report.final_e
     }
+    /// Final inclination to the ecliptic of J2000, deg.
     #[getter]
     fn final_i_ecliptic_deg(&self) -> f64 {
         self.report.final_i_ecliptic_deg
     }
+    /// Apse error of the final state, deg.
     #[getter]
     fn final_apse_error_deg(&self) -> f64 {
         self.report.final_apse_error_deg
     }
+    /// Residual tolerance of the perigee re-solves.
     #[getter]
     fn resolve_tol(&self) -> f64 {
         self.report.resolve_tol
     }
+    /// Relative tolerance of the engine's integrator.
     #[getter]
     fn engine_tol(&self) -> f64 {
         self.report.engine_tol
     }
+    /// Right-hand-side evaluations of the engine (flights and model passes).
     #[getter]
     fn engine_rhs_evals(&self) -> usize {
         self.report.engine_rhs_evals
     }
+    /// Right-hand-side evaluations of the re-solves.
     #[getter]
     fn solve_rhs_evals(&self) -> usize {
         self.report.solve_rhs_evals
     }
+    /// Wall time of the run, ms.
     #[getter]
     fn wall_ms(&self) -> f64 {
         self.report.wall_ms
