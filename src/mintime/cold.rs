@@ -42,7 +42,7 @@ pub const MAX_FAILURES: usize = 12;
 /// the path (measured: 1e1–1e5 along a regular path, rising through 1e7 to 1e13 at its folds).
 pub const FOLD_CONDITION: f64 = 1e7;
 /// Revolutions added to the final longitude when looking for the next branch.
-pub const BRANCH_JUMPS_REV: [f64; 4] = [0.25, 0.5, 1.0, 1.5];
+pub const BRANCH_JUMPS_REV: [f64; 4] = [0.4, 0.5, 0.25, 1.0];
 
 /// A deorbit case (001 eq 43).
 #[derive(Debug, Clone)]
@@ -282,6 +282,9 @@ fn walk(
     let mut step = step0;
     let mut halvings = 0;
     let mut failures = 0;
+    // The change of the unknowns the last branch jump made: folds recur about once per
+    // revolution at the same orbital phase, so the next jump is tried with it first.
+    let mut learned: Option<Unknowns> = None;
     while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
         let next = if (to - at).abs() <= step.abs() * 1.0000001 {
             to
@@ -313,8 +316,19 @@ fn walk(
                     // A fold (or a step that will not shrink through): this branch of
                     // extremals ends near `at`. Look for the neighbouring branch at the
                     // same parameter value, one more part of a revolution later.
-                    match jump_branch(case, name, next, &ocp, targets, active, &g, path, stats)? {
+                    let jumped = jump_branch(
+                        case,
+                        name,
+                        next,
+                        (&ocp, targets, active),
+                        &g,
+                        learned.as_ref(),
+                        path,
+                        stats,
+                    )?;
+                    match jumped {
                         Some(h) => {
+                            learned = Some(difference(&h.u, &here.u));
                             here = h;
                             at = next;
                             step = 0.25 * step0;
@@ -332,25 +346,45 @@ fn walk(
     Ok((here, at, true))
 }
 
-/// Tries the extremals that end [`BRANCH_JUMPS_REV`] revolutions later than `g` at the
-/// parameter value `value`, returns the first that converges.
+fn difference(a: &Unknowns, b: &Unknowns) -> Unknowns {
+    Unknowns {
+        lam0: std::array::from_fn(|j| a.lam0[j] - b.lam0[j]),
+        l_f: a.l_f - b.l_f,
+        nu_e: a.nu_e - b.nu_e,
+        nu_rp: a.nu_rp - b.nu_rp,
+    }
+}
+
+/// Tries the extremals at the parameter value `value` that end later than `g`: first
+/// `g` moved by the change `learned` of the last jump, then `g` with the final longitude
+/// moved on by each of [`BRANCH_JUMPS_REV`]; returns the first that converges.
 #[allow(clippy::too_many_arguments)]
 fn jump_branch(
     case: &DeorbitCase,
     name: &'static str,
     value: f64,
-    ocp: &GeoOcp,
-    targets: Targets,
-    active: ActiveSet,
+    problem: (&GeoOcp, Targets, ActiveSet),
     g: &Unknowns,
+    learned: Option<&Unknowns>,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
 ) -> Result<Option<Here>, Error> {
-    for dn in BRANCH_JUMPS_REV {
-        let guess = Unknowns {
-            l_f: g.l_f + dn * std::f64::consts::TAU,
-            ..*g
-        };
+    let (ocp, targets, active) = problem;
+    let mut guesses: Vec<Unknowns> = Vec::new();
+    if let Some(d) = learned {
+        guesses.push(Unknowns {
+            lam0: std::array::from_fn(|j| g.lam0[j] + d.lam0[j]),
+            l_f: g.l_f + d.l_f,
+            nu_e: g.nu_e + d.nu_e,
+            nu_rp: g.nu_rp + d.nu_rp,
+        });
+    }
+    guesses.extend(BRANCH_JUMPS_REV.iter().map(|dn| Unknowns {
+        l_f: g.l_f + dn * std::f64::consts::TAU,
+        ..*g
+    }));
+    for guess in guesses {
+        let dn = (guess.l_f - g.l_f) / std::f64::consts::TAU;
         let it0 = stats.iterations;
         if let Ok(h) = solve_at(ocp, case, targets, active, &guess, stats) {
             record(path, name, value, &h, stats.iterations - it0, dn, case);

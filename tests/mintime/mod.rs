@@ -363,11 +363,12 @@ fn regress_p_raise_converges_from_a_cold_start() {
 }
 
 /// The free-eccentricity perigee raise at A/m = 1 m²/kg without eclipses, walked from a
-/// 2 km raise to 12 km: its branch of extremals folds near 9.2 km (0.6 revolutions, the
+/// 2 km raise to 20 km: its branch of extremals folds near 9.2 km (0.6 revolutions, the
 /// Jacobian's condition number through 1e7 while the steps halve) and the walk jumps to
-/// the neighbouring branch that ends about a revolution after the start. Checks that the
-/// fold is detected, that a jump is taken and converges, and the necessary conditions at
-/// the end (in the residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
+/// the neighbouring branch that ends about a revolution after the start; the next fold
+/// (near 18.8 km, 1.6 revolutions) is passed the same way. Checks that each fold is
+/// detected, that the jumps converge, and the necessary conditions at the end (in the
+/// residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
 #[test]
 fn regress_raise_fold_is_crossed_by_a_branch_jump() {
     use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FOLD_CONDITION};
@@ -381,7 +382,7 @@ fn regress_raise_fold_is_crossed_by_a_branch_jump() {
     case.max_days = 5.0;
     case.targets.e_max = 1.0;
     case.targets.kappa = 0.0;
-    case.targets.rp_min_km = seed001::r_geo_km() + 12.0;
+    case.targets.rp_min_km = seed001::r_geo_km() + 20.0;
     let s = solve_deorbit_cold(&case).unwrap();
     for p in &s.path {
         eprintln!("{p:?}");
@@ -399,12 +400,18 @@ fn regress_raise_fold_is_crossed_by_a_branch_jump() {
             .any(|p| p.converged && p.jacobian_condition > FOLD_CONDITION),
         "no fold before the jump"
     );
-    // Before the jump: under 0.6 revolutions; after it: over one.
+    // Before the first jump: under 0.6 revolutions; two jumps to the end.
     assert!(s.path[..jump]
         .iter()
         .filter(|p| p.converged)
         .all(|p| p.revolutions < 0.6));
-    assert!(s.revolutions(0.0) > 1.0, "{}", s.revolutions(0.0));
+    let jumps = s
+        .path
+        .iter()
+        .filter(|p| p.branch_jump_revs > 0.0 && p.converged)
+        .count();
+    assert!(jumps >= 2, "{jumps} jumps");
+    assert!(s.revolutions(0.0) > 2.0, "{}", s.revolutions(0.0));
     assert!(s.flown.y_f[0] >= case.targets.rp_min_km - 1e-6);
     assert!(s.unknowns.nu_rp > 0.0);
     assert!((s.flown.lam_f[5] * 86400.0 + 1.0).abs() < 1e-8);
