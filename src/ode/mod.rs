@@ -383,7 +383,10 @@ pub enum OdeError {
 /// The interface shared by [`Adams`] and [`Dop853`].
 pub trait Stepper {
     /// Starts (or starts again) at `(t, y)`: history cleared, order reset. Counts a restart
-    /// when it is not the first start.
+    /// when it is not the first start. [`Adams`] keeps one number across a restart: the
+    /// step size it had planned, which sizes the Runge–Kutta step that rebuilds its
+    /// history (the solution after the restart is otherwise independent of what came
+    /// before).
     fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> Result<(), OdeError>;
 
     /// Takes one step toward `t_end` (never beyond it). Returns [`Stop::Reached`] when it

@@ -212,6 +212,9 @@ impl LinearGuess {
     }
 }
 
+/// `|x|` from which `tanh(x)` rounds to exactly `±1` in double precision.
+const TANH_SATURATES: f64 = 22.0;
+
 /// Solves the linearised problem `kind` by smoothed Newton continuation in ε.
 /// `a_pmin` is the fixed value for min on-time and the first guess otherwise.
 pub fn solve_linear(
@@ -263,7 +266,14 @@ pub fn solve_linear(
             let v = &sens.v[j];
             let mv = mu[0] * v[0] + mu[1] * v[1] + mu[2] * v[2];
             let g = gc * mv - thresh;
-            let th = (g / eps).tanh();
+            let x = g / eps;
+            // tanh(x) is exactly ±1 in f64 for |x| ≥ 22 (1 − tanh 22 ≈ 1.6e−19 is far
+            // below half an ulp of 1): skip the libm call, bit for bit the same result.
+            let th = if x.abs() >= TANH_SATURATES {
+                x.signum()
+            } else {
+                x.tanh()
+            };
             let tau = 0.5 * (1.0 + th);
             let dtau_dg = 0.5 * (1.0 - th * th) / eps;
             let amag = a * (1.0 + tau * (n - 1.0));

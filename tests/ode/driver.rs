@@ -422,7 +422,9 @@ fn regress_driver_work_counts_snapshot() {
 /// `(rhs_evals, accepted, rejected, events, restarts, max_order)`, measured with this
 /// build and pinned.
 const KEPLER_SNAPSHOT: (usize, usize, usize, usize, usize, usize) = (4636, 2313, 9, 0, 0, 12);
-const BALL_SNAPSHOT: (usize, usize, usize, usize, usize, usize) = (688, 337, 0, 13, 13, 4);
+// Was (688, 337, 0, 13, 13, 4): the 13 restarts after the bounces now rebuild their
+// history from one DOP853 step (order 8) instead of climbing from order 1.
+const BALL_SNAPSHOT: (usize, usize, usize, usize, usize, usize) = (363, 39, 1, 13, 13, 8);
 
 #[test]
 fn analytic_roundoff_test_at_rtol_1e_14() {

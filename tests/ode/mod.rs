@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 mod detest;
 mod detest_problems;
 mod driver;
+mod restart;
 
 /// `y' = y cos t`, `y(0) = 1`: `y = exp(sin t)`.
 struct ExpSin;
@@ -377,16 +378,17 @@ fn analytic_adams_restart_at_discontinuity() {
     assert_eq!(s.stats().restarts, 1);
     assert_eq!(s.advance(&sys, t_end).unwrap(), Stop::Reached);
 
-    // A fresh integrator started at the jump gives the same result: no history survives.
+    // A fresh integrator started at the jump agrees to the integration error: no history
+    // survives but the step size planned before the restart, which sizes the Runge–Kutta
+    // step that rebuilds the table (the fresh one climbs from order 1 instead).
     let mut fresh = Adams::new(Options::with_tol(1e-12)).unwrap();
     fresh.restart(&sys, hit.t, &hit.y).unwrap();
     assert_eq!(fresh.advance(&sys, t_end).unwrap(), Stop::Reached);
-    for (a, b) in s.y().iter().zip(fresh.y()) {
-        assert!((a - b).abs() <= 1e-13, "{a} vs {b}");
-    }
     let ex = jump_exact(t_j, t_end);
-    for (a, e) in s.y().iter().zip(&ex) {
+    for ((a, b), e) in s.y().iter().zip(fresh.y()).zip(&ex) {
+        println!("restarted {:.2e}, fresh {:.2e} from exact", a - e, b - e);
         assert!((a - e).abs() <= 1e-10, "{a} vs exact {e}");
+        assert!((b - e).abs() <= 1e-10, "{b} vs exact {e}");
     }
 }
 

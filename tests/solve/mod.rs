@@ -95,7 +95,9 @@ fn regress_spsd1_solve_work_counts() {
         got,
         // Was (14, 9011, 34, 3, 3): the switching function is now sampled at step ends
         // only (with its rate) and the a* secant flights locate no extremum events.
-        (14, 9101, 18, 3, 3),
+        // Was (14, 9101, 18, 3, 3): Adams rebuilds its history after each switch from one
+        // DOP853 step (order 8) instead of climbing from order 1.
+        (14, 7294, 18, 3, 3),
         "SPSD1 work (integrations, rhs_evals, events, iterations, jacobians) changed: update \
          this snapshot if intended and record before/after"
     );

@@ -34,9 +34,16 @@
 //! Dense output is INTRP: the interpolating polynomial of the last step, of the order of
 //! the step just taken, evaluated from `φ` and `ψ`.
 //!
+//! A restart of an integration that was already stepping (after a switch of the
+//! right-hand side, a state jump, a change of direction) clears the history as before,
+//! but its first step is one DOP853 step that rebuilds a difference table of order 8
+//! ([`start`]); only a first start (no step size known yet), `h_init`, fixed-step mode or
+//! `max_order < 8` use the start-up phase from order 1.
+//!
 //! Arrays of coefficients are indexed from 1, as in the recurrences; slot 0 is unused.
 
 mod events;
+mod start;
 mod step;
 
 use super::dense::DenseOutput;
@@ -173,6 +180,8 @@ pub struct Adams {
     tol_scale: f64,
     /// Round-off test record (STEP block 0).
     roundoff: Option<RoundoffLimit>,
+    /// The Runge–Kutta start of a restart ([`start`]).
+    rk: start::RkStart,
 
     stats: Stats,
 }
@@ -240,6 +249,7 @@ impl Adams {
             log: Vec::new(),
             tol_scale: 1.0,
             roundoff: None,
+            rk: start::RkStart::default(),
             stats: Stats::default(),
         };
         s.g[1] = 1.0;
@@ -270,6 +280,13 @@ impl Adams {
     /// Clears the history and starts at `(t, y)`, which must already be in `y_base`.
     fn start_at_base<S: OdeSystem>(&mut self, sys: &S, t: f64) -> Result<(), OdeError> {
         let dim = self.dim;
+        // The step size planned before this restart (none at a first start) scales the
+        // Runge–Kutta step that rebuilds the history.
+        let planned = (!self.h_unset).then_some(self.h.abs());
+        let allowed = self.opts.fixed.is_none()
+            && self.opts.h_init.is_none()
+            && self.k_max + 1 >= start::RK_START_NODES;
+        self.rk.arm(planned, allowed);
         self.t_base = t;
         self.t_prev = t;
         self.t_cur = t;

@@ -407,6 +407,9 @@ impl Adams {
         if self.opts.fixed.is_none() {
             self.check_roundoff()?;
         }
+        if self.rk.pending {
+            return self.rk_start_step(sys, t_end);
+        }
         let stretch = if self.opts.fixed.is_some() {
             1.0
         } else {
