@@ -122,7 +122,8 @@ pub struct RegionSetup {
     pub pilot_min: WarmStart,
     pub pilot_max: WarmStart,
     pub pilot_n: f64,
-    /// Work of the two pilot solves.
+    /// Work of the two pilot solves and of the cold start's reference sensitivities
+    /// (computed once for the sweep: [`SolveOptions::sensitivity_hint`]).
     pub pilot_rhs_evals: usize,
     pub pilot_solves: usize,
     /// Analytic eq (39) for this orbit, mm/s².
@@ -165,6 +166,11 @@ impl RegionSetup {
         require_converged(&pmin, "min a_pmin")?;
         let mut o = opts.clone();
         o.a_star_hint = Some(pmin.a_star);
+        // Every cold start of the sweep linearises about the same constant thrust a*:
+        // its reference sensitivities are computed once here, not at every point.
+        let sens = shoot::spsd::cold_start_sensitivity(case, &o, pmin.a_star)?;
+        let sens_rhs_evals = sens.stats.rhs_evals;
+        o.sensitivity_hint = Some(std::sync::Arc::new(sens));
         let pmax = shoot::solve_with(&with_problem(case, ProblemKind::MaxAPmin, n), &o)?;
         require_converged(&pmax, "max a_pmin")?;
         let eq39 = analytic::a_pmin_max_eq39(
@@ -180,9 +186,9 @@ impl RegionSetup {
             pilot_min: pmin.warm_start(),
             pilot_max: pmax.warm_start(),
             pilot_n: n,
-            pilot_rhs_evals: pmin.stats.rhs_evals + pmax.stats.rhs_evals,
+            pilot_rhs_evals: pmin.stats.rhs_evals + sens_rhs_evals + pmax.stats.rhs_evals,
             pilot_solves: 2,
-            opts,
+            opts: o,
             eq39_mm_s2: eq39,
             cold: false,
             warm_first: false,

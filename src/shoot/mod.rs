@@ -64,6 +64,12 @@ pub struct SolveOptions {
     pub warm_start: Option<WarmStart>,
     /// `a*` in L/T² if already known for this orbit (it does not depend on `n`).
     pub a_star_hint: Option<f64>,
+    /// The linearised cold start's reference sensitivities, if already computed for this
+    /// orbit, dynamics and integrator settings ([`spsd::cold_start_sensitivity`]). They
+    /// depend on `a*` alone (not on `n`, `a_pmin` or the problem), so a sweep computes them
+    /// once. A cold start uses them only when their `a_ref` is this solve's `a*` and their
+    /// grid has `n_grid` points; otherwise it computes its own.
+    pub sensitivity_hint: Option<std::sync::Arc<linear::Sensitivity>>,
 }
 
 /// Default [`SolveOptions::variational_tol`].
@@ -91,6 +97,7 @@ impl SolveOptions {
             max_switches: 40,
             warm_start: None,
             a_star_hint: None,
+            sensitivity_hint: None,
         }
     }
     /// Checks every option, naming the field and its bound (the options are public, so a

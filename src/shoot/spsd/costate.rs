@@ -415,6 +415,43 @@ fn significant(x: f64, digits: i32) -> String {
     format!("{x:.after$}")
 }
 
+/// The reference sensitivities of the linearised cold start about the constant thrust
+/// `a_ref` (L/T²), with the options' integrator and grid.
+fn reference_sensitivity(
+    scaled: &Scaled,
+    opts: &SolveOptions,
+    a_ref: f64,
+) -> Result<linear::Sensitivity, Error> {
+    let mut st = opts.stepper()?;
+    linear::sensitivity(
+        &mut st,
+        scaled.dynamics,
+        scaled.e0,
+        scaled.om,
+        a_ref,
+        opts.n_grid,
+    )
+}
+
+/// The linearised cold start's reference sensitivities of `case`'s orbit about the
+/// constant thrust `a_star` (L/T², the `a*` of [`super::a_star`]), for
+/// [`SolveOptions::sensitivity_hint`]: every cold start of a sweep over `n` and `a_pmin`
+/// on this orbit with these options computes exactly these. Their work is in
+/// [`linear::Sensitivity::stats`].
+///
+/// # Errors
+/// A `steered_sail` case (no switching law); integration failures.
+pub fn cold_start_sensitivity(
+    case: &Case,
+    opts: &SolveOptions,
+    a_star: f64,
+) -> Result<linear::Sensitivity, Error> {
+    let case = case
+        .spsd_equivalent()
+        .ok_or_else(|| CaseError::invalid("thrust.model", "a steered_sail has no switching law"))?;
+    reference_sensitivity(&Scaled::from_case(&case), opts, a_star)
+}
+
 /// Costate shooting alone (see [`solve_with`]).
 pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     let start = Instant::now();
@@ -474,17 +511,18 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
         },
         None => {
             // Cold start: linearise about the constant thrust a* (which meets ψ₃ already).
-            let mut st = opts.stepper()?;
-            let sens = linear::sensitivity(
-                &mut st,
-                scaled.dynamics,
-                scaled.e0,
-                scaled.om,
-                a_ref,
-                opts.n_grid,
-            )?;
-            stats.add(sens.stats);
-            let g = linear::solve_linear(&sens, kind, n, a_fixed)?;
+            // The reference sensitivities are the same for every n and a_pmin of an
+            // orbit: a sweep hands them in.
+            let computed;
+            let sens = match opts.sensitivity_hint.as_deref() {
+                Some(s) if s.a_ref == a_ref && s.nu.len() == opts.n_grid => s,
+                _ => {
+                    computed = reference_sensitivity(&scaled, opts, a_ref)?;
+                    stats.add(computed.stats);
+                    &computed
+                }
+            };
+            let g = linear::solve_linear(sens, kind, n, a_fixed)?;
             stats.linear_newton_iterations = g.newton_iterations;
             if !g.converged() {
                 // Not fatal (the exact shooting corrects it), but said.

@@ -14,7 +14,7 @@ pub mod switch_time;
 
 use std::time::Instant;
 
-pub use costate::{jacobians_at, sample, Sample};
+pub use costate::{cold_start_sensitivity, jacobians_at, sample, Sample};
 
 use super::continuation::{self, Step};
 use super::{
