@@ -144,7 +144,7 @@ impl Adams {
             let h = if last { t_end - t0 } else { dir * hmag };
             let t_new = if last { t_end } else { t0 + h };
             for s in 1..12 {
-                self.rk_stage(sys, s, t0 + C[s] * h, h, k, y)?;
+                self.rk_stage(sys, s, h, k, y)?;
             }
             // The 8th-order solution into `p`, and the two error estimators.
             let (mut e5, mut e3) = (0.0f64, 0.0f64);
@@ -191,7 +191,7 @@ impl Adams {
         }
         // Stages 14–16 of the continuous extension.
         for s in 13..16 {
-            self.rk_stage(sys, s, t0 + C[s] * h, h, k, y)?;
+            self.rk_stage(sys, s, h, k, y)?;
         }
         for l in 0..dim {
             let ydiff = self.p[l] - self.y_base[l];
@@ -265,17 +265,17 @@ impl Adams {
         Ok(last)
     }
 
-    /// Stage `s` (0-based) of the DOP853 step `h` from `(t_base, y_base)` at time `t`.
+    /// Stage `s` (0-based) of the DOP853 step `h` from `(t_base, y_base)`.
     fn rk_stage<S: OdeSystem>(
         &mut self,
         sys: &S,
         s: usize,
-        t: f64,
         h: f64,
         k: &mut [f64],
         y: &mut [f64],
     ) -> Result<(), OdeError> {
         let dim = self.dim;
+        let t = self.t_base + C[s] * h;
         let a = &A[s];
         for l in 0..dim {
             let mut acc = 0.0;
