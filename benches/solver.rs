@@ -7,13 +7,16 @@
 //! variational system (each costs more than a plain one: see the callgrind figures in
 //! the README).
 //!
+//! `adams/ramp` is the Adams path with the restart after a switch climbing from order 1
+//! ([`Restart::Ramp`], the behaviour before the Runge–Kutta restart), in the same run.
+//!
 //! Run: `cargo bench --bench solver` (`SMARTDUST_BENCH_REPS=N` to change the 50 repeats).
 
 use std::time::Instant;
 
 use smartdust::case::{Case, IntegratorKind};
-use smartdust::ode::AnyStepper;
-use smartdust::propagate::{fly, ode_options, Scaled};
+use smartdust::ode::{AnyStepper, Restart};
+use smartdust::propagate::{fly, Scaled};
 use smartdust::shoot::{solve_with, JacobianKind, SolveOptions, Status};
 use smartdust::thrust::Spsd;
 
@@ -28,11 +31,11 @@ fn main() {
         .unwrap_or(50)
         .max(1);
     println!(
-        "{:>20} {:>8} {:>12} {:>9} {:>17} {:>9} {:>10} {:>6} {:>5} {:>9}",
+        "{:>20} {:>10} {:>12} {:>9} {:>17} {:>9} {:>10} {:>6} {:>5} {:>9}",
         "case", "ode", "jacobian", "median", "IQR ms", "rhs", "of which", "props", "GN", "residual"
     );
     println!(
-        "{:>20} {:>8} {:>12} {:>9} {:>17} {:>9} {:>10} {:>6} {:>5} {:>9}",
+        "{:>20} {:>10} {:>12} {:>9} {:>17} {:>9} {:>10} {:>6} {:>5} {:>9}",
         "", "", "", "ms", "", "evals", "variat.", "", "iter", ""
     );
     for name in [
@@ -43,11 +46,16 @@ fn main() {
     ] {
         let case =
             Case::from_path(std::path::Path::new(&format!("cases/{name}.toml"))).expect("case");
-        for integrator in [IntegratorKind::Adams, IntegratorKind::Dop853] {
+        for (integrator, restart) in [
+            (IntegratorKind::Adams, Restart::RungeKutta),
+            (IntegratorKind::Adams, Restart::Ramp),
+            (IntegratorKind::Dop853, Restart::RungeKutta),
+        ] {
             for jacobian in [JacobianKind::Variational, JacobianKind::Forward] {
                 let mut opts = SolveOptions::from_settings(&case.solver);
                 opts.integrator = integrator;
                 opts.jacobian = jacobian;
+                opts.ode.restart = restart;
                 let mut times = Vec::with_capacity(reps);
                 let mut last = None;
                 for _ in 0..reps {
@@ -61,11 +69,9 @@ fn main() {
                 times.sort_by(|a, b| a.total_cmp(b));
                 // One propagation of the state equations along the solved law.
                 let scaled = Scaled::from_case(&case);
-                let mut st = AnyStepper::new(
-                    integrator == IntegratorKind::Dop853,
-                    ode_options(&case.solver),
-                )
-                .expect("options");
+                let mut st =
+                    AnyStepper::new(integrator == IntegratorKind::Dop853, opts.ode.clone())
+                        .expect("options");
                 let one = fly(
                     &mut st,
                     &scaled,
@@ -77,8 +83,12 @@ fn main() {
                 )
                 .expect("flight");
                 println!(
-                    "{name:>20} {:>8} {:>12} {:>9.2} {:>8.2}–{:<8.2} {:>9} {:>10} {:>6.1} {:>5} {:>9.1e}",
-                    format!("{integrator:?}").to_lowercase(),
+                    "{name:>20} {:>10} {:>12} {:>9.2} {:>8.2}–{:<8.2} {:>9} {:>10} {:>6.1} {:>5} {:>9.1e}",
+                    match (integrator, restart) {
+                        (IntegratorKind::Dop853, _) => "dop853".to_string(),
+                        (_, Restart::RungeKutta) => "adams".to_string(),
+                        (_, Restart::Ramp) => "adams/ramp".to_string(),
+                    },
                     format!("{jacobian:?}").to_lowercase(),
                     quantile(&times, 0.5),
                     quantile(&times, 0.25),

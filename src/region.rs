@@ -160,7 +160,17 @@ fn require_converged(s: &Solution, what: &str) -> Result<(), Error> {
 impl RegionSetup {
     /// Solves the pilot problems at the case's `n` and evaluates eq (39).
     pub fn new(case: &Case) -> Result<Self, Error> {
-        let opts = SolveOptions::from_settings(&case.solver);
+        Self::with_options(case, SolveOptions::from_settings(&case.solver), true)
+    }
+
+    /// [`Self::new`] with the solve options given; with `share_sensitivity = false` every
+    /// cold start computes its own reference sensitivities (as before they were shared:
+    /// for comparison).
+    pub fn with_options(
+        case: &Case,
+        opts: SolveOptions,
+        share_sensitivity: bool,
+    ) -> Result<Self, Error> {
         let n = case.thrust.n.max(PILOT_N_MIN);
         let pmin = shoot::solve_with(&with_problem(case, ProblemKind::MinAPmin, n), &opts)?;
         require_converged(&pmin, "min a_pmin")?;
@@ -168,9 +178,12 @@ impl RegionSetup {
         o.a_star_hint = Some(pmin.a_star);
         // Every cold start of the sweep linearises about the same constant thrust a*:
         // its reference sensitivities are computed once here, not at every point.
-        let sens = shoot::spsd::cold_start_sensitivity(case, &o, pmin.a_star)?;
-        let sens_rhs_evals = sens.stats.rhs_evals;
-        o.sensitivity_hint = Some(std::sync::Arc::new(sens));
+        let mut sens_rhs_evals = 0;
+        if share_sensitivity {
+            let sens = shoot::spsd::cold_start_sensitivity(case, &o, pmin.a_star)?;
+            sens_rhs_evals = sens.stats.rhs_evals;
+            o.sensitivity_hint = Some(std::sync::Arc::new(sens));
+        }
         let pmax = shoot::solve_with(&with_problem(case, ProblemKind::MaxAPmin, n), &o)?;
         require_converged(&pmax, "max a_pmin")?;
         let eq39 = analytic::a_pmin_max_eq39(

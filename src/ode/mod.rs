@@ -171,6 +171,22 @@ pub struct Options {
     /// deliver at the current solution (Shampine & Gordon's STEP block 0 test; see
     /// [`Roundoff`]). [`Dop853`] ignores it.
     pub roundoff: Roundoff,
+    /// How [`Adams`] rebuilds its history at a restart of an integration that was already
+    /// stepping ([`Restart`]). [`Dop853`] ignores it.
+    pub restart: Restart,
+}
+
+/// How [`Adams`] starts again after a restart of an integration that was already stepping
+/// (a first start always uses the start-up phase from order 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Restart {
+    /// One DOP853 step rebuilds a difference table of order 8 (the default; see the
+    /// [`Adams`] docs).
+    #[default]
+    RungeKutta,
+    /// Shampine & Gordon's start-up phase from order 1, as at a first start (the
+    /// behaviour before the Runge–Kutta restart; kept for comparison).
+    Ramp,
 }
 
 /// Policy for a tolerance below round-off (Shampine & Gordon 1975, STEP block 0).
@@ -218,6 +234,7 @@ impl Default for Options {
             fixed: None,
             atol_vec: None,
             roundoff: Roundoff::Report,
+            restart: Restart::RungeKutta,
         }
     }
 }

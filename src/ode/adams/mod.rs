@@ -37,8 +37,9 @@
 //! A restart of an integration that was already stepping (after a switch of the
 //! right-hand side, a state jump, a change of direction) clears the history as before,
 //! but its first step is one DOP853 step that rebuilds a difference table of order 8
-//! ([`start`]); only a first start (no step size known yet), `h_init`, fixed-step mode or
-//! `max_order < 8` use the start-up phase from order 1.
+//! ([`start`]); only a first start (no step size known yet), `h_init`, fixed-step mode,
+//! `max_order < 8` or [`Restart::Ramp`](super::Restart::Ramp) use the start-up phase from
+//! order 1.
 //!
 //! Arrays of coefficients are indexed from 1, as in the recurrences; slot 0 is unused.
 
@@ -283,7 +284,8 @@ impl Adams {
         // The step size planned before this restart (none at a first start) scales the
         // Runge–Kutta step that rebuilds the history.
         let planned = (!self.h_unset).then_some(self.h.abs());
-        let allowed = self.opts.fixed.is_none()
+        let allowed = self.opts.restart == super::Restart::RungeKutta
+            && self.opts.fixed.is_none()
             && self.opts.h_init.is_none()
             && self.k_max + 1 >= start::RK_START_NODES;
         self.rk.arm(planned, allowed);
