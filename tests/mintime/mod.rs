@@ -288,7 +288,12 @@ fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
         assert!(c.h_residual < 1e-12, "{c:?}");
     }
     let zf = &base.trajectory.y_final;
-    let steps = [1e-2, 1e-6, 1e-6, 1e-6, 1e-6, 1.0];
+    // Steps from the rounding of the final state: one ulp of p_f (7e-12 km at GEO) times
+    // |λ_p| (~30) over a central difference of width 2s is 1e-4 at s = 1e-6 — the whole
+    // tolerance 1e-5·|λ0_3| — so any change in the integrator's rounding pattern (a
+    // different restart after each eclipse) failed the check at 2–9 ulps. At s = 1e-4
+    // that floor is 1e-6, and the truncation error s²·∂³(λ·y)/6 stays far below it.
+    let steps = [1e-2, 1e-4, 1e-4, 1e-4, 1e-4, 1.0];
     for j in 0..6 {
         let end = |s: f64| {
             let mut y = y0;
