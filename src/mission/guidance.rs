@@ -55,16 +55,23 @@ pub struct MissionSettings {
     /// take its terminal miss against the planar plan, and re-solve aiming that much short
     /// (0: the planar re-solve alone, blind to the perturbations).
     pub model_passes: usize,
+    /// Which parts of the predicted miss `[a, e, apse line]` a correction pass aims off
+    /// (all three by default). Aiming off only the apse line leaves the `a, e` targets
+    /// where the planar model puts them, so a Moon-driven `e` miss beyond the law's
+    /// authority does not make every target of the next re-solve unreachable.
+    pub aim_off: [bool; 3],
 }
 
 /// Default [`MissionSettings::targets`]: eq (14) in full first; then less of the `a, e`
 /// correction with the apse line still put on the Sun line; then less of the apse line.
-pub const TARGETS: [[f64; 2]; 6] = [
+pub const TARGETS: [[f64; 2]; 8] = [
     [1.0, 1.0],
     [0.5, 1.0],
     [0.25, 1.0],
     [0.0, 1.0],
+    [0.0, 0.75],
     [0.0, 0.5],
+    [0.0, 0.25],
     [0.0, 0.0],
 ];
 
@@ -79,6 +86,7 @@ impl MissionSettings {
             resolve: ResolveOptions::default(),
             targets: TARGETS.to_vec(),
             model_passes: 0,
+            aim_off: [true; 3],
             case,
         }
     }
@@ -102,7 +110,11 @@ impl MissionSettings {
         ) + &format!(
             "; targets {:?}; model_passes {}",
             self.targets, self.model_passes
-        )
+        ) + &if self.aim_off == [true; 3] {
+            String::new()
+        } else {
+            format!("; aim_off {:?}", self.aim_off)
+        }
     }
 }
 
@@ -316,6 +328,44 @@ fn plan(
     None
 }
 
+/// [`plan`] from the warm start `lambda0`; when no target converges from there, [`plan`]
+/// again from the design orbit's costates `design` (a warm start left by an unusual
+/// revolution can be outside every target's basin, and is kept until a re-solve converges:
+/// without this restart one bad warm start fails every later revolution).
+#[allow(clippy::too_many_arguments)]
+fn plan_or_restart(
+    rev: &Revolution,
+    lambda0: [f64; 4],
+    design: [f64; 4],
+    opts: &ResolveOptions,
+    targets: &[[f64; 2]],
+    bias: &[f64; 3],
+    info: &mut PlanInfo,
+) -> Option<Planned> {
+    let planned = plan(rev, lambda0, opts, targets, bias, info);
+    if planned.is_some() || lambda0 == design {
+        return planned;
+    }
+    let mut again = PlanInfo::default();
+    let planned = plan(rev, design, opts, targets, bias, &mut again);
+    let warm = info.detail.take().unwrap_or_default();
+    info.absorb(&again);
+    info.correction = again.correction;
+    info.detail = Some(match (&planned, again.detail) {
+        (Some(_), None) => {
+            format!("restarted from the design orbit's costates (from the warm start {warm})")
+        }
+        (Some(_), Some(d)) => {
+            format!("restarted from the design orbit's costates (from the warm start {warm}); {d}")
+        }
+        (None, d) => format!(
+            "from the warm start {warm}; from the design orbit's costates {}",
+            d.unwrap_or_default()
+        ),
+    });
+    planned
+}
+
 /// Runs the mission from the epoch, or from the last of `resume` (checkpoints of an earlier
 /// run with the same [`MissionSettings::key`]). `on_revolution` is called with each new
 /// checkpoint as soon as it exists (write it down: an interrupted run loses nothing);
@@ -333,6 +383,7 @@ pub fn run(
     let started = std::time::Instant::now();
     let w = World::new(settings);
     let units = w.units();
+    let design_lambda0 = w.design_solution()?.converged()?.lambda0;
     let mut rows: Vec<RevolutionRow> = resume.iter().map(|c| c.row.clone()).collect();
     let (mut t_s, mut r, mut v, mut lambda0, mut last_good, mut first) = match resume.last() {
         Some(c) => (
@@ -345,8 +396,7 @@ pub fn run(
         ),
         None => {
             let (r0, v0) = w.initial_state();
-            let design = w.design_solution()?.converged()?;
-            (0.0, r0, v0, design.lambda0, None, None)
+            (0.0, r0, v0, design_lambda0, None, None)
         }
     };
     let end_s = settings.days * DAY_S;
@@ -374,9 +424,10 @@ pub fn run(
                     x0: [orb.a_km / w.a0_km, orb.e, apse0, 0.0],
                     target: [1.0, w.e0, 0.0],
                 };
-                let mut planned = plan(
+                let mut planned = plan_or_restart(
                     &rev,
                     lambda0,
+                    design_lambda0,
                     &settings.resolve,
                     &settings.targets,
                     &[0.0; 3],
@@ -393,11 +444,14 @@ pub fn run(
                     let miss = [o.a_km / w.a0_km - end[0], o.e - end[1], apse - end[2]];
                     plan_info.predicted_miss =
                         Some([miss[0] * w.a0_km, miss[1], miss[2].to_degrees()]);
+                    let miss: [f64; 3] =
+                        std::array::from_fn(|i| if settings.aim_off[i] { miss[i] } else { 0.0 });
                     plan_info.engine_rhs_evals += pred.stats.rhs_evals;
                     let mut info = PlanInfo::default();
-                    let again = plan(
+                    let again = plan_or_restart(
                         &rev,
                         *lam,
+                        design_lambda0,
                         &settings.resolve,
                         &settings.targets,
                         &miss,

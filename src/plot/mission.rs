@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use super::chart::palette::*;
-use super::chart::{Figure, LegendPos, LineChart, Marker, RefLine, Series};
+use super::chart::{Figure, LabelPlace, LegendPos, LineChart, Marker, RefLine, Series};
 use super::{check_finite, plot_err, PlotError};
 
 /// One revolution as the figures need it.
@@ -97,6 +97,9 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
         "Apse line against the Sun direction (perigee longitude − Sun longitude)",
         "apse-line error [deg]",
     );
+    // Closed-loop errors are mostly positive (perigee ahead of the Sun line): the legend
+    // goes below them.
+    apse.legend = LegendPos::LowerRight;
     apse.series.push(
         Series::line("at each perigee", p.series(|r| r.apse_error_deg), BLUE)
             .line_markers(Marker::Circle)
@@ -118,8 +121,13 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
                 .marker_size(7),
         );
     }
+    // Reference-line labels at the left end: the legend takes the upper right.
+    let left = |mut l: RefLine| {
+        l.label_place = LabelPlace::TopLeft;
+        l
+    };
     for s in [1.0, -1.0] {
-        apse.ref_lines.push(RefLine::horizontal(
+        apse.ref_lines.push(left(RefLine::horizontal(
             s * p.tolerance_deg,
             if s > 0.0 {
                 format!("±{} deg", p.tolerance_deg)
@@ -127,24 +135,29 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
                 String::new()
             },
             GREY,
-        ));
+        )));
     }
 
     let mut a = day_chart("Semimajor axis at each perigee", "a [km]");
+    a.legend = LegendPos::None; // one series, named by the axis
     a.series.push(
         Series::line("a", p.series(|r| r.a_km), BLUE)
             .line_markers(Marker::Circle)
             .marker_size(2),
     );
-    a.ref_lines.push(RefLine::horizontal(p.a0_km, "a0", GREY));
+    a.ref_lines
+        .push(left(RefLine::horizontal(p.a0_km, "a0", GREY)));
     let mut e = day_chart("Eccentricity at each perigee", "e [-]");
+    e.legend = LegendPos::None; // one series, named by the axis
     e.series.push(
         Series::line("e", p.series(|r| r.e), ORANGE)
             .line_markers(Marker::Circle)
             .marker_size(2),
     );
-    e.ref_lines.push(RefLine::horizontal(p.e0, "e0", GREY));
+    e.ref_lines
+        .push(left(RefLine::horizontal(p.e0, "e0", GREY)));
     let mut inc = day_chart("Inclination to the ecliptic of J2000", "i [deg]");
+    inc.legend = LegendPos::None; // one series, named by the axis
     inc.series.push(
         Series::line("i", p.series(|r| r.i_ecliptic_deg), GREEN)
             .line_markers(Marker::Circle)
@@ -158,8 +171,11 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
             .marker_size(3),
     );
     let mean = p.rows.iter().map(|r| r.on_fraction).sum::<f64>() / p.rows.len() as f64;
-    on.ref_lines
-        .push(RefLine::horizontal(mean, format!("mean {mean:.4}"), GREY));
+    on.ref_lines.push(left(RefLine::horizontal(
+        mean,
+        format!("mean {mean:.4}"),
+        GREY,
+    )));
     let mut ecl = day_chart("Time in Earth's shadow per revolution", "eclipse [min]");
     ecl.series.push(
         Series::line("umbra + penumbra", p.series(|r| r.eclipse_minutes), PURPLE)

@@ -202,11 +202,64 @@ fn regress_mission_bad_input_exits_2_naming_the_field() {
         ("--days", "-1"),
         ("--perturbations", "wind"),
         ("--model-passes", "9"),
+        ("--aim-off", "apse"),
     ] {
         let (code, _, err) =
             smartdust(&["mission", good.to_str().unwrap(), flag, value, "--quiet"]);
         assert_eq!(code, 2, "{flag}: {err}");
         assert!(err.contains(flag), "{flag} not named in {err}");
     }
+    for list in ["wind", "apse,apse", ""] {
+        let (code, _, err) = smartdust(&[
+            "mission",
+            good.to_str().unwrap(),
+            "--model-passes",
+            "1",
+            "--aim-off",
+            list,
+            "--quiet",
+        ]);
+        assert_eq!(code, 2, "--aim-off {list:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains("--aim-off"), "--aim-off not named in {err}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The Moon moves the apse line by up to ~0.6° in one revolution, which the model-blind
+/// re-solve cannot see. One full-model prediction per revolution with only the apse line
+/// aimed off (`--model-passes 1 --aim-off apse`) must take that out: over the first 17
+/// days of the real sky with the Moon alone, the blind loop ends a revolution 0.64° off
+/// the Sun line and the aimed-off one 0.15° (measured when this test was written).
+#[test]
+fn regress_aiming_off_the_apse_line_takes_out_the_moons_miss() {
+    let end_errors = |extra: &[&str]| -> Vec<f64> {
+        let mut args = vec![
+            "mission",
+            "cases/spsd1_real_sky.toml",
+            "--days",
+            "17",
+            "--perturbations",
+            "moon",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let (code, out, err) = smartdust(&args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["failed_revolutions"], 0);
+        v["per_revolution"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["apse_error_end_deg"].as_f64().unwrap().abs())
+            .collect()
+    };
+    let worst = |e: &[f64]| e.iter().cloned().fold(0.0, f64::max);
+    let blind = end_errors(&[]);
+    let aimed = end_errors(&["--model-passes", "1", "--aim-off", "apse"]);
+    assert_eq!(blind.len(), 5);
+    assert_eq!(aimed.len(), 5);
+    assert!(worst(&blind) > 0.5, "blind loop: {blind:?}");
+    assert!(worst(&aimed) < 0.25, "aimed-off loop: {aimed:?}");
 }

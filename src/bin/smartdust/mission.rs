@@ -31,6 +31,10 @@ pub struct Args {
     /// model, and re-solve aiming off by its terminal miss. 0: seed 002's model alone.
     #[arg(long, default_value_t = 0)]
     model_passes: usize,
+    /// Which parts of the predicted miss a correction pass aims off: a comma-separated
+    /// list of `a`, `e`, `apse` (default all three; only with --model-passes ≥ 1).
+    #[arg(long)]
+    aim_off: Option<String>,
     /// Per-revolution rows as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -304,6 +308,12 @@ pub fn run(a: Args) -> Result<(), Failure> {
         return Err(CaseError::bounds("--model-passes", a.model_passes as f64, "in [0, 3]").into());
     }
     settings.model_passes = a.model_passes;
+    if let Some(list) = &a.aim_off {
+        if a.model_passes == 0 {
+            return Err(CaseError::invalid("--aim-off", "needs --model-passes ≥ 1").into());
+        }
+        settings.aim_off = parse_aim_off(list)?;
+    }
     let key = settings.key();
     let resume = match &a.journal {
         Some(p) => read_journal(p, &key)?,
@@ -375,4 +385,30 @@ pub fn run(a: Args) -> Result<(), Failure> {
         ));
     }
     Ok(())
+}
+
+/// `--aim-off a,e,apse`: which parts of the predicted miss a correction pass aims off.
+fn parse_aim_off(list: &str) -> Result<[bool; 3], CaseError> {
+    let mut mask = [false; 3];
+    for part in list.split(',') {
+        let i = match part.trim() {
+            "a" => 0,
+            "e" => 1,
+            "apse" => 2,
+            other => {
+                return Err(CaseError::invalid(
+                    "--aim-off",
+                    &format!("unknown element {other:?}: a comma-separated list of a, e, apse"),
+                ))
+            }
+        };
+        if mask[i] {
+            return Err(CaseError::invalid(
+                "--aim-off",
+                &format!("{:?} given twice", part.trim()),
+            ));
+        }
+        mask[i] = true;
+    }
+    Ok(mask)
 }
