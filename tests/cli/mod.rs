@@ -464,26 +464,33 @@ fn regress_plot_writes_the_five_figures() {
     }
 }
 
+#[cfg(unix)]
 #[test]
 fn regress_closed_stdout_ends_quietly_not_with_a_panic() {
-    // `smartdust solve ... | head -1`: the reader goes away before the table is printed.
+    // `smartdust solve ... | head -1`: the reader is gone before the table is printed. The
+    // pipe's read end is closed before the child starts, so the first write always meets a
+    // closed pipe (closing it after `spawn` raced with the child on a loaded machine: a
+    // child that wrote its whole table into the pipe's buffer first exited 0).
+    use std::os::fd::{FromRawFd, OwnedFd};
+    use std::os::unix::process::ExitStatusExt;
     use std::process::Stdio;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_smartdust"))
+    let mut fds = [0; 2];
+    // SAFETY: `fds` has room for the two descriptors pipe(2) writes.
+    assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0, "pipe(2)");
+    // SAFETY: both descriptors were just opened by pipe(2) and are owned by nobody else.
+    let (read_end, write_end) =
+        unsafe { (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1])) };
+    drop(read_end);
+    let out = Command::new(env!("CARGO_BIN_EXE_smartdust"))
         .args(["solve", "cases/spsd1.toml"])
-        .stdout(Stdio::piped())
+        .stdout(Stdio::from(write_end))
         .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn smartdust");
-    drop(child.stdout.take());
-    let out = child.wait_with_output().expect("wait");
+        .output()
+        .expect("run smartdust");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
     // Ended by SIGPIPE like any Unix tool (a panic would exit 101, an error 1).
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::ExitStatusExt;
-        assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
-    }
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
 }
 
 #[test]
