@@ -398,14 +398,14 @@ fn parse_aim_off(list: &str) -> Result<[bool; 3], CaseError> {
             other => {
                 return Err(CaseError::invalid(
                     "--aim-off",
-                    &format!("unknown element {other:?}: a comma-separated list of a, e, apse"),
+                    format!("unknown element {other:?}: a comma-separated list of a, e, apse"),
                 ))
             }
         };
         if mask[i] {
             return Err(CaseError::invalid(
                 "--aim-off",
-                &format!("{:?} given twice", part.trim()),
+                format!("{:?} given twice", part.trim()),
             ));
         }
         mask[i] = true;
