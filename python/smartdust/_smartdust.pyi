@@ -457,6 +457,7 @@ def mission(
     perturbations: Optional[str] = None,
     open_loop: bool = False,
     model_passes: int = 0,
+    aim_off: Union[str, Sequence[str], None] = None,
     check: bool = True,
 ) -> MissionResult:
     """Runs a smart-dust mission, as ``smartdust mission CASE --json``: every revolution
@@ -464,7 +465,8 @@ def mission(
 
     The options are the CLI's (``--days`` in ``[0.001, 3660]``, ``--perturbations`` as
     ``none``, ``all`` or a comma-separated list, ``--open-loop``, ``--model-passes`` in
-    ``[0, 3]``). A revolution without a converged re-solve raises :class:`NotConverged`
+    ``[0, 3]``, ``--aim-off`` as ``"a,e,apse"`` or a list of those, needing
+    ``model_passes >= 1``). A revolution without a converged re-solve raises :class:`NotConverged`
     (the CLI's exit 3) carrying the result, unless ``check=False``."""
     ...
 

@@ -3,11 +3,11 @@
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 use serde_json::Value;
 
-use smartdust::error::Error;
-use smartdust::mission::{self, MissionCase, MissionReport, MissionSettings};
+use smartdust::error::{CaseError, Error};
+use smartdust::mission::{self, MissionCase, MissionReport, MissionSettings, Overrides};
 
 use crate::case::{load_any, CaseKind, Loaded};
 use crate::convert::json_to_py;
@@ -79,21 +79,43 @@ fn mission_case(py: Python<'_>, case: &Bound<'_, PyAny>) -> PyResult<MissionCase
     }
 }
 
+/// ``aim_off`` as the CLI's ``--aim-off`` text: a string as it is, a sequence of strings
+/// joined by commas (so ``["a", "a"]`` is refused as ``"a,a"`` is).
+fn aim_off_list(x: &Bound<'_, PyAny>) -> PyResult<String> {
+    if let Ok(s) = x.cast::<PyString>() {
+        return s.extract();
+    }
+    let parts: Vec<String> = x
+        .try_iter()
+        .and_then(|it| it.map(|p| p?.extract::<String>()).collect())
+        .map_err(|_| {
+            Failure::from(CaseError::invalid(
+                "--aim-off",
+                "give a comma-separated string or a list of a, e, apse",
+            ))
+            .into_pyerr(x.py(), None)
+        })?;
+    Ok(parts.join(","))
+}
+
 /// Runs a smart-dust mission, as ``smartdust mission CASE --json``: every revolution
 /// re-solved at its perigee and flown in the engine with the chosen perturbations.
 ///
 /// ``case``: a :class:`MissionCase`, or a path, TOML text or dict read as one.
 /// ``days`` (revolutions start until then; bound ``[0.001, 3660]``, named ``--days``),
 /// ``perturbations`` (``"none"``, ``"all"`` or a comma-separated list of ``shadow``,
-/// ``j2``, ``sun``, ``moon``, ``distance_scaling``), ``open_loop`` and ``model_passes``
-/// (0 to 3) are the CLI's options of the same names.
+/// ``j2``, ``sun``, ``moon``, ``distance_scaling``), ``open_loop``, ``model_passes``
+/// (0 to 3) and ``aim_off`` (the parts of the predicted miss a correction pass aims off:
+/// ``"a,e,apse"`` as on the command line, or a list such as ``["apse"]``; default all
+/// three; needs ``model_passes >= 1``) are the CLI's options of the same names, validated
+/// by the same code (:class:`BadInput` names ``--days``, ``--aim-off`` …).
 ///
 /// Returns a :class:`MissionResult`. When some revolution had no converged re-solve the
 /// CLI exits 3: here :class:`NotConverged` is raised with the same message and the result
 /// as its ``solution``, unless ``check=False``. The GIL is released; Ctrl-C stops the run
 /// after the revolution in flight and raises ``KeyboardInterrupt``.
 #[pyfunction]
-#[pyo3(name = "mission", signature = (case, *, days = None, perturbations = None, open_loop = false, model_passes = 0, check = true))]
+#[pyo3(name = "mission", signature = (case, *, days = None, perturbations = None, open_loop = false, model_passes = 0, aim_off = None, check = true))]
 #[allow(clippy::too_many_arguments)]
 pub fn py_mission(
     py: Python<'_>,
@@ -102,11 +124,19 @@ pub fn py_mission(
     perturbations: Option<String>,
     open_loop: bool,
     model_passes: usize,
+    aim_off: Option<&Bound<'_, PyAny>>,
     check: bool,
 ) -> PyResult<Py<PyAny>> {
     let case = mission_case(py, case)?;
+    let aim_off = aim_off.map(aim_off_list).transpose()?;
     let settings = MissionSettings::new(case)
-        .with_overrides(days, perturbations.as_deref(), open_loop, model_passes)
+        .with_overrides(&Overrides {
+            days,
+            perturbations: perturbations.as_deref(),
+            open_loop,
+            model_passes,
+            aim_off: aim_off.as_deref(),
+        })
         .py_err(py)?;
     let report = detached(py, |cancel| {
         mission::run(&settings, &[], &mut |_| {

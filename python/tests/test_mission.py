@@ -77,6 +77,55 @@ def test_regress_mission_bad_option_is_the_cli_error(cli_args, kwargs):
     assert e.value.field == cli["field"]
 
 
+def test_regress_mission_aim_off_equals_cli_json():
+    # One full-model correction pass aiming off only the apse line (the README's flagship
+    # setting), 5 days: two revolutions.
+    code, cli, err = run_cli(
+        "mission", str(REAL_SKY), "--days", "5", "--model-passes", "1", "--aim-off", "apse",
+        "--json", "--quiet",
+    )
+    assert code == 0, err
+    assert cli["model_passes"] == 1 and cli["revolutions"] >= 2
+    for aim_off in ("apse", ["apse"], ("apse",), " apse"):
+        m = smartdust.mission(REAL_SKY, days=5.0, model_passes=1, aim_off=aim_off)
+        assert_same_report(without_wall_times(m.to_dict()), without_wall_times(cli))
+    # All three parts is the default.
+    code, cli, err = run_cli(
+        "mission", str(REAL_SKY), "--days", "5", "--model-passes", "1", "--json", "--quiet"
+    )
+    assert code == 0, err
+    m = smartdust.mission(REAL_SKY, days=5.0, model_passes=1, aim_off="a,e,apse")
+    assert_same_report(without_wall_times(m.to_dict()), without_wall_times(cli))
+
+
+@pytest.mark.parametrize(
+    "cli_args, kwargs",
+    [
+        (["--aim-off", "apse"], {"aim_off": "apse"}),
+        (["--model-passes", "1", "--aim-off", "raan"], {"model_passes": 1, "aim_off": "raan"}),
+        (["--model-passes", "1", "--aim-off", "a,a"], {"model_passes": 1, "aim_off": ["a", "a"]}),
+        (["--model-passes", "1", "--aim-off", ""], {"model_passes": 1, "aim_off": []}),
+    ],
+    ids=["without_model_passes", "unknown_element", "given_twice", "empty"],
+)
+def test_regress_mission_bad_aim_off_is_the_cli_error(cli_args, kwargs):
+    code, cli, err = run_cli("mission", str(REAL_SKY), *cli_args, "--json", "--quiet")
+    assert code == 2, err
+    with pytest.raises(smartdust.BadInput) as e:
+        smartdust.mission(REAL_SKY, **kwargs)
+    assert str(e.value) == cli["error"] == cli_error_line(err)
+    assert e.value.field == cli["field"] == "--aim-off"
+
+
+def test_regress_mission_aim_off_of_another_type_names_the_option():
+    with pytest.raises(smartdust.BadInput) as e:
+        smartdust.mission(REAL_SKY, model_passes=1, aim_off=3)
+    assert e.value.field == "--aim-off"
+    with pytest.raises(smartdust.BadInput) as e:
+        smartdust.mission(REAL_SKY, model_passes=1, aim_off=["a", 1])
+    assert e.value.field == "--aim-off"
+
+
 def test_regress_mission_bad_case_value_is_the_cli_error(tmp_path):
     bad, k = re.subn(r"(?m)^n = .*$", "n = 2.5", REAL_SKY.read_text())
     assert k == 1

@@ -26,10 +26,12 @@
 pub mod case;
 mod flight;
 pub mod guidance;
+pub mod overrides;
 pub mod resolve;
 pub mod sky;
 
 pub use case::{MissionCase, Perturbations, Sky};
 pub use flight::Schedule;
 pub use guidance::{run, Checkpoint, FailurePolicy, MissionReport, MissionSettings, RevolutionRow};
+pub use overrides::Overrides;
 pub use resolve::{resolve, Law, ResolveOptions, Resolved, Revolution};

@@ -30,6 +30,10 @@ pub struct Args {
     /// model, and re-solve aiming off by its terminal miss. 0: seed 002's model alone.
     #[arg(long, default_value_t = 0)]
     model_passes: usize,
+    /// Which parts of the predicted miss a correction pass aims off: a comma-separated
+    /// list of `a`, `e`, `apse` (default all three; only with --model-passes ≥ 1).
+    #[arg(long)]
+    aim_off: Option<String>,
     /// Per-revolution rows as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -261,12 +265,13 @@ fn plot_input(s: &MissionSettings, rep: &MissionReport) -> MissionPlot {
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = MissionCase::from_path(&a.case)?;
-    let settings = MissionSettings::new(case).with_overrides(
-        a.days,
-        a.perturbations.as_deref(),
-        a.open_loop,
-        a.model_passes,
-    )?;
+    let settings = MissionSettings::new(case).with_overrides(&mission::Overrides {
+        days: a.days,
+        perturbations: a.perturbations.as_deref(),
+        open_loop: a.open_loop,
+        model_passes: a.model_passes,
+        aim_off: a.aim_off.as_deref(),
+    })?;
     let key = settings.key();
     let resume = match &a.journal {
         Some(p) => read_journal(p, &key)?,
