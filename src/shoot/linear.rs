@@ -55,6 +55,21 @@ impl OdeSystem for AdjointSweep {
     }
 }
 
+/// The state alone along the constant-thrust reference (the forward pass of
+/// [`sensitivity`]: the adjoints start at the end).
+struct Reference<'a>(&'a AdjointSweep);
+
+impl OdeSystem for Reference<'_> {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+        let s = self.0;
+        let x = [y[0], y[1], y[2], y[3]];
+        dy.copy_from_slice(&state_rhs(s.dynamics, nu, &x, s.amag, s.om));
+    }
+}
+
 /// The reference sensitivities on a uniform grid of `ν`.
 #[derive(Debug, Clone)]
 pub struct Sensitivity {
@@ -75,8 +90,12 @@ pub struct Sensitivity {
     pub stats: Stats,
 }
 
-/// Flies the constant-thrust reference forward, then the state and the three adjoints
-/// backward, sampling `v` on `n_grid` points with dense output.
+/// Flies the constant-thrust reference forward (the state alone: 4 equations, not 16 of
+/// which 12 stay zero), then the state and the three adjoints backward, sampling `v` on
+/// `n_grid` points with dense output. With the Adams integrator the forward pass is the
+/// same flight either way, bit for bit (its error norms are max norms, to which the zero
+/// adjoints add nothing); DOP853's RMS norm weights the state by the dimension, so its
+/// steps differ.
 #[allow(clippy::too_many_arguments)]
 pub fn sensitivity<S: Stepper>(
     stepper: &mut S,
@@ -92,10 +111,10 @@ pub fn sensitivity<S: Stepper>(
         om,
         amag: a_ref,
     };
-    let mut y0 = [0.0; 16];
-    y0[..4].copy_from_slice(&[1.0, e0, 0.0, 0.0]);
-    stepper.restart(&sys, 0.0, &y0)?;
-    expect_reached(stepper.advance(&sys, TAU)?)?;
+    let y0 = [1.0, e0, 0.0, 0.0];
+    let reference = Reference(&sys);
+    stepper.restart(&reference, 0.0, &y0)?;
+    expect_reached(stepper.advance(&reference, TAU)?)?;
     let xf = [
         stepper.y()[0],
         stepper.y()[1],
@@ -248,9 +267,9 @@ pub fn solve_linear(
     } else {
         0.0
     };
-    // The residual and (with `with_jac`) its Jacobian; line-search trials need only the
-    // residual, which is computed by the same arithmetic either way.
-    let residual_and_jac = |u: &[f64], eps: f64, with_jac: bool| -> (DVector<f64>, DMatrix<f64>) {
+    // The residual and its Jacobian at `u` (a line-search trial computes both: accepted,
+    // it is the next Newton point).
+    let residual_and_jac = |u: &[f64], eps: f64| -> (DVector<f64>, DMatrix<f64>) {
         let mu = [u[0], u[1], u[2]];
         let a = if with_a { u[3] } else { a_pmin };
         let gc = gcoef(a);
@@ -278,13 +297,16 @@ pub fn solve_linear(
             let dtau_dg = 0.5 * (1.0 - th * th) / eps;
             let amag = a * (1.0 + tau * (n - 1.0));
             let w = wq[j];
+            // Where τ is saturated, dτ/dg is exactly 0 and so is every term of the μ
+            // columns that holds it (all finite): adding them leaves the sums unchanged,
+            // bit for bit, so they are skipped.
+            let mu_terms = dtau_dg != 0.0;
             for k in 0..3 {
                 f[k] += w * v[k] * (amag - sens.a_ref);
-                if !with_jac {
-                    continue;
-                }
-                for i in 0..3 {
-                    jac[k][i] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
+                if mu_terms {
+                    for i in 0..3 {
+                        jac[k][i] += w * v[k] * a * (n - 1.0) * dtau_dg * gc * v[i];
+                    }
                 }
                 if with_a {
                     jac[k][3] += w * v[k] * (1.0 + tau * (n - 1.0));
@@ -292,12 +314,12 @@ pub fn solve_linear(
             }
             if with_a {
                 f[3] += w * mv * (1.0 + tau * (n - 1.0));
-                if !with_jac {
-                    continue;
-                }
                 for i in 0..3 {
-                    jac[3][i] +=
-                        w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i]);
+                    jac[3][i] += if mu_terms {
+                        w * (v[i] * (1.0 + tau * (n - 1.0)) + mv * (n - 1.0) * dtau_dg * gc * v[i])
+                    } else {
+                        w * (v[i] * (1.0 + tau * (n - 1.0)))
+                    };
                 }
             }
         }
@@ -322,9 +344,12 @@ pub fn solve_linear(
     let mut line_search_failures = 0;
     let eps_min = 2e-4 * g_scale;
     loop {
-        // Newton at this ε.
+        // Newton at this ε. A trial point is evaluated with its Jacobian, so an accepted
+        // one needs no second pass at the next iteration (the residual is the same
+        // arithmetic with or without it).
+        let mut at_u: Option<(DVector<f64>, DMatrix<f64>)> = None;
         for _ in 0..30 {
-            let (f, jac) = residual_and_jac(&u, eps, true);
+            let (f, jac) = at_u.take().unwrap_or_else(|| residual_and_jac(&u, eps));
             let fnorm = f.norm();
             res = fnorm;
             if fnorm < 1e-13 {
@@ -341,9 +366,10 @@ pub fn solve_linear(
             let mut accepted = false;
             for _ in 0..30 {
                 let trial: Vec<f64> = u.iter().zip(step.iter()).map(|(a, b)| a + t * b).collect();
-                let (ft, _) = residual_and_jac(&trial, eps, false);
+                let (ft, jt) = residual_and_jac(&trial, eps);
                 if ft.norm() < (1.0 - 1e-4 * t) * fnorm {
                     u = trial;
+                    at_u = Some((ft, jt));
                     accepted = true;
                     break;
                 }
