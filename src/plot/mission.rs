@@ -190,7 +190,7 @@ pub fn mission_charts(p: &MissionPlot) -> [Figure; 4] {
             "Perigee direction vs Sun direction over the run (radius 1 + apse error / {POLAR_DEG_PER_UNIT}°)"
         ),
         "x, ecliptic of J2000 (towards the equinox)",
-        "y",
+        "y, ecliptic of J2000 (90° east of the equinox)",
     );
     let at = |lon_deg: f64, rad: f64| {
         let (s, c) = lon_deg.to_radians().sin_cos();
