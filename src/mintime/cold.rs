@@ -61,6 +61,9 @@ pub struct DeorbitCase {
     pub tol: f64,
     /// Longest transfer the ephemeris table covers, days.
     pub max_days: f64,
+    /// Wall-time budget of the whole continuation, s: when it is spent the walk stops
+    /// and returns the last converged extremal as not converged, with the path reached.
+    pub max_wall_s: f64,
     /// Called with every step of the path as it is taken (progress on a terminal).
     pub progress: Option<fn(&PathStep)>,
 }
@@ -83,10 +86,12 @@ impl DeorbitCase {
             rtol: 1e-11,
             tol: 1e-8,
             max_days: 150.0,
+            max_wall_s: f64::INFINITY,
             progress: None,
         }
     }
-    fn ocp(&self, area_to_mass: f64) -> GeoOcp {
+    /// The OCP of this case at `area_to_mass` m²/kg.
+    pub fn ocp(&self, area_to_mass: f64) -> GeoOcp {
         GeoOcp {
             model: GeoModel::seed001(
                 self.epoch,
@@ -97,7 +102,8 @@ impl DeorbitCase {
             steering: self.steering,
         }
     }
-    fn y0(&self) -> [f64; 6] {
+    /// 001's initial state `[r_GEO, 0, 0, 0, 0, t = 0]`.
+    pub fn y0(&self) -> [f64; 6] {
         [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0]
     }
 }
@@ -136,6 +142,8 @@ pub struct DeorbitSolution {
     pub area_to_mass_m2_kg: f64,
     pub path: Vec<PathStep>,
     pub stats: SolveStats,
+    /// Why the continuation stopped short of the case (`None`: it reached it).
+    pub stop_reason: Option<String>,
 }
 
 impl DeorbitSolution {
@@ -275,7 +283,8 @@ fn walk(
     guess: &dyn Fn(&Unknowns, f64, f64) -> Unknowns,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
-) -> Result<(Here, f64, bool), Error> {
+    deadline: Instant,
+) -> Result<(Here, f64, Option<String>), Error> {
     let mut here = start;
     let mut at = from;
     let step0 = (to - from) / steps.max(1) as f64;
@@ -286,6 +295,9 @@ fn walk(
     // revolution at the same orbital phase, so the next jump is tried with it first.
     let mut learned: Option<Unknowns> = None;
     while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
+        if Instant::now() > deadline {
+            return Ok((here, at, Some(budget_spent(case, name, at))));
+        }
         let next = if (to - at).abs() <= step.abs() * 1.0000001 {
             to
         } else {
@@ -325,6 +337,7 @@ fn walk(
                         learned.as_ref(),
                         path,
                         stats,
+                        deadline,
                     )?;
                     match jumped {
                         Some(h) => {
@@ -336,14 +349,32 @@ fn walk(
                             failures = 0;
                             continue;
                         }
-                        None => return Ok((here, at, false)),
+                        None if Instant::now() > deadline => {
+                            return Ok((here, at, Some(budget_spent(case, name, at))));
+                        }
+                        None => {
+                            return Ok((
+                                here,
+                                at,
+                                Some(format!(
+                                    "{name} stalled at {at} (fold or step limit; no neighbouring branch converged)"
+                                )),
+                            ))
+                        }
                     }
                 }
                 step *= 0.5;
             }
         }
     }
-    Ok((here, at, true))
+    Ok((here, at, None))
+}
+
+fn budget_spent(case: &DeorbitCase, name: &str, at: f64) -> String {
+    format!(
+        "wall-time budget of {} s spent with {name} at {at}",
+        case.max_wall_s
+    )
 }
 
 fn difference(a: &Unknowns, b: &Unknowns) -> Unknowns {
@@ -368,6 +399,7 @@ fn jump_branch(
     learned: Option<&Unknowns>,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
+    deadline: Instant,
 ) -> Result<Option<Here>, Error> {
     let (ocp, targets, active) = problem;
     let mut guesses: Vec<Unknowns> = Vec::new();
@@ -384,6 +416,9 @@ fn jump_branch(
         ..*g
     }));
     for guess in guesses {
+        if Instant::now() > deadline {
+            break;
+        }
         let dn = (guess.l_f - g.l_f) / std::f64::consts::TAU;
         let it0 = stats.iterations;
         if let Ok(h) = solve_at(ocp, case, targets, active, &guess, stats) {
@@ -403,6 +438,7 @@ fn jump_branch(
 /// returns the last converged extremal with [`Status::NotConverged`].
 pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
     let t0 = Instant::now();
+    let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
     let mut stats = SolveStats::default();
     let mut path = Vec::new();
     let am0 = case.start_area_to_mass_m2_kg.max(case.area_to_mass_m2_kg);
@@ -429,26 +465,36 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         0.0,
         case,
     );
-    let finish = |here: Here, active, targets, am, path, mut stats: SolveStats, ok: bool| {
-        stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let status = if ok && here.status == Status::Converged {
-            Status::Converged
-        } else {
-            Status::NotConverged("the homotopy stopped before its target (see path)".into())
+    let finish =
+        |here: Here, active, targets, am, path, mut stats: SolveStats, stop: Option<String>| {
+            stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
+            let stop = match stop {
+                None if here.status != Status::Converged => Some(format!(
+                    "last solve not converged (|r| = {:.3e})",
+                    here.norm
+                )),
+                s => s,
+            };
+            let status = match &stop {
+                None => Status::Converged,
+                Some(why) => {
+                    Status::NotConverged(format!("the homotopy stopped before its target: {why}"))
+                }
+            };
+            DeorbitSolution {
+                unknowns: here.u,
+                flown: here.flown,
+                residual: here.residual,
+                residual_norm: here.norm,
+                status,
+                active,
+                targets,
+                area_to_mass_m2_kg: am,
+                path,
+                stats,
+                stop_reason: stop,
+            }
         };
-        DeorbitSolution {
-            unknowns: here.u,
-            flown: here.flown,
-            residual: here.residual,
-            residual_norm: here.norm,
-            status,
-            active,
-            targets,
-            area_to_mass_m2_kg: am,
-            path,
-            stats,
-        }
-    };
     if first.status != Status::Converged {
         return Ok(finish(
             first,
@@ -457,7 +503,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             am0,
             path,
             stats,
-            false,
+            None,
         ));
     }
     // Stage 1: the perigee raise, e free. L_f scales with δ.
@@ -468,7 +514,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
     };
     let make1 = |d: f64| (case.ocp(am0), targets_at(d), free_e);
     let steps = ((delta_target / delta0).log2().ceil() as usize).max(1) * 2;
-    let (here, at, ok) = walk(
+    let (here, at, stop) = walk(
         case,
         "delta_rp_km",
         delta0,
@@ -479,17 +525,10 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         &scale_lf,
         &mut path,
         &mut stats,
+        deadline,
     )?;
-    if !ok {
-        return Ok(finish(
-            here,
-            free_e,
-            targets_at(at),
-            am0,
-            path,
-            stats,
-            false,
-        ));
+    if stop.is_some() {
+        return Ok(finish(here, free_e, targets_at(at), am0, path, stats, stop));
     }
     // Stage 2: A/m down to the case's (more revolutions), e still free. Before the
     // eccentricity walk, not after it: at a few revolutions the bound e_f ≤ e_max meets a
@@ -518,7 +557,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             nu_rp: u.nu_rp * a / b,
         };
         let steps = ((am0 / case.area_to_mass_m2_kg).log2().ceil() as usize).max(1) * 2;
-        let (h, at, ok) = walk(
+        let (h, at, stop) = walk(
             case,
             "area_to_mass_m2_kg",
             am0,
@@ -529,10 +568,11 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             &scale_am,
             &mut path,
             &mut stats,
+            deadline,
         )?;
         here = h;
         am = at;
-        if !ok {
+        if stop.is_some() {
             return Ok(finish(
                 here,
                 free_e,
@@ -540,7 +580,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
                 am,
                 path,
                 stats,
-                false,
+                stop,
             ));
         }
     }
@@ -567,7 +607,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
                 both,
             )
         };
-        let (h, at, ok) = walk(
+        let (h, at, stop) = walk(
             case,
             "e_max",
             e_free,
@@ -578,11 +618,12 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             &keep,
             &mut path,
             &mut stats,
+            deadline,
         )?;
         targets.e_max = at;
         here = h;
-        if !ok {
-            return Ok(finish(here, active, targets, am, path, stats, false));
+        if stop.is_some() {
+            return Ok(finish(here, active, targets, am, path, stats, stop));
         }
     }
     // Stage 4: from the semi-latus rectum to the perigee, κ: 0 → 1 (with e_f pinned at
@@ -590,7 +631,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
     let (t2, a2) = (targets, active);
     let make2b = move |k: f64| (case.ocp(am), Targets { kappa: k, ..t2 }, a2);
     if case.targets.kappa > 0.0 {
-        let (h, at, ok) = walk(
+        let (h, at, stop) = walk(
             case,
             "kappa",
             0.0,
@@ -601,12 +642,13 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
             &keep,
             &mut path,
             &mut stats,
+            deadline,
         )?;
         here = h;
         targets.kappa = at;
-        if !ok {
-            return Ok(finish(here, active, targets, am, path, stats, false));
+        if stop.is_some() {
+            return Ok(finish(here, active, targets, am, path, stats, stop));
         }
     }
-    Ok(finish(here, active, targets, am, path, stats, true))
+    Ok(finish(here, active, targets, am, path, stats, None))
 }

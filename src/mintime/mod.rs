@@ -11,6 +11,7 @@
 //! - [`ocp`]: the sail law maximising `H`, the state–costate right-hand side and the
 //!   costate jumps at the shadow boundaries.
 
+pub mod case;
 pub mod cold;
 pub mod deorbit;
 pub mod flight;
@@ -21,6 +22,7 @@ pub mod generated;
 pub mod meoe;
 pub mod ocp;
 pub mod sky;
+pub mod summary;
 
 pub use forces::{seed001, GeoModel, Terms};
 pub use ocp::{Eval, GeoOcp, Jump, Steering};

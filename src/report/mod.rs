@@ -9,6 +9,7 @@ pub mod design;
 pub mod ephem;
 pub mod failure;
 pub mod fly;
+pub mod mintime;
 pub mod propagate;
 pub mod region;
 pub mod solve;

@@ -8,6 +8,8 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod cli;
+
 use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;
 use smartdust::astro::time::parse_epoch_utc;

@@ -10,6 +10,7 @@ mod design;
 mod ephem;
 mod fly;
 mod merge;
+mod mintime;
 mod mission;
 mod plot;
 mod propagate;

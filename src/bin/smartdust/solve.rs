@@ -21,9 +21,26 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Minimum-time cases: write the control history (epoch, L, sail normal in RTN and
+    /// EME2000, shadow flag) to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Minimum-time cases: wall-time budget of the continuation, s (overrides the case's
+    /// problem.max_wall_s).
+    #[arg(long)]
+    max_wall_s: Option<f64>,
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
+    if crate::mintime::is_min_time(&a.case) {
+        return crate::mintime::run(&a.case, a.json, a.csv.as_deref(), a.max_wall_s);
+    }
+    if a.csv.is_some() || a.max_wall_s.is_some() {
+        return Err(Failure::new(
+            2,
+            "--csv and --max-wall-s: only for minimum-time cases ([problem] kind = \"min_time_deorbit\")",
+        ));
+    }
     let mut case = Case::from_path(&a.case)?;
     if let Some(s) = a.integrator {
         case.solver.integrator = IntegratorKind::parse(&s, "--integrator")?;

@@ -1,0 +1,219 @@
+//! `smartdust solve` on a minimum-time GEO case (`[problem] kind = "min_time_deorbit"`):
+//! the cold-start homotopy of `smartdust::mintime::cold`, its path printed on stderr as
+//! it is walked, the result as a table or `--json`, the control history as `--csv`.
+
+use std::path::Path;
+
+use smartdust::fly::FlyCase;
+use smartdust::mintime::case::{deorbit_case, min_time_kind};
+use smartdust::mintime::cold::{solve_deorbit_cold, PathStep};
+use smartdust::mintime::summary::history;
+use smartdust::report::mintime::DeorbitReport;
+
+use crate::common::{print_json, Failure};
+
+/// Control-history sample interval in the true longitude, deg.
+pub const HISTORY_STEP_DEG: f64 = 2.0;
+
+/// Whether the TOML at `path` declares a minimum-time problem (`[problem] kind =
+/// "min_time_…"`); unreadable files say no and are left to the ordinary loader's errors.
+pub fn is_min_time(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let Ok(doc) = text.parse::<toml::Table>() else {
+        return false;
+    };
+    doc.get("problem")
+        .and_then(|p| p.get("kind"))
+        .and_then(|k| k.as_str())
+        .is_some_and(|k| k.starts_with("min_time"))
+}
+
+fn print_step(p: &PathStep) {
+    eprintln!(
+        "  path: {:<18} {:>12.6} {} {:>2} it |r| {:.2e} t_f {:>9.4} d {:>8.4} rev cond {:.1e} crossings {}{}",
+        p.parameter,
+        p.value,
+        if p.converged { "ok  " } else { "FAIL" },
+        p.iterations,
+        p.residual_norm,
+        p.t_f_days,
+        p.revolutions,
+        p.jacobian_condition,
+        p.crossings,
+        if p.branch_jump_revs > 0.0 {
+            format!(" (branch jump +{} rev)", p.branch_jump_revs)
+        } else {
+            String::new()
+        }
+    );
+}
+
+pub fn run(
+    path: &Path,
+    json: bool,
+    csv: Option<&Path>,
+    max_wall_s: Option<f64>,
+) -> Result<(), Failure> {
+    let fc = FlyCase::from_path(path)?;
+    let kind = min_time_kind(&fc).unwrap_or_default();
+    let mut case = deorbit_case(&fc)?;
+    if let Some(w) = max_wall_s {
+        if !(w.is_finite() && w >= 1.0) {
+            return Err(smartdust::error::CaseError::bounds("--max-wall-s", w, "≥ 1 s").into());
+        }
+        case.max_wall_s = w;
+    }
+    case.progress = Some(print_step);
+    eprintln!(
+        "smartdust solve: {kind} from a cold start (A/m {} m²/kg from {}, budget {} s)",
+        case.area_to_mass_m2_kg, case.start_area_to_mass_m2_kg, case.max_wall_s
+    );
+    let s = solve_deorbit_cold(&case)?;
+    let rep = DeorbitReport::new(&fc.name, &case, &s);
+    if json {
+        print_json(&rep)?;
+    } else {
+        print_table(&rep);
+    }
+    if let Some(p) = csv {
+        let rows = history(&case, &s, HISTORY_STEP_DEG.to_radians())
+            .map_err(|e| Failure::new(4, format!("re-flight for the control history: {e}")))?;
+        let mut w = csv::Writer::from_path(p).map_err(|e| Failure::file("create", p, e))?;
+        w.write_record([
+            "epoch",
+            "t_days",
+            "L_rad",
+            "p_km",
+            "e",
+            "rp_km",
+            "in_shadow",
+            "n_r",
+            "n_t",
+            "n_n",
+            "n_x_eme2000",
+            "n_y_eme2000",
+            "n_z_eme2000",
+        ])
+        .map_err(|e| Failure::file("write", p, e))?;
+        for r in &rows {
+            let mut rec = vec![
+                r.epoch.clone(),
+                format!("{:.9}", r.t_days),
+                format!("{:.9}", r.l_rad),
+                format!("{:.6}", r.p_km),
+                format!("{:.9e}", r.e),
+                format!("{:.6}", r.rp_km),
+                u8::from(r.in_shadow).to_string(),
+            ];
+            rec.extend(r.n_rtn.iter().map(|v| format!("{v:.12}")));
+            rec.extend(r.n_eme2000.iter().map(|v| format!("{v:.12}")));
+            w.write_record(&rec)
+                .map_err(|e| Failure::file("write", p, e))?;
+        }
+        w.flush().map_err(|e| Failure::file("write", p, e))?;
+        if !json {
+            println!("  history      : {} rows -> {}", rows.len(), p.display());
+        }
+    }
+    if rep.converged() {
+        Ok(())
+    } else {
+        Err(Failure::reported(
+            3,
+            format!(
+                "solve did not converge: {}",
+                rep.stop_reason.as_deref().unwrap_or("see path")
+            ),
+        ))
+    }
+}
+
+fn print_table(r: &DeorbitReport) {
+    println!("smartdust solve — {} ({})", r.case, r.problem);
+    println!(
+        "  status       : {}{}",
+        r.status,
+        r.stop_reason
+            .as_deref()
+            .map(|w| format!(" — {w}"))
+            .unwrap_or_default()
+    );
+    let terms: Vec<&str> = r.terms.iter().filter(|t| t.1).map(|t| t.0).collect();
+    println!(
+        "  model        : 001 point mass + [{}], steering {}, A/m {} m²/kg (solved at {}), rtol {:e}, residual tolerance {:e}",
+        terms.join(", "),
+        r.steering,
+        r.area_to_mass_m2_kg,
+        r.solved_area_to_mass_m2_kg,
+        r.rtol,
+        r.tol_residual
+    );
+    println!("  shadow       : {}", r.shadow_treatment);
+    println!(
+        "  t_f          : {:.6} days, {:.6} revolutions",
+        r.t_f_days, r.revolutions
+    );
+    println!(
+        "  eclipses     : {} ({:.4} hours; max Hamiltonian jump residual {:.2e})",
+        r.eclipse_count, r.eclipse_hours, r.max_jump_h_residual
+    );
+    let fe = &r.final_elements;
+    println!(
+        "  final        : a {:.4} km, e {:.7}, i {:.6} deg, r_p {:.4} km",
+        fe.a_km,
+        fe.e,
+        fe.i_deg,
+        fe.a_km * (1.0 - fe.e)
+    );
+    println!(
+        "  margins      : r_p − r_p,min {:+.6} km, e_max − e {:+.3e} (case targets r_p ≥ {:.4} km, e ≤ {}; solved e_max {}, kappa {})",
+        r.constraint_margins.rp_km,
+        r.constraint_margins.e,
+        r.targets.rp_min_km,
+        r.targets.e_max,
+        r.solved_targets.e_max,
+        r.solved_targets.kappa
+    );
+    println!(
+        "  multipliers  : nu_e {:.6e}, nu_rp {:.6e} (active: e {}, r_p {})",
+        r.unknowns.nu_e, r.unknowns.nu_rp, r.active.e, r.active.rp
+    );
+    let res: Vec<String> = r
+        .residual
+        .iter()
+        .map(|(n, v)| format!("{n} {v:+.2e}"))
+        .collect();
+    println!(
+        "  residuals    : norm {:.3e}; {}",
+        r.residual_norm,
+        res.join(", ")
+    );
+    println!(
+        "  costates λ(L₀): {}",
+        r.unknowns
+            .lam0
+            .iter()
+            .map(|v| format!("{v:.9e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "  path         : {} steps, {} converged, {} branch jumps",
+        r.path.len(),
+        r.path.iter().filter(|p| p.converged).count(),
+        r.path
+            .iter()
+            .filter(|p| p.converged && p.branch_jump_revs > 0.0)
+            .count()
+    );
+    println!(
+        "  work         : {} Gauss-Newton iterations, {} integrations, {} rhs evaluations, {} events, {:.0} ms wall",
+        r.stats.iterations,
+        r.stats.integrations,
+        r.stats.rhs_evals,
+        r.stats.events_located,
+        r.stats.wall_ms
+    );
+}
