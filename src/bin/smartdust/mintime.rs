@@ -15,10 +15,28 @@ use crate::common::{print_json, Failure};
 /// Control-history sample interval in the true longitude, deg.
 pub const HISTORY_STEP_DEG: f64 = 2.0;
 
+/// Largest file looked into for a minimum-time `[problem]`, bytes (a case file is far
+/// smaller; anything larger is left to the ordinary loader, which refuses it).
+const MAX_PEEK_BYTES: u64 = 1 << 20;
+
 /// Whether the TOML at `path` declares a minimum-time problem (`[problem] kind =
-/// "min_time_…"`); unreadable files say no and are left to the ordinary loader's errors.
+/// "min_time_…"`); unreadable, oversized or endless files say no and are left to the
+/// ordinary loader's errors.
 pub fn is_min_time(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    use std::io::Read;
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut bytes = Vec::new();
+    if file
+        .take(MAX_PEEK_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .is_err()
+        || bytes.len() as u64 > MAX_PEEK_BYTES
+    {
+        return false;
+    }
+    let Ok(text) = String::from_utf8(bytes) else {
         return false;
     };
     let Ok(doc) = text.parse::<toml::Table>() else {
