@@ -171,6 +171,22 @@ pub struct Options {
     /// deliver at the current solution (Shampine & Gordon's STEP block 0 test; see
     /// [`Roundoff`]). [`Dop853`] ignores it.
     pub roundoff: Roundoff,
+    /// How [`Adams`] rebuilds its history at a restart of an integration that was already
+    /// stepping ([`Restart`]). [`Dop853`] ignores it.
+    pub restart: Restart,
+}
+
+/// How [`Adams`] starts again after a restart of an integration that was already stepping
+/// (a first start always uses the start-up phase from order 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Restart {
+    /// One DOP853 step rebuilds a difference table of order 8 (the default; see the
+    /// [`Adams`] docs).
+    #[default]
+    RungeKutta,
+    /// Shampine & Gordon's start-up phase from order 1, as at a first start (the
+    /// behaviour before the Runge–Kutta restart; kept for comparison).
+    Ramp,
 }
 
 /// Policy for a tolerance below round-off (Shampine & Gordon 1975, STEP block 0).
@@ -218,6 +234,7 @@ impl Default for Options {
             fixed: None,
             atol_vec: None,
             roundoff: Roundoff::Report,
+            restart: Restart::RungeKutta,
         }
     }
 }
@@ -383,7 +400,10 @@ pub enum OdeError {
 /// The interface shared by [`Adams`] and [`Dop853`].
 pub trait Stepper {
     /// Starts (or starts again) at `(t, y)`: history cleared, order reset. Counts a restart
-    /// when it is not the first start.
+    /// when it is not the first start. [`Adams`] keeps one number across a restart: the
+    /// step size it had planned, which sizes the Runge–Kutta step that rebuilds its
+    /// history (the solution after the restart is otherwise independent of what came
+    /// before).
     fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: &[f64]) -> Result<(), OdeError>;
 
     /// Takes one step toward `t_end` (never beyond it). Returns [`Stop::Reached`] when it
