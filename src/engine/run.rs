@@ -46,6 +46,10 @@ pub enum TerminalReason {
     Escape,
     TargetA,
     TargetE,
+    /// The perigee radius reached its target (003's outward leg).
+    TargetRp,
+    /// `a` and `e` within their tolerances of the targets (003's inward leg).
+    Arrived,
     /// The caller asked to stop (Ctrl-C): what was flown up to there.
     Interrupted,
 }
@@ -58,6 +62,8 @@ impl TerminalReason {
             TerminalReason::Escape => "escape",
             TerminalReason::TargetA => "target_a",
             TerminalReason::TargetE => "target_e",
+            TerminalReason::TargetRp => "target_rp",
+            TerminalReason::Arrived => "arrived",
             TerminalReason::Interrupted => "interrupted",
         }
     }
@@ -99,6 +105,8 @@ pub struct RunResult {
     /// Steps flown again because the shadow check on the dense output found a crossing
     /// the step's own event search had not reported.
     pub reflown_steps: usize,
+    /// When the propellant ran out (s after the epoch), with a mass state.
+    pub propellant_out_s: Option<f64>,
     pub wall_ms: f64,
 }
 
@@ -241,11 +249,21 @@ pub fn run_until<S: Stepper>(
     if settings.averaging.is_some() {
         segment_end = start_segment(sys, x0, &y0);
     }
+    // Zero-order hold of the attitude law (time forms only): refreshed at the start and
+    // every `control_hold_s`, with a restart, so the right-hand side is smooth in between.
+    let hold = sys
+        .control_hold_s
+        .filter(|h| h.is_finite() && *h > 0.0 && !longitude);
+    let mut hold_end = f64::INFINITY;
+    if let Some(h) = hold {
+        sys.refresh_hold(x0, &y0);
+        hold_end = x0 + h;
+    }
     stepper.restart(&*sys, x0, &y0)?;
     let initial = sys.snapshot(x0, &y0);
     let mut samples = vec![sample(sys, x0, &y0)];
     let mut next_sample = x0 + settings.sample_every;
-    let mut buf = vec![0.0; 6];
+    let mut buf = vec![0.0; sys.dim()];
     let max_check = if longitude {
         let k = kepler::from_cartesian(r0, v0, sys.mu_km3_s2);
         // The fastest rate of L on the orbit (at perigee), so no gap in time exceeds the
@@ -258,13 +276,15 @@ pub fn run_until<S: Stepper>(
         settings.shadow_max_check_s
     };
     let reason;
-    let mut y_prev: Vec<f64> = Vec::with_capacity(6);
+    let mut propellant_out_s = None;
+    sys.thrust_on = true;
+    let mut y_prev: Vec<f64> = Vec::with_capacity(sys.dim());
     // Stops imposed by the shadow scan (re-flown steps), in order.
     let mut forced: Vec<f64> = Vec::new();
     let mut last_refly: Option<f64> = None;
     let mut reflown = 0usize;
     loop {
-        let natural = x_cap.min(segment_end);
+        let natural = x_cap.min(segment_end).min(hold_end);
         let x_prev = stepper.t();
         // Stops of a re-flown step already passed (an event restarted beyond them).
         forced.retain(|&x| x > x_prev);
@@ -313,7 +333,7 @@ pub fn run_until<S: Stepper>(
                             lo = mid;
                         }
                     }
-                    let mut y = vec![0.0; 6];
+                    let mut y = vec![0.0; sys.dim()];
                     stepper.interpolate(hi, &mut y);
                     forced.clear();
                     stop = Stop::Event(crate::ode::EventHit { index: k, t: hi, y });
@@ -349,9 +369,16 @@ pub fn run_until<S: Stepper>(
                     reason = TerminalReason::Duration;
                     break;
                 }
-                // End of a density-averaging segment.
                 let y = stepper.y().to_vec();
-                segment_end = start_segment(sys, x_now, &y);
+                if x_now >= segment_end {
+                    // End of a density-averaging segment.
+                    segment_end = start_segment(sys, x_now, &y);
+                }
+                if let (Some(h), true) = (hold, x_now >= hold_end) {
+                    // End of a control hold: the law decides again.
+                    sys.refresh_hold(x_now, &y);
+                    hold_end = x_now + h;
+                }
                 stepper.restart(&*sys, x_now, &y)?;
             }
             Stop::Event(hit) => match sys.event_kind(hit.index) {
@@ -395,6 +422,21 @@ pub fn run_until<S: Stepper>(
                     reason = TerminalReason::TargetE;
                     break;
                 }
+                EventKind::TargetRp => {
+                    reason = TerminalReason::TargetRp;
+                    break;
+                }
+                EventKind::Arrival => {
+                    reason = TerminalReason::Arrived;
+                    break;
+                }
+                EventKind::Propellant => {
+                    // The propellant is gone: the thrust stays off (a discontinuity in
+                    // the right-hand side, so the multistep history restarts).
+                    sys.thrust_on = false;
+                    propellant_out_s = Some(sys.snapshot(hit.t, &hit.y).t_s);
+                    stepper.restart(&*sys, hit.t, &hit.y)?;
+                }
                 EventKind::Duration => {
                     reason = TerminalReason::Duration;
                     break;
@@ -418,6 +460,7 @@ pub fn run_until<S: Stepper>(
         stats,
         steps: stats.accepted_steps,
         reflown_steps: reflown,
+        propellant_out_s,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
     })
 }

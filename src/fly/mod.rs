@@ -127,6 +127,7 @@ fn not_flown(
         t_s: 0.0,
         r_km: setup.r0_km,
         v_km_s: setup.v0_km_s,
+        mass_kg: None,
     };
     let sun = sys.ephemeris.sun_km(0.0);
     let moon = sys.ephemeris.moon_km(0.0);
@@ -167,6 +168,7 @@ fn not_flown(
             stats: Default::default(),
             steps: 0,
             reflown_steps: 0,
+            propellant_out_s: None,
             wall_ms: 0.0,
         },
         term_names,

@@ -519,6 +519,7 @@ pub(super) fn validate_run(r: &RunTable, c: &Constants) -> Result<RunSpec, CaseE
             escape: r.escape.unwrap_or(true),
             target_a_km: r.target_a_km,
             target_e: r.target_e,
+            ..Terminal::default()
         },
     })
 }

@@ -60,6 +60,11 @@ pub trait AttitudeLaw: Send + Sync + std::fmt::Debug {
     fn counts(&self) -> Vec<(&'static str, u64)> {
         Vec::new()
     }
+    /// The normal and, for a law that also steers an engine (003's SEP along the primer),
+    /// the unit thrust direction. `env.normal` and `env.thrust_dir` are not yet set.
+    fn steer(&self, env: &Environment, s_hat: &V3, r: &V3, v: &V3) -> (V3, Option<V3>) {
+        (self.normal(env, s_hat, r, v), None)
+    }
 }
 
 /// The attitude of a run.
@@ -120,6 +125,15 @@ impl Attitude {
                 crate::model::vec3::combine(&b, &c)
             }
             Attitude::Law(l) => l.normal(env, s_hat, r, v),
+        }
+    }
+
+    /// [`Attitude::normal`] and the law's thrust direction (`None` but for a law that
+    /// steers an engine).
+    pub fn steer(&self, env: &Environment, s_hat: &V3, r: &V3, v: &V3) -> (V3, Option<V3>) {
+        match self {
+            Attitude::Law(l) => l.steer(env, s_hat, r, v),
+            other => (other.normal(env, s_hat, r, v), None),
         }
     }
 }

@@ -57,6 +57,14 @@ pub struct Environment {
     pub normal: V3,
     /// Density set by the orbit-averaging driver (000 §2.2.2.1), kg/m³, if active.
     pub density_override_kg_m3: Option<f64>,
+    /// `m_ref / m`: the sail's acceleration scale with a mass state (003 eqs 13–14, 20);
+    /// exactly 1 without one.
+    pub mass_ratio: f64,
+    /// SEP acceleration magnitude `T/m` (003 eq 18), km/s²; 0 without an engine, with the
+    /// propellant gone, or without a mass state.
+    pub sep_accel_km_s2: f64,
+    /// Unit SEP thrust direction (inertial) chosen by the attitude law, if it gives one.
+    pub thrust_dir: Option<V3>,
 }
 
 /// One perturbing acceleration.

@@ -55,8 +55,9 @@ impl ForceTerm for IdealSail {
             return [0.0; 3];
         }
         let (s_hat, d) = sunlight(env, r, self.parallel_rays);
+        // `mass_ratio` is exactly 1 without a mass state: the product is bit-identical.
         scale(
-            env.shadow_factor,
+            env.shadow_factor * env.mass_ratio,
             &self.unshadowed(&unit(&env.normal), &s_hat, d),
         )
     }

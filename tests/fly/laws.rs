@@ -261,6 +261,7 @@ fn analytic_law_normal_maximises_the_engines_rate_over_random_normals() {
                 t_s: t,
                 r_km: r,
                 v_km_s: v,
+                mass_kg: None,
             };
             let mut env = sys.environment(&s);
             if env.shadow_factor == 0.0 {
@@ -328,6 +329,7 @@ fn analytic_eclipse_leaves_coast_or_drag_only_dynamics() {
             t_s: 0.0,
             r_km: r,
             v_km_s: v,
+            mass_kg: None,
         };
         let before = setup.system.attitude.counts();
         let env = setup.system.environment(&s);
