@@ -36,7 +36,7 @@ pub struct BlendTerm {
     pub gradient: V3,
     pub value: f64,
     pub target: f64,
-    /// `M_W`, the weight multiplier (`> 0`).
+    /// `M_W`, the weight multiplier (`≥ 0`; 003's tuned inward value for `a` is 0).
     pub multiplier: f64,
 }
 
@@ -57,7 +57,7 @@ pub struct Blend {
 ///
 /// # Errors
 /// [`SteeringError::BadSunDirection`]; [`SteeringError::NonFinite`] for a multiplier that
-/// is not positive and finite.
+/// is negative or not finite.
 ///
 /// ```
 /// use smartdust::steering::blending::{blend, BlendTerm};
@@ -72,12 +72,35 @@ pub fn blend(
     a_srp: f64,
     a_other: &V3,
 ) -> Result<Blend, SteeringError> {
+    blend_hybrid(terms, s_hat, a_srp, 0.0, a_other)
+}
+
+/// [`blend`] for 003's hybrid sail + SEP (§IV.D): each term's rate in eq 35 adds the SEP
+/// acceleration `a_sep` (magnitude, same units as `a_srp`) along that term's own direction
+/// `d̂_k`, which is where the locally optimal SEP thrust for that term points. With
+/// `a_sep = 0` this is [`blend`].
+///
+/// # Errors
+/// As [`blend`]; [`SteeringError::NonFinite`] for a negative or non-finite `a_sep`.
+pub fn blend_hybrid(
+    terms: &[BlendTerm],
+    s_hat: &V3,
+    a_srp: f64,
+    a_sep: f64,
+    a_other: &V3,
+) -> Result<Blend, SteeringError> {
+    if !(a_sep.is_finite() && a_sep >= 0.0) {
+        return Err(SteeringError::NonFinite {
+            what: "a_sep",
+            value: a_sep,
+        });
+    }
     let n = terms.len();
     let mut dirs = Vec::with_capacity(n);
     let mut acc = Vec::with_capacity(n);
     let mut t_end = Vec::with_capacity(n);
     for t in terms {
-        if !(t.multiplier.is_finite() && t.multiplier > 0.0) {
+        if !(t.multiplier.is_finite() && t.multiplier >= 0.0) {
             return Err(SteeringError::NonFinite {
                 what: "multiplier",
                 value: t.multiplier,
@@ -95,11 +118,14 @@ pub fn blend(
         let cone = locally_optimal_normal(s_hat, &d)?;
         let c2 = cone.alpha.cos().powi(2);
         let a_sail = scale(a_srp * c2, &cone.n_hat);
-        let a_tot = [
+        let mut a_tot = [
             a_sail[0] + a_other[0],
             a_sail[1] + a_other[1],
             a_sail[2] + a_other[2],
         ];
+        if a_sep > 0.0 {
+            a_tot = super::v3::axpy(&a_tot, a_sep, &d);
+        }
         let rate = dot(&t.gradient, &a_tot);
         let te = if gap == 0.0 {
             0.0
