@@ -4,6 +4,7 @@ pub mod analytic;
 pub mod astro;
 pub mod case;
 pub mod constants;
+pub mod debris;
 pub mod design;
 pub mod direct;
 pub mod engine;

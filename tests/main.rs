@@ -5,6 +5,7 @@ mod analytic;
 mod astro;
 mod case;
 mod cli;
+mod debris;
 mod costates;
 mod direct;
 mod dynamics;

@@ -50,6 +50,10 @@ pub struct FlyCaseFile {
     pub constants: ConstantsTable,
     /// Reserved for the minimum-time problem (issue 11); not read by `fly`.
     pub problem: Option<toml::Table>,
+    /// 003's debris-removal round trip ([`crate::debris::case`]).
+    pub mission: Option<crate::debris::case::MissionTable>,
+    /// 003's SEP engine (with `[mission]`).
+    pub sep: Option<crate::debris::case::SepTable>,
 }
 
 /// `[orbit]`.
@@ -291,6 +295,9 @@ pub struct FlyCase {
     pub control: Control,
     pub run: RunSpec,
     pub problem: Option<toml::Table>,
+    /// 003's round trip, flown leg by leg ([`crate::debris::mission`]), or its
+    /// Earth-escape check.
+    pub mission: Option<crate::debris::Mission>,
 }
 
 impl FlyCase {
@@ -404,12 +411,19 @@ impl FlyCaseFile {
             }
         };
         let drag = validate_drag(forces)?;
+        let sail_table = crate::debris::case::sail_table(&self.sail, self.mission.as_ref())?;
         let (sail, area_to_mass, distance_scaling, parallel_rays) =
-            validate_sail(&self.sail, &constants, drag.is_some())?;
+            validate_sail(&sail_table, &constants, drag.is_some())?;
         let (shadow, max_check_s) = validate_shadow(&self.shadow)?;
         let control = self.control.validate()?;
         let (frame, elements) = validate_orbit(&self.orbit, &constants, epoch, gravity)?;
         let run = validate_run(&self.run, &constants)?;
+        let mission = crate::debris::case::validate(
+            self.mission.as_ref(),
+            self.sep.as_ref(),
+            sail.name(),
+            elements.a_km,
+        )?;
         Ok(FlyCase {
             name: self.name,
             description: self.description,
@@ -431,6 +445,7 @@ impl FlyCaseFile {
             control,
             run,
             problem: self.problem,
+            mission,
         })
     }
 }

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use smartdust::debris::Mission;
 use smartdust::engine::run::TerminalReason;
 use smartdust::fly::{fly, Flown, FlyCase};
 use smartdust::plot::{palette, Figure, LineChart, Series};
@@ -88,6 +89,19 @@ pub fn run(a: Args) -> Result<(), Failure> {
         bar.set_position((f * 1000.0) as u64);
         !INTERRUPTED.load(Ordering::SeqCst)
     };
+    match case.mission.clone() {
+        Some(Mission::DebrisRemoval(mission)) => {
+            let m = smartdust::debris::fly_mission(&case, &mission, days, &mut progress)?;
+            bar.finish_and_clear();
+            return finish_mission(&a, &case, &mission, &m);
+        }
+        Some(Mission::EarthEscape) => {
+            let f = smartdust::debris::escape::fly_escape(&case, days, &mut progress)?;
+            bar.finish_and_clear();
+            return finish_escape(&a, &case, &f);
+        }
+        None => {}
+    }
     let flown = fly(&case, days, &mut progress)?;
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
@@ -108,6 +122,122 @@ pub fn run(a: Args) -> Result<(), Failure> {
             format!(
                 "interrupted after {:.3} of {} days; what was flown is reported",
                 report.days_flown, report.days_requested
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Output of an Earth-escape check: the fly report with the escape time; exit 3 when the
+/// sail did not escape in the days given.
+fn finish_escape(a: &Args, case: &FlyCase, flown: &smartdust::fly::Flown) -> Result<(), Failure> {
+    if let Some(path) = &a.csv {
+        write_csv(path, case, flown)?;
+    }
+    if let Some(dir) = &a.png {
+        write_png(dir, case, flown)?;
+    }
+    let report = smartdust::debris::report::EscapeReport::new(case, flown);
+    if a.json {
+        print_json(&report)?;
+    } else {
+        print_summary(&report.fly, a.csv.as_deref(), a.png.as_deref());
+        match report.escape.escape_days {
+            Some(d) => println!("  escape       : C3 = 0 after {d:.4} days (Macdonald 2005 blend, 003 eqs A.1-A.4)"),
+            None => println!("  escape       : not reached"),
+        }
+    }
+    if flown.result.reason == TerminalReason::Interrupted {
+        return Err(Failure::reported(
+            EXIT_INTERRUPTED,
+            format!(
+                "interrupted after {:.3} of {} days; what was flown is reported",
+                report.fly.days_flown, report.fly.days_requested
+            ),
+        ));
+    }
+    if report.escape.escape_days.is_none() {
+        return Err(Failure::reported(
+            3,
+            format!(
+                "the sail did not escape in {} days (stopped at {})",
+                report.fly.days_requested, report.fly.terminal_reason
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Output of a `[mission]` case: the legs in the summary and the JSON; exit 3 when a leg
+/// did not reach its goal in the days given.
+fn finish_mission(
+    a: &Args,
+    case: &FlyCase,
+    mission: &smartdust::debris::DebrisMission,
+    m: &smartdust::debris::MissionFlown,
+) -> Result<(), Failure> {
+    let flown = &m.combined;
+    if let Some(path) = &a.csv {
+        write_csv(path, case, flown)?;
+    }
+    if let Some(dir) = &a.png {
+        write_png(dir, case, flown)?;
+    }
+    let report = smartdust::debris::report::MissionReport::new(case, mission, m);
+    if a.json {
+        print_json(&report)?;
+    } else {
+        print_summary(&report.fly, a.csv.as_deref(), a.png.as_deref());
+        let s = &report.mission;
+        println!(
+            "  mission      : debris removal, Δr_p {:.3} km ({}), A {} m², {} + {} kg, M_W {} out / {} in, SEP {} mN",
+            s.delta_rp_km,
+            s.delta_rp_source,
+            s.sail_area_m2,
+            s.sailcraft_mass_kg,
+            s.debris_mass_kg,
+            s.weight_multiplier_outward,
+            s.weight_multiplier_inward,
+            s.sep_thrust_mn
+        );
+        for l in &report.legs {
+            println!(
+                "  leg {:<8} : {:.4} days from day {:.4}, stop {}{}, r_p {:.3} → {:.3} km, a {:.3} km, e {:.3e}, mass {:.4} → {:.4} kg",
+                l.leg,
+                l.days,
+                l.start_day,
+                l.terminal_reason,
+                if l.reached { " (reached)" } else { " (NOT reached)" },
+                l.rp_start_km,
+                l.rp_end_km,
+                l.final_elements.a_km,
+                l.final_elements.e,
+                l.mass_start_kg,
+                l.mass_end_kg
+            );
+        }
+        match s.round_trip_days {
+            Some(d) => println!("  round trip   : {d:.4} days"),
+            None => println!("  round trip   : not completed"),
+        }
+    }
+    if flown.result.reason == TerminalReason::Interrupted {
+        return Err(Failure::reported(
+            EXIT_INTERRUPTED,
+            format!(
+                "interrupted after {:.3} of {} days; what was flown is reported",
+                report.fly.days_flown, report.fly.days_requested
+            ),
+        ));
+    }
+    if !m.complete {
+        return Err(Failure::reported(
+            3,
+            format!(
+                "the mission did not complete in {} days: last leg {} stopped at {}",
+                report.fly.days_requested,
+                report.legs.last().map_or("?", |l| l.leg),
+                report.fly.terminal_reason
             ),
         ));
     }
