@@ -5,3 +5,4 @@ mod escape;
 mod law;
 mod mission;
 mod sep;
+mod sweep;

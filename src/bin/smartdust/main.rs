@@ -15,6 +15,7 @@ mod plot;
 mod propagate;
 mod region;
 mod solve;
+mod sweep003;
 
 use std::process::ExitCode;
 
@@ -61,6 +62,9 @@ enum Command {
     /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
     #[command(allow_negative_numbers = true)]
     Fly(fly::Args),
+    /// Seed 003 sweeps: round trip against start date, or escape time against a_c.
+    #[command(allow_negative_numbers = true)]
+    Sweep003(sweep003::Args),
 }
 
 impl Command {
@@ -76,6 +80,7 @@ impl Command {
             Command::Ephem(_) => "ephem",
             Command::Mission(_) => "mission",
             Command::Fly(_) => "fly",
+            Command::Sweep003(_) => "sweep003",
         }
     }
 
@@ -90,6 +95,7 @@ impl Command {
             Command::Ephem(a) => a.json,
             Command::Mission(a) => a.json,
             Command::Fly(a) => a.json,
+            Command::Sweep003(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -106,6 +112,7 @@ impl Command {
             Command::Ephem(a) => ephem::run(a),
             Command::Mission(a) => mission::run(a),
             Command::Fly(a) => fly::run(a),
+            Command::Sweep003(a) => sweep003::run(a),
         }
     }
 }
