@@ -169,7 +169,10 @@ fn non_negative(field: &str, v: f64) -> Result<f64, CaseError> {
 ///
 /// # Errors
 /// `sail.*` when the table already gives an acceleration or an area-to-mass ratio.
-pub fn sail_table(sail: &SailTable, mission: Option<&MissionTable>) -> Result<SailTable, CaseError> {
+pub fn sail_table(
+    sail: &SailTable,
+    mission: Option<&MissionTable>,
+) -> Result<SailTable, CaseError> {
     let Some(m) = mission.filter(|m| m.kind.as_deref() != Some("earth_escape")) else {
         return Ok(sail.clone());
     };
@@ -253,7 +256,10 @@ pub fn validate(
     let debris_cr = non_negative("mission.debris_cr", m.debris_cr.unwrap_or(1.0))?;
     let (delta_rp_km, delta_rp_source) = match m.delta_rp_km {
         Some(d) => (positive("mission.delta_rp_km", Some(d))?, "given"),
-        None => (delta_rp_badhwar_km(debris_cr, debris_mass_kg)?, "eq1_badhwar"),
+        None => (
+            delta_rp_badhwar_km(debris_cr, debris_mass_kg)?,
+            "eq1_badhwar",
+        ),
     };
     let multiplier_outward = non_negative(
         "mission.weight_multiplier_outward",
@@ -268,7 +274,10 @@ pub fn validate(
     if !(0.0..1.0).contains(&target_e) {
         return Err(CaseError::bounds("mission.target_e", target_e, "in [0, 1)"));
     }
-    let tolerance_a_km = positive("mission.tolerance_a_km", Some(m.tolerance_a_km.unwrap_or(1.0)))?;
+    let tolerance_a_km = positive(
+        "mission.tolerance_a_km",
+        Some(m.tolerance_a_km.unwrap_or(1.0)),
+    )?;
     let tolerance_e = positive("mission.tolerance_e", Some(m.tolerance_e.unwrap_or(5e-4)))?;
     let control_hold_s = positive(
         "mission.control_hold_s",
@@ -304,12 +313,16 @@ pub fn validate(
                 None if thrust_mn > 0.0 => {
                     return Err(CaseError::invalid(
                         "sep.propellant_kg",
-                        format!("required with thrust_mn = {thrust_mn} (the thrust stops when it is used)"),
+                        format!(
+                        "required with thrust_mn = {thrust_mn} (the thrust stops when it is used)"
+                    ),
                     ))
                 }
                 None => 0.0,
             };
-            if !(propellant_kg.is_finite() && propellant_kg >= 0.0 && propellant_kg < sailcraft_mass_kg)
+            if !(propellant_kg.is_finite()
+                && propellant_kg >= 0.0
+                && propellant_kg < sailcraft_mass_kg)
             {
                 return Err(CaseError::bounds(
                     "sep.propellant_kg",
@@ -358,7 +371,10 @@ fn validate_escape(
         ));
     }
     if sep.is_some() {
-        return Err(CaseError::invalid("sep", "not used with mission.kind = \"earth_escape\""));
+        return Err(CaseError::invalid(
+            "sep",
+            "not used with mission.kind = \"earth_escape\"",
+        ));
     }
     let given = [
         ("mission.legs", m.legs.is_some()),
@@ -367,8 +383,14 @@ fn validate_escape(
         ("mission.debris_mass_kg", m.debris_mass_kg.is_some()),
         ("mission.debris_cr", m.debris_cr.is_some()),
         ("mission.delta_rp_km", m.delta_rp_km.is_some()),
-        ("mission.weight_multiplier_outward", m.weight_multiplier_outward.is_some()),
-        ("mission.weight_multiplier_inward", m.weight_multiplier_inward.is_some()),
+        (
+            "mission.weight_multiplier_outward",
+            m.weight_multiplier_outward.is_some(),
+        ),
+        (
+            "mission.weight_multiplier_inward",
+            m.weight_multiplier_inward.is_some(),
+        ),
         ("mission.target_a_km", m.target_a_km.is_some()),
         ("mission.target_e", m.target_e.is_some()),
         ("mission.tolerance_a_km", m.tolerance_a_km.is_some()),
@@ -410,8 +432,14 @@ fn validate_law(m: &MissionTable) -> Result<MissionLaw, CaseError> {
         "piecewise" => {
             let d = PiecewiseTolerances::SEED003;
             let t = PiecewiseTolerances {
-                inner_a_km: positive("mission.inner_a_km", Some(m.inner_a_km.unwrap_or(d.inner_a_km)))?,
-                outer_a_km: positive("mission.outer_a_km", Some(m.outer_a_km.unwrap_or(d.outer_a_km)))?,
+                inner_a_km: positive(
+                    "mission.inner_a_km",
+                    Some(m.inner_a_km.unwrap_or(d.inner_a_km)),
+                )?,
+                outer_a_km: positive(
+                    "mission.outer_a_km",
+                    Some(m.outer_a_km.unwrap_or(d.outer_a_km)),
+                )?,
                 inner_e: positive("mission.inner_e", Some(m.inner_e.unwrap_or(d.inner_e)))?,
                 outer_e: positive("mission.outer_e", Some(m.outer_e.unwrap_or(d.outer_e)))?,
             };

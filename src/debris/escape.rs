@@ -87,11 +87,11 @@ impl EscapeBlend {
             None => (la, 0.0),
         };
         // Eq A.1 divides by |ΣW| (> 0): the direction is that of the sum.
-        let d = unit(&b)
-            .filter(|d| d.iter().all(|x| x.is_finite()))
-            .ok_or(SteeringError::Degenerate {
+        let d = unit(&b).filter(|d| d.iter().all(|x| x.is_finite())).ok_or(
+            SteeringError::Degenerate {
                 what: "the blend is not finite",
-            })?;
+            },
+        )?;
         Ok((d, wa, wrp_used))
     }
 }
@@ -133,11 +133,10 @@ pub fn fly_escape(
     let mut leg = case.clone();
     leg.run.terminal.escape = true;
     let mut setup = build::build(&leg, days)?;
-    setup.system.attitude = crate::force::attitude::Attitude::Law(std::sync::Arc::new(
-        EscapeBlend {
+    setup.system.attitude =
+        crate::force::attitude::Attitude::Law(std::sync::Arc::new(EscapeBlend {
             mu_km3_s2: case.constants.mu_km3_s2,
-        },
-    ));
+        }));
     let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
     let dop = case.run.integrator == crate::fly::case::Integrator::Dop853;
     let mut stepper = AnyStepper::new(dop, setup.options.clone())?;

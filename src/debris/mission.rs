@@ -24,9 +24,8 @@
 use std::sync::Arc;
 
 use super::case::{DebrisMission, Legs, MissionLaw};
-use super::piecewise::PiecewiseLaw;
-use crate::steering::blending::Piecewise;
 use super::law::{BlendedLaw, Goal};
+use super::piecewise::PiecewiseLaw;
 use crate::engine::run::{run_until, Eclipse, RunResult, TerminalReason};
 use crate::engine::system::{Arrival, MassModel, Snapshot};
 use crate::error::{CaseError, Error};
@@ -35,6 +34,7 @@ use crate::fly::case::{FlyCase, Integrator, SailModel};
 use crate::fly::Flown;
 use crate::force::attitude::Attitude;
 use crate::ode::{AnyStepper, Stepper};
+use crate::steering::blending::Piecewise;
 use crate::steering::names::Element;
 use crate::steering::primers::elements;
 
@@ -133,9 +133,8 @@ pub fn fly_mission(
                 (setup.r0_km, setup.v0_km_s)
             }
         };
-        let (el0, _) = elements(&r0, &v0, c.mu_km3_s2).map_err(|e| {
-            CaseError::invalid("orbit", format!("the leg cannot start: {e}"))
-        })?;
+        let (el0, _) = elements(&r0, &v0, c.mu_km3_s2)
+            .map_err(|e| CaseError::invalid("orbit", format!("the leg cannot start: {e}")))?;
         let (goals, target_rp_km, arrival) = match kind {
             LegKind::Outward => {
                 let rp_t = el0.rp + mission.delta_rp_km;
@@ -197,13 +196,19 @@ pub fn fly_mission(
         leg_case.run.terminal.target_rp_km = target_rp_km;
         leg_case.run.terminal.arrival = arrival;
         // A goal met at the start is flown for (next to) no time: one second.
-        let leg_days = if met_at_start { 1.0 / 86_400.0 } else { left_s / 86_400.0 };
+        let leg_days = if met_at_start {
+            1.0 / 86_400.0
+        } else {
+            left_s / 86_400.0
+        };
         let mut setup = build(&leg_case, leg_days)?;
         setup.r0_km = r0;
         setup.v0_km_s = v0;
         let sep_direction = mission
             .sep
-            .map_or(crate::steering::sep::SepDirection::Primer, |s| s.sep.direction);
+            .map_or(crate::steering::sep::SepDirection::Primer, |s| {
+                s.sep.direction
+            });
         setup.system.attitude = match mission.law {
             MissionLaw::And => Attitude::Law(Arc::new(BlendedLaw {
                 goals,
@@ -236,7 +241,8 @@ pub fn fly_mission(
         let dop = leg_case.run.integrator == Integrator::Dop853;
         let mut stepper = AnyStepper::new(dop, setup.options.clone())?;
         let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
-        let mut leg_progress = |f: f64| progress(((start_s + f * leg_days * 86_400.0) / total_s).min(1.0));
+        let mut leg_progress =
+            |f: f64| progress(((start_s + f * leg_days * 86_400.0) / total_s).min(1.0));
         let result = run_until(
             &mut stepper,
             &mut setup.system,
@@ -294,7 +300,10 @@ pub fn fly_mission(
 fn combine(legs: &[Leg], days: f64) -> Flown {
     let first = &legs[0].flown;
     let last_leg = &legs[legs.len() - 1];
-    let shift = |s: &Snapshot, by: f64| Snapshot { t_s: s.t_s + by, ..*s };
+    let shift = |s: &Snapshot, by: f64| Snapshot {
+        t_s: s.t_s + by,
+        ..*s
+    };
     let mut samples = Vec::new();
     let mut eclipses: Vec<Eclipse> = Vec::new();
     let mut stats = first.result.stats;

@@ -47,7 +47,11 @@ pub fn delta_rp_badhwar_km(c_r: f64, m_kg: f64) -> Result<f64, CaseError> {
         ));
     }
     if !(c_r.is_finite() && c_r >= 0.0) {
-        return Err(CaseError::bounds("mission.debris_cr", c_r, ">= 0 and finite"));
+        return Err(CaseError::bounds(
+            "mission.debris_cr",
+            c_r,
+            ">= 0 and finite",
+        ));
     }
     Ok(delta_rp_km(c_r, badhwar_area_m2(m_kg) / m_kg))
 }

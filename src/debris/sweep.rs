@@ -68,15 +68,23 @@ pub fn start_epochs(
 ) -> Result<Vec<Epoch>, crate::error::CaseError> {
     use crate::error::CaseError;
     if !(step_days.is_finite() && step_days > 0.0) {
-        return Err(CaseError::bounds("--step-days", step_days, "> 0 and finite"));
+        return Err(CaseError::bounds(
+            "--step-days",
+            step_days,
+            "> 0 and finite",
+        ));
     }
     let span = (to - from).to_seconds() / 86_400.0;
-    if !(span >= 0.0) {
+    if span.is_nan() || span < 0.0 {
         return Err(CaseError::invalid("--to", "must not be before --from"));
     }
     let n = (span / step_days + 1e-9).floor() as usize + 1;
     if n > 1000 {
-        return Err(CaseError::bounds("--step-days", step_days, format!(">= {} (at most 1000 start dates)", span / 999.0)));
+        return Err(CaseError::bounds(
+            "--step-days",
+            step_days,
+            format!(">= {} (at most 1000 start dates)", span / 999.0),
+        ));
     }
     Ok((0..n)
         .map(|k| from + hifitime::Duration::from_seconds(k as f64 * step_days * 86_400.0))
@@ -140,7 +148,8 @@ pub fn seasonal(
                 let r = &m.combined.result;
                 row.terminal_reason = r.reason.name().into();
                 let mu = c.constants.mu_km3_s2;
-                let k0 = crate::model::kepler::from_cartesian(&r.initial.r_km, &r.initial.v_km_s, mu);
+                let k0 =
+                    crate::model::kepler::from_cartesian(&r.initial.r_km, &r.initial.v_km_s, mu);
                 let (mut da, mut de) = (0.0f64, 0.0f64);
                 for s in &r.samples {
                     let k = crate::model::kepler::from_cartesian(&s.r_km, &s.v_km_s, mu);
@@ -149,11 +158,8 @@ pub fn seasonal(
                 }
                 row.max_delta_a_km = da;
                 row.max_delta_e = de;
-                row.propellant_used_kg = m
-                    .legs
-                    .iter()
-                    .map(|l| l.mass_start_kg - l.mass_end_kg)
-                    .sum();
+                row.propellant_used_kg =
+                    m.legs.iter().map(|l| l.mass_start_kg - l.mass_end_kg).sum();
                 row.eclipse_count = r.eclipses.len();
                 row.eclipse_hours = r
                     .eclipses

@@ -98,7 +98,10 @@ fn regress_piecewise_law_steers_a_then_e_then_feathers() {
     let (r, v) = state(a0, e0);
     let (n, t) = law.steer(&env(), &s_hat, &r, &v);
     let t0 = t.unwrap();
-    assert!(t0[0].abs() < 1e-15 && (t0[1] + 1.0).abs() < 1e-15 && t0[2].abs() < 1e-15, "{t0:?}");
+    assert!(
+        t0[0].abs() < 1e-15 && (t0[1] + 1.0).abs() < 1e-15 && t0[2].abs() < 1e-15,
+        "{t0:?}"
+    );
     assert!(n[1] < 0.0 && dot(&n, &s_hat) > 0.0);
     assert_eq!(law.controller().phase, Some(Element::SemiMajorAxis));
     // a within the inner tolerance, e not: the e phase, lowering e (λ_e at perigee is +ŷ,

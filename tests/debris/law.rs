@@ -85,7 +85,11 @@ fn analytic_and_weights_of_the_law_at_perigee() {
     let rate_e = 2.0 * rp * vp / MU * a_c * c2 * sa;
     let (t_a, t_e) = (100.0 / rate_a, 0.01 / rate_e);
     let b = &d.blend;
-    assert!((b.time_to_target[0] - t_a).abs() < 1e-9 * t_a, "{:?}", b.time_to_target);
+    assert!(
+        (b.time_to_target[0] - t_a).abs() < 1e-9 * t_a,
+        "{:?}",
+        b.time_to_target
+    );
     assert!((b.time_to_target[1] - t_e).abs() < 1e-9 * t_e);
     assert_eq!(b.accessibility, vec![1.0, 1.0]);
     let m = t_a.max(t_e);

@@ -14,7 +14,10 @@ fn paper_delta_rp_243_km_for_the_500_kg_debris() {
     // Table 6: 241 to 246 km over 250–1000 kg (the text's A/m ends are swapped).
     let lo = delta_rp_badhwar_km(1.0, 1000.0).unwrap();
     let hi = delta_rp_badhwar_km(1.0, 250.0).unwrap();
-    assert!((lo - 240.8).abs() < 0.05 && (hi - 246.0).abs() < 0.05, "{lo} {hi}");
+    assert!(
+        (lo - 240.8).abs() < 0.05 && (hi - 246.0).abs() < 0.05,
+        "{lo} {hi}"
+    );
     // Eq 2 itself: m = 37.97 A^1.86.
     let a = badhwar_area_m2(500.0);
     assert!((37.97 * a.powf(1.86) - 500.0).abs() < 1e-9);
@@ -57,9 +60,21 @@ fn err_line(text: &str, name: &str) -> (i32, String) {
 #[test]
 fn regress_mission_bad_input_names_the_field() {
     let cases = [
-        ("sail_area_m2 = 15000.0", "sail_area_m2 = -1.0", "mission.sail_area_m2"),
-        ("kind = \"debris_removal\"", "kind = \"asteroid\"", "mission.kind"),
-        ("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\nweight = 1.0", "weight"),
+        (
+            "sail_area_m2 = 15000.0",
+            "sail_area_m2 = -1.0",
+            "mission.sail_area_m2",
+        ),
+        (
+            "kind = \"debris_removal\"",
+            "kind = \"asteroid\"",
+            "mission.kind",
+        ),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\nweight = 1.0",
+            "weight",
+        ),
         (
             "debris_mass_kg = 500.0",
             "debris_mass_kg = 500.0\n[sep]\nthrust_mn = 0.5\npropellant_kg = 5.0",
@@ -90,12 +105,10 @@ fn regress_mission_bad_input_names_the_field() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
     // SEP without a mission: refused, naming the table.
-    let plain = MISSION
-        .split("[mission]")
-        .next()
-        .unwrap()
-        .replace("distance_scaling = true", "distance_scaling = true\na_c_mm_s2 = 0.1")
-        + "[sep]\nthrust_mn = 0.5\nisp_s = 4000.0\n";
+    let plain = MISSION.split("[mission]").next().unwrap().replace(
+        "distance_scaling = true",
+        "distance_scaling = true\na_c_mm_s2 = 0.1",
+    ) + "[sep]\nthrust_mn = 0.5\nisp_s = 4000.0\n";
     let e = FlyCase::from_toml_str(&plain, "t").unwrap_err();
     assert!(e.to_string().starts_with("sep"), "{e}");
 }
@@ -129,7 +142,10 @@ fn regress_outward_leg_ends_at_the_perigee_target_and_the_release_doubles_a_c() 
     assert_eq!(o["mass_start_kg"], 1000.0);
     assert_eq!(i["mass_start_kg"], 500.0);
     // a_c = 2 P A/m: the release of half the mass doubles it (0.1368 → 0.2736 mm/s²).
-    let (ao, ai) = (o["a_c_mm_s2"].as_f64().unwrap(), i["a_c_mm_s2"].as_f64().unwrap());
+    let (ao, ai) = (
+        o["a_c_mm_s2"].as_f64().unwrap(),
+        i["a_c_mm_s2"].as_f64().unwrap(),
+    );
     assert!((ai - 2.0 * ao).abs() < 1e-15 && (ao - 2.0 * 4.56e-6 * 15.0 * 1e3).abs() < 1e-12);
     // The whole-trip keys of the spec are there, times from the mission epoch.
     assert!((v["days_flown"].as_f64().unwrap() - 20.0).abs() < 1e-9);
@@ -140,8 +156,16 @@ fn regress_outward_leg_ends_at_the_perigee_target_and_the_release_doubles_a_c() 
 #[test]
 fn regress_law_and_escape_tables_bad_input_names_the_field() {
     let cases = [
-        ("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\nlaw = \"bang_bang\"", "mission.law"),
-        ("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\ninner_a_km = 0.5", "mission.inner_a_km"),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\nlaw = \"bang_bang\"",
+            "mission.law",
+        ),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\ninner_a_km = 0.5",
+            "mission.inner_a_km",
+        ),
         (
             "debris_mass_kg = 500.0",
             "debris_mass_kg = 500.0\nlaw = \"piecewise\"\ninner_e = 1e-3\nouter_e = 1e-4",
@@ -152,8 +176,16 @@ fn regress_law_and_escape_tables_bad_input_names_the_field() {
             "debris_mass_kg = 500.0\nlaw = \"piecewise\"\ninner_a_km = -0.1",
             "mission.inner_a_km",
         ),
-        ("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\ntolerance_e = -5e-4", "mission.tolerance_e"),
-        ("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\ncontrol_hold_s = 0.0", "mission.control_hold_s"),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\ntolerance_e = -5e-4",
+            "mission.tolerance_e",
+        ),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\ncontrol_hold_s = 0.0",
+            "mission.control_hold_s",
+        ),
         (
             "debris_mass_kg = 500.0",
             "debris_mass_kg = 500.0\n[sep]\nthrust_mn = 0.5\nisp_s = -4000.0\npropellant_kg = 5.0",
@@ -176,7 +208,10 @@ fn regress_law_and_escape_tables_bad_input_names_the_field() {
     // An escape check takes its sail from [sail]; the round trip's keys are refused.
     let esc = MISSION
         .replace("kind = \"debris_removal\"", "kind = \"earth_escape\"")
-        .replace("distance_scaling = true", "distance_scaling = true\na_c_mm_s2 = 1.0");
+        .replace(
+            "distance_scaling = true",
+            "distance_scaling = true\na_c_mm_s2 = 1.0",
+        );
     let (code, err) = err_line(&esc, "bad_escape.toml");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("mission.sail_area_m2"), "{err}");
@@ -187,16 +222,28 @@ fn regress_piecewise_mission_flies_and_reports_its_law() {
     // Two days of the piecewise outward leg: still in the a phase (exit 3, incomplete),
     // and the report says which law flew.
     let text = MISSION
-        .replace("debris_mass_kg = 500.0", "debris_mass_kg = 500.0\nlaw = \"piecewise\"")
+        .replace(
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\nlaw = \"piecewise\"",
+        )
         .replace("days = 20.0", "days = 2.0");
     let p = write_case("trip_piecewise.toml", &text);
     let (code, out, err) = smartdust(&["fly", p.to_str().unwrap(), "--json", "--quiet"]);
     assert_eq!(code, 3, "{err}");
     let v = json(&out);
-    assert!(v["model"]["attitude"].as_str().unwrap().starts_with("piecewise"), "{}", v["model"]);
+    assert!(
+        v["model"]["attitude"]
+            .as_str()
+            .unwrap()
+            .starts_with("piecewise"),
+        "{}",
+        v["model"]
+    );
     let legs = v["legs"].as_array().unwrap();
     assert_eq!(legs.len(), 1);
     assert_eq!(legs[0]["terminal_reason"], "duration");
     // The a law raised a (and r_p) in two days.
-    assert!(legs[0]["rp_end_km"].as_f64().unwrap() > legs[0]["rp_start_km"].as_f64().unwrap() + 10.0);
+    assert!(
+        legs[0]["rp_end_km"].as_f64().unwrap() > legs[0]["rp_start_km"].as_f64().unwrap() + 10.0
+    );
 }

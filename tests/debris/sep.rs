@@ -97,7 +97,10 @@ fn analytic_sep_tsiolkovsky_on_a_circular_orbit() {
         let inv = a0.powf(-0.5) - c * (m0 / m).ln() / MU.sqrt();
         let a_pred = inv.powi(-2);
         assert!(a - a0 > 2.3, "{form:?}: Δa = {}", a - a0);
-        assert!((a - a_pred).abs() < 2e-4, "{form:?}: a {a}, predicted {a_pred}");
+        assert!(
+            (a - a_pred).abs() < 2e-4,
+            "{form:?}: a {a}, predicted {a_pred}"
+        );
         assert_eq!(res.propellant_out_s, None);
     }
 }

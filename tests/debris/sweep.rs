@@ -108,8 +108,13 @@ fn regress_escape_sweep_times_fall_with_a_c() {
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
     let rows = v["rows"].as_array().unwrap();
-    let t: Vec<f64> = rows.iter().map(|r| r["escape_days"].as_f64().unwrap()).collect();
-    assert!(rows.iter().all(|r| r["escaped"] == true && r["terminal_reason"] == "escape"));
+    let t: Vec<f64> = rows
+        .iter()
+        .map(|r| r["escape_days"].as_f64().unwrap())
+        .collect();
+    assert!(rows
+        .iter()
+        .all(|r| r["escaped"] == true && r["terminal_reason"] == "escape"));
     // Roughly inverse in a_c, as an energy argument gives.
     assert!(t[0] > 1.5 * t[1] && t[0] < 3.0 * t[1], "{t:?}");
 }
@@ -121,13 +126,25 @@ fn regress_sweep003_bad_input_names_the_flag() {
     let (t, e) = (trip.to_str().unwrap(), esc.to_str().unwrap());
     let cases: [(&[&str], &str); 5] = [
         (
-            &["sweep003", t, "--from", "2000-01-01T00:00:00Z", "--to", "2000-02-01T00:00:00Z", "--step-days", "-1"],
+            &[
+                "sweep003",
+                t,
+                "--from",
+                "2000-01-01T00:00:00Z",
+                "--to",
+                "2000-02-01T00:00:00Z",
+                "--step-days",
+                "-1",
+            ],
             "--step-days",
         ),
         (&["sweep003", t, "--from", "2000-01-01T00:00:00Z"], "--to"),
         (&["sweep003", t, "--a-c-mm-s2", "1"], "--a-c-mm-s2"),
         (&["sweep003", e, "--a-c-mm-s2", "-1"], "--a-c-mm-s2"),
-        (&["sweep003", e, "--epochs", "2000-01-01T00:00:00Z"], "--epochs"),
+        (
+            &["sweep003", e, "--epochs", "2000-01-01T00:00:00Z"],
+            "--epochs",
+        ),
     ];
     for (args, flag) in cases {
         let (code, _, err) = smartdust(args);

@@ -143,7 +143,9 @@ fn finish_escape(a: &Args, case: &FlyCase, flown: &smartdust::fly::Flown) -> Res
     } else {
         print_summary(&report.fly, a.csv.as_deref(), a.png.as_deref());
         match report.escape.escape_days {
-            Some(d) => println!("  escape       : C3 = 0 after {d:.4} days (Macdonald 2005 blend, 003 eqs A.1-A.4)"),
+            Some(d) => println!(
+                "  escape       : C3 = 0 after {d:.4} days (Macdonald 2005 blend, 003 eqs A.1-A.4)"
+            ),
             None => println!("  escape       : not reached"),
         }
     }

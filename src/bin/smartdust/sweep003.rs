@@ -9,7 +9,7 @@ use smartdust::astro::time::parse_epoch_utc;
 use smartdust::debris::sweep::{self as dsweep, EscapeRow, SeasonalRow};
 use smartdust::debris::Mission;
 use smartdust::fly::FlyCase;
-use smartdust::plot::{palette, LegendPos, LineChart, Marker, Series};
+use smartdust::plot::{palette, LabelPlace, LegendPos, LineChart, Marker, RefLine, Series};
 use smartdust::sweep::{Shard, SweepError, SweepOptions};
 
 use crate::common::{parse_f64, print_json, Failure};
@@ -79,13 +79,21 @@ fn stats(v: &[f64]) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
     let min = v.iter().copied().fold(f64::INFINITY, f64::min);
     let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mean = v.iter().sum::<f64>() / v.len() as f64;
-    (Some(min), Some(max), Some(mean), Some(100.0 * (max - min) / mean))
+    (
+        Some(min),
+        Some(max),
+        Some(mean),
+        Some(100.0 * (max - min) / mean),
+    )
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
     let case = FlyCase::from_path(&a.case)?;
     let shard: Option<Shard> = match &a.shard {
-        Some(s) => Some(s.parse().map_err(|e: SweepError| Failure::new(2, e.to_string()))?),
+        Some(s) => Some(
+            s.parse()
+                .map_err(|e: SweepError| Failure::new(2, e.to_string()))?,
+        ),
         None => None,
     };
     let days = match &a.days {
@@ -166,7 +174,10 @@ pub fn run(a: Args) -> Result<(), Failure> {
 
 fn exit_for(failed: usize, incomplete: usize) -> Result<(), Failure> {
     if failed > 0 {
-        return Err(Failure::reported(4, format!("{failed} point(s) failed (see the error column)")));
+        return Err(Failure::reported(
+            4,
+            format!("{failed} point(s) failed (see the error column)"),
+        ));
     }
     if incomplete > 0 {
         return Err(Failure::reported(
@@ -179,7 +190,10 @@ fn exit_for(failed: usize, incomplete: usize) -> Result<(), Failure> {
 
 fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> Result<(), Failure> {
     let failed = rows.iter().filter(|(_, r)| !r.error.is_empty()).count();
-    let incomplete = rows.iter().filter(|(_, r)| r.error.is_empty() && !r.complete).count();
+    let incomplete = rows
+        .iter()
+        .filter(|(_, r)| r.error.is_empty() && !r.complete)
+        .count();
     let trips: Vec<f64> = rows.iter().map(|(_, r)| r.round_trip_days).collect();
     let (min, max, mean, spread) = stats(&trips);
     if let Some(png) = &a.png {
@@ -204,7 +218,10 @@ fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
             spread_percent: spread,
         })?;
     } else {
-        println!("smartdust sweep003 — {} (round trip against start date)", case.name);
+        println!(
+            "smartdust sweep003 — {} (round trip against start date)",
+            case.name
+        );
         println!("  start (UTC)               outward (d)  inward (d)  round trip (d)  max Δa (km)  max Δe     stop");
         for (_, r) in rows {
             println!(
@@ -216,7 +233,11 @@ fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
                 r.max_delta_a_km,
                 r.max_delta_e,
                 r.terminal_reason,
-                if r.error.is_empty() { String::new() } else { format!(" ERROR {}", r.error) }
+                if r.error.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ERROR {}", r.error)
+                }
             );
         }
         if let (Some(min), Some(max), Some(mean), Some(s)) = (min, max, mean, spread) {
@@ -229,7 +250,10 @@ fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
 
 fn finish_escape(a: &Args, case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Result<(), Failure> {
     let failed = rows.iter().filter(|(_, r)| !r.error.is_empty()).count();
-    let incomplete = rows.iter().filter(|(_, r)| r.error.is_empty() && !r.escaped).count();
+    let incomplete = rows
+        .iter()
+        .filter(|(_, r)| r.error.is_empty() && !r.escaped)
+        .count();
     let t: Vec<f64> = rows.iter().map(|(_, r)| r.escape_days).collect();
     let (min, max, mean, spread) = stats(&t);
     if let Some(png) = &a.png {
@@ -254,7 +278,10 @@ fn finish_escape(a: &Args, case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Resul
             spread_percent: spread,
         })?;
     } else {
-        println!("smartdust sweep003 — {} (escape time against a_c)", case.name);
+        println!(
+            "smartdust sweep003 — {} (escape time against a_c)",
+            case.name
+        );
         println!("  a_c (mm/s²)  escape (d)  stop        rhs evals");
         for (_, r) in rows {
             println!(
@@ -263,7 +290,11 @@ fn finish_escape(a: &Args, case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Resul
                 r.escape_days,
                 r.terminal_reason,
                 r.rhs_evals,
-                if r.error.is_empty() { String::new() } else { format!(" ERROR {}", r.error) }
+                if r.error.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ERROR {}", r.error)
+                }
             );
         }
         print_files(a.csv.as_deref(), a.png.as_deref());
@@ -296,18 +327,44 @@ fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
             .collect()
     };
     let mut c = LineChart::new(
-        format!("Round trip against start date (003 Fig. 17 set-up), {}", short(&case.name)),
+        format!(
+            "Round trip against start date (003 Fig. 17 set-up), {}",
+            short(&case.name)
+        ),
         "start date (days since Jan 1st, UTC)",
         "time (days)",
     );
     c.series.push(
-        Series::line("round trip", pick(&|r| r.round_trip_days), palette::BLUE).line_markers(Marker::Circle),
+        Series::line("round trip", pick(&|r| r.round_trip_days), palette::BLUE)
+            .line_markers(Marker::Circle),
     );
-    c.series.push(Series::line("outward leg", pick(&|r| r.outward_days), palette::ORANGE).line_markers(Marker::Square));
-    c.series.push(Series::line("inward leg", pick(&|r| r.inward_days), palette::GREEN).line_markers(Marker::Triangle));
+    c.series.push(
+        Series::line("outward leg", pick(&|r| r.outward_days), palette::ORANGE)
+            .line_markers(Marker::Square),
+    );
+    c.series.push(
+        Series::line("inward leg", pick(&|r| r.inward_days), palette::GREEN)
+            .line_markers(Marker::Triangle),
+    );
+    // The year's equinoxes and solstices (2000-2030: within a day of these days of year).
+    for (day, label) in [
+        (79.5, "Mar equinox"),
+        (172.0, "Jun solstice"),
+        (265.5, "Sep equinox"),
+        (355.5, "Dec solstice"),
+    ] {
+        c.ref_lines
+            .push(RefLine::vertical(day, label, palette::GREY).place(LabelPlace::BottomRight));
+    }
     c.legend = LegendPos::UpperRight;
-    let lo = pick(&|r| r.outward_days).iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let hi = pick(&|r| r.round_trip_days).iter().map(|p| p.1).fold(0.0, f64::max);
+    let lo = pick(&|r| r.outward_days)
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min);
+    let hi = pick(&|r| r.round_trip_days)
+        .iter()
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
     if lo.is_finite() && hi > 0.0 {
         c.y_range = Some((0.0, hi * 1.25));
     }
@@ -327,7 +384,8 @@ fn draw_escape(png: &Path, _case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Resu
         "characteristic acceleration a_c (mm/s²)",
         "escape time from GEO (days)",
     );
-    c.series.push(Series::line("this work", pts, palette::BLUE).line_markers(Marker::Circle));
+    c.series
+        .push(Series::line("this work", pts, palette::BLUE).line_markers(Marker::Circle));
     c.legend = LegendPos::UpperRight;
     c.render_png(png, 1200, 700)?;
     Ok(())
