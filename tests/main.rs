@@ -6,6 +6,7 @@ mod astro;
 mod case;
 mod cli;
 mod costates;
+mod debris;
 mod direct;
 mod dynamics;
 mod engine;
