@@ -10,6 +10,7 @@
 //! rp_raise_km = 250.0              # r_p,f ≥ r_GEO + rp_raise_km
 //! steering = "in_plane"            # in_plane (001 eqs 51–52) | unrestricted
 //! start_area_to_mass_m2_kg = 30.0  # the homotopy's first A/m (default: the sail's)
+//! first_stage = "revolutions"      # revolutions (walk L_f) | raise (walk δ, jump folds)
 //! max_wall_s = 3600.0              # wall-time budget of the continuation
 //! rtol = 1e-11                     # integration tolerance of every flight
 //! tol_residual = 1e-8              # scaled shooting residual
@@ -18,7 +19,7 @@
 
 use serde::Deserialize;
 
-use super::cold::DeorbitCase;
+use super::cold::{DeorbitCase, FirstStage};
 use super::deorbit::Targets;
 use super::forces::{seed001, Terms};
 use super::ocp::Steering;
@@ -40,6 +41,7 @@ struct DeorbitTable {
     rtol: Option<f64>,
     tol_residual: Option<f64>,
     max_days: Option<f64>,
+    first_stage: Option<String>,
 }
 
 /// The `[problem] kind` of a case, when it is a minimum-time one.
@@ -214,6 +216,16 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
         200.0,
         "in [sail.area_to_mass_m2_kg, 200]",
     )?;
+    case.first_stage = match t.first_stage.as_deref().unwrap_or("revolutions") {
+        "revolutions" => FirstStage::Revolutions,
+        "raise" => FirstStage::Raise,
+        s => {
+            return Err(CaseError::invalid(
+                "problem.first_stage",
+                format!("{s:?}: must be revolutions or raise"),
+            ))
+        }
+    };
     case.max_wall_s = in_range(
         "problem.max_wall_s",
         t.max_wall_s.unwrap_or(3600.0),

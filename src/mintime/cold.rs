@@ -24,6 +24,7 @@ use std::time::Instant;
 
 use nalgebra::DVector;
 
+use super::arc::walk_revolutions;
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitFlown, DeorbitShooting, Targets, Unknowns, COST_SCALE_S,
     RP_SCALE_KM,
@@ -44,6 +45,16 @@ pub const FOLD_CONDITION: f64 = 1e7;
 /// Revolutions added to the final longitude when looking for the next branch.
 pub const BRANCH_JUMPS_REV: [f64; 4] = [0.4, 0.5, 0.25, 1.0];
 
+/// The parameter of the homotopy's first stage (free `e`, `κ = 0`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FirstStage {
+    /// The raise `δ` walked up, `L_f` free, branch jumps at folds.
+    Raise,
+    /// `L_f` walked up with the raise an unknown ([`super::arc`]), no folds to jump.
+    Revolutions,
+}
+
 /// A deorbit case (001 eq 43).
 #[derive(Debug, Clone)]
 pub struct DeorbitCase {
@@ -61,6 +72,8 @@ pub struct DeorbitCase {
     pub tol: f64,
     /// Longest transfer the ephemeris table covers, days.
     pub max_days: f64,
+    /// How the first stage raises the target from the small start.
+    pub first_stage: FirstStage,
     /// Wall-time budget of the whole continuation, s: when it is spent the walk stops
     /// and returns the last converged extremal as not converged, with the path reached.
     pub max_wall_s: f64,
@@ -87,6 +100,7 @@ impl DeorbitCase {
             tol: 1e-8,
             max_days: 150.0,
             max_wall_s: f64::INFINITY,
+            first_stage: FirstStage::Revolutions,
             progress: None,
         }
     }
@@ -127,6 +141,8 @@ pub struct PathStep {
     /// Revolutions added to the final longitude's guess when this step jumped from a
     /// fold to a neighbouring branch (0: an ordinary step).
     pub branch_jump_revs: f64,
+    /// `p_f − r_GEO` of the step's extremal, km.
+    pub p_raise_km: f64,
 }
 
 /// A converged (or best) deorbit extremal.
@@ -155,17 +171,17 @@ impl DeorbitSolution {
     }
 }
 
-struct Here {
-    u: Unknowns,
-    flown: DeorbitFlown,
-    residual: DVector<f64>,
-    norm: f64,
-    status: Status,
-    condition: f64,
+pub(super) struct Here {
+    pub(super) u: Unknowns,
+    pub(super) flown: DeorbitFlown,
+    pub(super) residual: DVector<f64>,
+    pub(super) norm: f64,
+    pub(super) status: Status,
+    pub(super) condition: f64,
 }
 
 #[allow(clippy::too_many_arguments)]
-fn solve_at(
+pub(super) fn solve_at(
     ocp: &GeoOcp,
     case: &DeorbitCase,
     targets: Targets,
@@ -181,14 +197,7 @@ fn solve_at(
         active,
         ode: flight_options(case.rtol),
     };
-    let gn = GaussNewton {
-        tol: case.tol,
-        rank_rtol: 1e-13,
-        max_iterations: 15,
-        jacobian: JacobianKind::Forward,
-        fd_step: 1e-7,
-    };
-    let s = solve_problem(&pb, pb.scale_unknowns(guess), &gn, stats)?;
+    let s = solve_problem(&pb, pb.scale_unknowns(guess), &gauss_newton(case), stats)?;
     Ok(Here {
         u: pb.unscale(&s.unknowns),
         flown: s.shot.flown,
@@ -197,6 +206,17 @@ fn solve_at(
         status: s.status,
         condition: condition(&s.rank.singular_values),
     })
+}
+
+/// The Gauss–Newton settings of every solve of the path.
+pub(super) fn gauss_newton(case: &DeorbitCase) -> GaussNewton {
+    GaussNewton {
+        tol: case.tol,
+        rank_rtol: 1e-13,
+        max_iterations: 15,
+        jacobian: JacobianKind::Forward,
+        fd_step: 1e-7,
+    }
 }
 
 /// The initial guess at a small perigee raise `delta_km`: costates of "maximise `p`"
@@ -230,7 +250,7 @@ fn small_raise_guess(ocp: &GeoOcp, case: &DeorbitCase, delta_km: f64) -> Result<
     })
 }
 
-fn condition(sv: &[f64]) -> f64 {
+pub(super) fn condition(sv: &[f64]) -> f64 {
     let max = sv.iter().copied().fold(0.0, f64::max);
     let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
     if min > 0.0 {
@@ -240,7 +260,7 @@ fn condition(sv: &[f64]) -> f64 {
     }
 }
 
-fn record(
+pub(super) fn record(
     path: &mut Vec<PathStep>,
     parameter: &'static str,
     value: f64,
@@ -261,6 +281,7 @@ fn record(
         jacobian_condition: h.condition,
         crossings: h.flown.crossings.len(),
         branch_jump_revs,
+        p_raise_km: h.flown.y_f[0] - case.y0()[0],
     };
     if let Some(f) = case.progress {
         f(&step);
@@ -370,7 +391,7 @@ fn walk(
     Ok((here, at, None))
 }
 
-fn budget_spent(case: &DeorbitCase, name: &str, at: f64) -> String {
+pub(super) fn budget_spent(case: &DeorbitCase, name: &str, at: f64) -> String {
     format!(
         "wall-time budget of {} s spent with {name} at {at}",
         case.max_wall_s
@@ -513,20 +534,39 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         ..*u
     };
     let make1 = |d: f64| (case.ocp(am0), targets_at(d), free_e);
-    let steps = ((delta_target / delta0).log2().ceil() as usize).max(1) * 2;
-    let (here, at, stop) = walk(
-        case,
-        "delta_rp_km",
-        delta0,
-        delta_target,
-        steps,
-        first,
-        &make1,
-        &scale_lf,
-        &mut path,
-        &mut stats,
-        deadline,
-    )?;
+    let (here, at, stop) = match case.first_stage {
+        FirstStage::Raise => {
+            let steps = ((delta_target / delta0).log2().ceil() as usize).max(1) * 2;
+            walk(
+                case,
+                "delta_rp_km",
+                delta0,
+                delta_target,
+                steps,
+                first,
+                &make1,
+                &scale_lf,
+                &mut path,
+                &mut stats,
+                deadline,
+            )?
+        }
+        FirstStage::Revolutions => {
+            let (h, stop) = walk_revolutions(
+                case,
+                &ocp0,
+                targets_at(delta_target),
+                free_e,
+                first,
+                delta_target,
+                &mut path,
+                &mut stats,
+                deadline,
+            )?;
+            let at = h.flown.y_f[0] - case.y0()[0];
+            (h, if stop.is_some() { at } else { delta_target }, stop)
+        }
+    };
     if stop.is_some() {
         return Ok(finish(here, free_e, targets_at(at), am0, path, stats, stop));
     }

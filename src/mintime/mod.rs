@@ -11,6 +11,7 @@
 //! - [`ocp`]: the sail law maximising `H`, the state–costate right-hand side and the
 //!   costate jumps at the shadow boundaries.
 
+pub mod arc;
 pub mod case;
 pub mod cold;
 pub mod deorbit;

@@ -324,10 +324,11 @@ fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
 /// `H(L_f) = 0` (in the residual), and every costate jump.
 #[test]
 fn regress_p_raise_converges_from_a_cold_start() {
-    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase};
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage};
     use smartdust::shoot::Status;
     let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
     let mut case = DeorbitCase::seed001(epoch, 30.0, ALL, 0.0);
+    case.first_stage = FirstStage::Raise;
     case.max_days = 10.0;
     case.targets.e_max = 1.0;
     case.targets.kappa = 0.0;
@@ -378,7 +379,7 @@ fn regress_p_raise_converges_from_a_cold_start() {
 /// residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
 #[test]
 fn regress_raise_fold_is_crossed_by_a_branch_jump() {
-    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FOLD_CONDITION};
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage, FOLD_CONDITION};
     use smartdust::shoot::Status;
     let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
     let terms = Terms {
@@ -386,6 +387,7 @@ fn regress_raise_fold_is_crossed_by_a_branch_jump() {
         ..ALL
     };
     let mut case = DeorbitCase::seed001(epoch, 1.0, terms, 0.0);
+    case.first_stage = FirstStage::Raise;
     case.max_days = 5.0;
     case.targets.e_max = 1.0;
     case.targets.kappa = 0.0;
@@ -423,4 +425,67 @@ fn regress_raise_fold_is_crossed_by_a_branch_jump() {
     assert!(s.unknowns.nu_rp > 0.0);
     assert!((s.flown.lam_f[5] * 86400.0 + 1.0).abs() < 1e-8);
     assert!(s.flown.h_f.abs() < 1e-8, "H(L_f) {}", s.flown.h_f);
+}
+
+/// The same free-eccentricity raise to 20 km at A/m = 1 m²/kg without eclipses as
+/// `regress_raise_fold_is_crossed_by_a_branch_jump`, walked in `L_f` instead of the raise:
+/// the folds of that walk are passed without a single branch jump, and the two paths end
+/// on the same extremal (t_f, L_f and the costates agree).
+#[test]
+fn regress_revolution_walk_passes_the_folds_and_meets_the_raise_walk() {
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage};
+    use smartdust::shoot::Status;
+    let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
+    let terms = Terms {
+        shadow: false,
+        ..ALL
+    };
+    let mut case = DeorbitCase::seed001(epoch, 1.0, terms, 0.0);
+    case.max_days = 5.0;
+    case.targets.e_max = 1.0;
+    case.targets.kappa = 0.0;
+    case.targets.rp_min_km = seed001::r_geo_km() + 20.0;
+    let mut by_raise = case.clone();
+    by_raise.first_stage = FirstStage::Raise;
+    case.first_stage = FirstStage::Revolutions;
+    let s = solve_deorbit_cold(&case).unwrap();
+    for p in &s.path {
+        eprintln!("{p:?}");
+    }
+    assert_eq!(s.status, Status::Converged, "{:?}", s.path.last());
+    assert!(s.residual_norm <= case.tol, "{}", s.residual_norm);
+    assert!(s.path.iter().all(|p| p.branch_jump_revs == 0.0));
+    assert!(s.path.iter().any(|p| p.parameter == "revolutions"));
+    // The raise falls somewhere along the walk: it went through a fold of δ(L_f).
+    let raises: Vec<f64> = s
+        .path
+        .iter()
+        .filter(|p| p.converged && p.parameter == "revolutions")
+        .map(|p| p.p_raise_km)
+        .collect();
+    assert!(raises.windows(2).any(|w| w[1] < w[0]), "{raises:?}");
+    assert!(s.unknowns.nu_rp > 0.0);
+    let r = solve_deorbit_cold(&by_raise).unwrap();
+    assert_eq!(r.status, Status::Converged);
+    eprintln!(
+        "revolutions walk: t_f {:.9} d, L_f {:.9}; raise walk: t_f {:.9} d, L_f {:.9}",
+        s.t_f_days(),
+        s.flown.l_f,
+        r.t_f_days(),
+        r.flown.l_f
+    );
+    assert!(
+        (s.t_f_days() - r.t_f_days()).abs() < 1e-6,
+        "{} vs {}",
+        s.t_f_days(),
+        r.t_f_days()
+    );
+    assert!((s.flown.l_f - r.flown.l_f).abs() < 1e-6);
+    for j in 0..6 {
+        let (a, b) = (s.unknowns.lam0[j], r.unknowns.lam0[j]);
+        assert!(
+            (a - b).abs() <= 1e-5 * a.abs().max(b.abs()).max(1e-8),
+            "λ0[{j}] {a} vs {b}"
+        );
+    }
 }
