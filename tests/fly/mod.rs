@@ -1,6 +1,7 @@
 //! `smartdust fly` and its 3D case schema: bad inputs refused naming the field (exit 2),
 //! unknown keys refused, the JSON and CSV contract, and every shipped seed case flown.
 
+mod acs3;
 mod cases;
 mod events;
 mod laws;

@@ -72,6 +72,10 @@ pub const KEYS: &[&str] = &[
     "target_e",
 ];
 
+/// Below this fraction of the largest acceleration a full-dynamics optimum counts as no
+/// gain (the exact optimum's values are accurate to ~1e-15 of it).
+pub const NO_GAIN: f64 = 1e-12;
+
 /// 000's POINT ratio step (§4.4.1: `ΔR = 1.21`).
 pub const POINT_RATIO_STEP: f64 = 1.21;
 
@@ -320,6 +324,9 @@ pub struct LawCounters {
     pub point_fallbacks: AtomicU64,
     /// Exact optima whose outer search fell back to Brent (see `full_optimum`).
     pub exact_fallbacks: AtomicU64,
+    /// Full-dynamics calls where no attitude gains (best `λ̂·a ≤ 1e-12` of the largest
+    /// acceleration): the sail is put edge-on by 000's convention.
+    pub no_gain: AtomicU64,
     /// Calls at a primer limit ([`primer_with_limits`]).
     pub primer_limits: AtomicU64,
     /// Calls where no primer or normal could be formed (zero primer: the element's rate
@@ -342,6 +349,7 @@ impl LawCounters {
             ("point_lookups", g(&self.point_lookups)),
             ("point_fallbacks", g(&self.point_fallbacks)),
             ("exact_fallbacks", g(&self.exact_fallbacks)),
+            ("no_gain", g(&self.no_gain)),
             ("primer_limits", g(&self.primer_limits)),
             ("undefined", g(&self.undefined)),
         ]
@@ -555,6 +563,25 @@ impl LocallyOptimalLaw {
                         LawCounters::bump(&c.full);
                         if o.fallbacks > 0 {
                             LawCounters::bump(&c.exact_fallbacks);
+                        }
+                        let scale_j = a_srp + q * d.c_d0;
+                        if o.best.value <= NO_GAIN * scale_j {
+                            // No attitude gains (1/R ≥ 1/R* for λ̂ = v̂): every edge-on
+                            // normal gives 0, a whole circle of maxima. Take 000's
+                            // edge-on convention (eq 26 with p̂ = r̂, the aero law's), so
+                            // the normal does not jump between points of the circle.
+                            LawCounters::bump(&c.no_gain);
+                            let r_hat = scale(1.0 / norm(r), r);
+                            if let Ok(n) = aero_optimal_normal(
+                                &d.coeffs,
+                                -std::f64::consts::FRAC_PI_2,
+                                &v_hat,
+                                &lambda,
+                                &r_hat,
+                                s_hat,
+                            ) {
+                                return (Some(Regime::Full), n.n_hat);
+                            }
                         }
                         (Some(Regime::Full), o.best.n_hat)
                     }
