@@ -89,11 +89,17 @@ fn regress_acs3_with_each_atmosphere_one_day() {
     for atm in ["exponential", "nrlmsise00"] {
         let raise = fly(&case(&format!("acs3_raise_{atm}")), Some("1"));
         let da = f(&raise, "delta_a_km");
-        assert!(da > 0.3 * free_a && da < free_a, "{atm}: Δa {da} vs drag-free {free_a}");
+        assert!(
+            da > 0.3 * free_a && da < free_a,
+            "{atm}: Δa {da} vs drag-free {free_a}"
+        );
         assert!(count(&raise, "full") > count(&raise, "calls") / 2, "{atm}");
         let incl = fly(&case(&format!("acs3_incl_{atm}")), Some("1"));
         let di = f(&incl, "delta_i_deg");
-        assert!(di > 0.5 * free_i && di < 1.5 * free_i, "{atm}: Δi {di} vs {free_i}");
+        assert!(
+            di > 0.5 * free_i && di < 1.5 * free_i,
+            "{atm}: Δi {di} vs {free_i}"
+        );
         for v in [&raise, &incl] {
             assert_eq!(count(v, "undefined"), 0, "{atm}");
             assert_eq!(count(v, "point_fallbacks"), 0, "{atm}");
