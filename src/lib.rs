@@ -16,6 +16,7 @@ pub mod model;
 pub mod numerics;
 pub mod ocp;
 pub mod ode;
+pub mod parametric;
 pub mod plot;
 pub mod propagate;
 pub mod region;

@@ -65,6 +65,7 @@ mod analytic;
 mod axes;
 mod chart;
 pub mod mission;
+pub mod parametric;
 mod region;
 mod render;
 mod trajectory;

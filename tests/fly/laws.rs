@@ -397,3 +397,46 @@ fn analytic_drag_free_law_coasts_through_eclipses() {
     assert!(!in_shadow.is_empty());
     assert!(flown.final_elements().a_km > flown.initial.a_km + 0.1);
 }
+
+/// Issue 10 item 8 through the CLI: negative tolerances of the run and of the law's R band,
+/// an unknown primer and an unknown law: exit 2, one line on stderr naming the field.
+#[test]
+fn regress_negative_tolerances_and_unknown_names_exit_2_naming_the_field() {
+    let base = leo(
+        "drag = \"constant\"\ndensity_kg_m3 = 1e-13",
+        "attitude = \"locally_optimal\"\nprimer = \"a\"",
+    );
+    let cases = [
+        (
+            base.replace("[run]\ndays = 1.0", "[run]\ndays = 1.0\nrtol = -1e-10"),
+            "run.rtol",
+        ),
+        (
+            base.replace("[run]\ndays = 1.0", "[run]\ndays = 1.0\natol = -1e-13"),
+            "run.atol",
+        ),
+        (
+            base.replace("primer = \"a\"", "primer = \"a\"\nr_max = -55.0"),
+            "control.r_max",
+        ),
+        (
+            base.replace("primer = \"a\"", "primer = \"a\"\nr_min = 0.0"),
+            "control.r_min",
+        ),
+        (
+            base.replace("primer = \"a\"", "primer = \"w\""),
+            "control.primer",
+        ),
+        (
+            base.replace("\"locally_optimal\"", "\"locally_optimum\""),
+            "control.attitude",
+        ),
+    ];
+    for (k, (text, field)) in cases.iter().enumerate() {
+        let p = write_case(&format!("bad_tol_{k}.toml"), text);
+        let (code, out, err) = smartdust(&["fly", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{field}: {out}{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(field), "{err:?} does not name {field}");
+    }
+}

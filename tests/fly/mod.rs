@@ -5,6 +5,8 @@ mod acs3;
 mod cases;
 mod events;
 mod laws;
+mod parametric;
+mod point_orbit;
 mod schema;
 
 use std::process::Command;

@@ -11,6 +11,7 @@ mod ephem;
 mod fly;
 mod merge;
 mod mission;
+mod parametric;
 mod plot;
 mod propagate;
 mod region;
@@ -61,6 +62,8 @@ enum Command {
     /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
     #[command(allow_negative_numbers = true)]
     Fly(fly::Args),
+    /// Seed 000 §5's sweep: a locally optimal law from circular Sun-synchronous orbits over altitude × a_c × LTAN × solar activity.
+    Parametric(parametric::Args),
 }
 
 impl Command {
@@ -76,6 +79,7 @@ impl Command {
             Command::Ephem(_) => "ephem",
             Command::Mission(_) => "mission",
             Command::Fly(_) => "fly",
+            Command::Parametric(_) => "parametric",
         }
     }
 
@@ -90,6 +94,7 @@ impl Command {
             Command::Ephem(a) => a.json,
             Command::Mission(a) => a.json,
             Command::Fly(a) => a.json,
+            Command::Parametric(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -106,6 +111,7 @@ impl Command {
             Command::Ephem(a) => ephem::run(a),
             Command::Mission(a) => mission::run(a),
             Command::Fly(a) => fly::run(a),
+            Command::Parametric(a) => parametric::run(a),
         }
     }
 }
