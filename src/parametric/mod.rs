@@ -9,8 +9,9 @@
 //! 98.2489° of 000 eq 32; the tropical year gives 98.24929°) and the case's μ, R⊕, J2 — the
 //! flight itself has whatever gravity the base case says (000: central only, so the node
 //! does not actually precess over the 10 days); the node
-//! `Ω = α☉(epoch) + 15°/h · (LTAN − 12 h)`, α☉ the right ascension of the analytic Sun
-//! (with 2022-07-01T12:00Z and LTAN 06:00 this is 000's Ω0 = 10.5029° within 0.01°).
+//! `Ω = α☉(epoch) + 15°/h · (LTAN − 12 h)`, α☉ the right ascension of the analytic (true)
+//! Sun: 2022-07-01T12:00Z and LTAN 06:00 give 10.165°, where 000 eq 32 prints 10.5029°
+//! (06:01.4 by this convention; 000 prints neither its epoch's hour nor its convention).
 //! The characteristic acceleration changes `a_c` only; the plate's area-to-mass ratio is the
 //! base case's (`sail.area_to_mass_m2_kg` if given, else derived from each `a_c` by the
 //! build, as for a sail of another loading: 000 varies `a_c` that way). With

@@ -25,6 +25,12 @@ fn variant(optimum: &str, averaged: bool, sample_minutes: f64) -> FlyCase {
             "orbit_averaged_density = true",
             &format!("orbit_averaged_density = {averaged}"),
         );
+    let text = if averaged {
+        text
+    } else {
+        text.replace("segments_per_orbit = 25\n", "")
+            .replace("nodes_per_segment = 4\n", "")
+    };
     FlyCase::from_toml_str(&text, CASE).unwrap()
 }
 

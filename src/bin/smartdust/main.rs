@@ -63,6 +63,7 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Fly(fly::Args),
     /// Seed 000 §5's sweep: a locally optimal law from circular Sun-synchronous orbits over altitude × a_c × LTAN × solar activity.
+    #[command(allow_negative_numbers = true)]
     Parametric(parametric::Args),
 }
 
