@@ -169,7 +169,7 @@ pub fn parse_values(field: &str, s: &str) -> Result<Vec<f64>, CaseError> {
     match parts.as_slice() {
         [a, b, c] => {
             let (a, b, c) = (num(a)?, num(b)?, num(c)?);
-            if !(c > 0.0) || b < a {
+            if c <= 0.0 || b < a {
                 return Err(CaseError::invalid(
                     field,
                     format!("{s:?}: start:stop:step needs step > 0 and stop ≥ start"),
