@@ -33,11 +33,14 @@ pub struct ParametricPlot {
     pub overlay: ParametricPanel,
     /// Colour-scale range of the curves' `shade` and its label (`a_c (mm/s²)`).
     pub shade_range: (f64, f64),
+    /// Legend position (Δa rises to the right: upper left is free; Δi is flat: middle).
+    pub legend: LegendPos,
 }
 
 fn panel(
     p: &ParametricPanel,
     y_label: &str,
+    legend: LegendPos,
     color: &dyn Fn(usize, f64) -> super::chart::Rgb,
 ) -> LineChart {
     let mut c = LineChart::new(p.title.clone(), "initial altitude h0 (km)", y_label);
@@ -54,7 +57,7 @@ fn panel(
     }
     c.ref_lines
         .push(RefLine::horizontal(0.0, "", palette::GREY));
-    c.legend = LegendPos::UpperLeft;
+    c.legend = legend;
     c
 }
 
@@ -75,7 +78,7 @@ pub fn parametric_figures(p: &ParametricPlot, out_dir: &Path) -> Result<Vec<Path
         panels: p
             .panels
             .iter()
-            .map(|q| panel(q, &p.y_label, &by_shade))
+            .map(|q| panel(q, &p.y_label, p.legend, &by_shade))
             .collect(),
         columns: 2,
         row_weights: Vec::new(),
@@ -92,7 +95,7 @@ pub fn parametric_figures(p: &ParametricPlot, out_dir: &Path) -> Result<Vec<Path
         palette::BROWN,
     ];
     let by_index = |k: usize, _: f64| fixed[k % fixed.len()];
-    let mut over = Figure::single(panel(&p.overlay, &p.y_label, &by_index));
+    let mut over = Figure::single(panel(&p.overlay, &p.y_label, p.legend, &by_index));
     over.title = Some(p.title.clone());
     let second = out_dir.join(format!("{}_overlay.png", p.stem));
     over.render_png(&second, 1100, 760)?;

@@ -351,5 +351,10 @@ fn figure(
             curves: overlay,
         },
         shade_range: (lo, hi),
+        legend: if inclination {
+            smartdust::plot::LegendPos::MiddleRight
+        } else {
+            smartdust::plot::LegendPos::UpperLeft
+        },
     }
 }
