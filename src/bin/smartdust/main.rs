@@ -17,6 +17,7 @@ mod plot;
 mod propagate;
 mod region;
 mod solve;
+mod sweep003;
 
 use std::process::ExitCode;
 
@@ -66,6 +67,9 @@ enum Command {
     /// Seed 000 §5's sweep: a locally optimal law from circular Sun-synchronous orbits over altitude × a_c × LTAN × solar activity.
     #[command(allow_negative_numbers = true)]
     Parametric(parametric::Args),
+    /// Seed 003 sweeps: round trip against start date, or escape time against a_c.
+    #[command(allow_negative_numbers = true)]
+    Sweep003(sweep003::Args),
 }
 
 impl Command {
@@ -82,6 +86,7 @@ impl Command {
             Command::Mission(_) => "mission",
             Command::Fly(_) => "fly",
             Command::Parametric(_) => "parametric",
+            Command::Sweep003(_) => "sweep003",
         }
     }
 
@@ -97,6 +102,7 @@ impl Command {
             Command::Mission(a) => a.json,
             Command::Fly(a) => a.json,
             Command::Parametric(a) => a.json,
+            Command::Sweep003(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
     }
@@ -114,6 +120,7 @@ impl Command {
             Command::Mission(a) => mission::run(a),
             Command::Fly(a) => fly::run(a),
             Command::Parametric(a) => parametric::run(a),
+            Command::Sweep003(a) => sweep003::run(a),
         }
     }
 }
