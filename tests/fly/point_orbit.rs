@@ -79,6 +79,7 @@ fn regress_point_against_the_exact_optimum_on_one_acs3_orbit() {
             t_s: s.t_s,
             r_km: s.r_km,
             v_km_s: s.v_km_s,
+            mass_kg: None,
         };
         let a = e_sys.environment(&snap).normal;
         let b = p_sys.environment(&snap).normal;
