@@ -130,7 +130,9 @@ fn fly_case(py: Python<'_>, case: &Bound<'_, PyAny>) -> PyResult<FlyCase> {
 /// The GIL is released while flying. Ctrl-C stops the run at its next step and raises
 /// ``KeyboardInterrupt`` (the CLI exits 130 and reports what was flown; here the partial
 /// flight is dropped). Raises :class:`BadInput` for a bad case or override,
-/// :class:`IntegratorFailure` when the integration breaks down.
+/// :class:`IntegratorFailure` when the integration breaks down. A case with seed 003's
+/// ``[mission]`` table raises :class:`BadInput` naming ``mission``: its round trip is flown
+/// by ``smartdust fly`` only, not yet by the binding.
 #[pyfunction]
 #[pyo3(name = "fly", signature = (case, *, days = None, shadow = None))]
 pub fn py_fly(
@@ -140,6 +142,15 @@ pub fn py_fly(
     shadow: Option<String>,
 ) -> PyResult<PyFlyResult> {
     let mut case = fly_case(py, case)?;
+    if case.mission.is_some() {
+        // `fly` below would propagate the orbit without the round trip's legs: refuse
+        // rather than return a flight that is not what the case describes.
+        let refused: Result<(), _> = Err(smartdust::error::CaseError::invalid(
+            "mission",
+            "seed 003's [mission] round trips are flown by `smartdust fly` only; the Python binding does not fly them yet",
+        ));
+        refused.py_err(py)?;
+    }
     if let Some(s) = &shadow {
         case.shadow = parse_shadow("--shadow", s).py_err(py)?;
     }

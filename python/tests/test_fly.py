@@ -19,7 +19,12 @@ from conftest import CASES, assert_same_report, case_kind, cli_error_line, run_c
 
 #: Short flights keep the suite fast (a full shipped case flies 10 to 365 days).
 DAYS = "2"
-FLY_CASES = [p for p in shipped_cases() if case_kind(p) == "fly"]
+#: 3D cases with seed 003's ``[mission]`` table fly a round trip that only the CLI runs.
+MISSION_CASES = [
+    p for p in shipped_cases()
+    if case_kind(p) == "fly" and re.search(r"(?m)^\[mission\]", p.read_text())
+]
+FLY_CASES = [p for p in shipped_cases() if case_kind(p) == "fly" and p not in MISSION_CASES]
 GEO_VERNAL = CASES / "seed001_geo_vernal.toml"  # eclipses from day 0.5: every CSV column moves
 ACS3 = CASES / "seed000_acs3.toml"
 
@@ -41,6 +46,17 @@ def test_regress_fly_equals_cli_json(path):
     assert f.frame == cli["model"]["frame"]
     assert f.stats["rhs_evals"] == cli["stats"]["rhs_evals"]
     assert f.stats["samples"] == cli["stats"]["samples"]
+
+
+@pytest.mark.parametrize("path", MISSION_CASES, ids=lambda p: p.stem)
+def test_fly_refuses_a_debris_mission_case_naming_the_field(path):
+    # Flying the orbit without the round trip's legs would be a silently different answer.
+    with pytest.raises(smartdust.BadInput, match=r"^mission: .*smartdust fly"):
+        smartdust.fly(path, days=float(DAYS))
+
+
+def test_mission_cases_are_found():
+    assert len(MISSION_CASES) >= 4, MISSION_CASES
 
 
 def test_regress_fly_shadow_override_and_sources_equal_cli():
