@@ -176,7 +176,15 @@ def test_regress_ctrl_c_stops_a_sweep_and_the_journal_resumes(case, tmp_path):
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     assert p.stdout.readline().strip() == "started"
-    time.sleep(1.5)  # pilots + boundary take ~0.2 s; one thread needs ~5 s for the map
+    # Interrupt once the map is under way: its first cell is in the journal. (A fixed
+    # 1.5 s sleep raced with the sweep on an idle machine, where one thread now maps all
+    # 441 cells in about that time.)
+    journal = tmp_path / "map.csv.journal"
+    deadline = time.perf_counter() + 30
+    while time.perf_counter() < deadline and p.poll() is None:
+        if journal.exists() and len(journal.read_text().splitlines()) >= 2:
+            break
+        time.sleep(0.002)
     t = time.perf_counter()
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
@@ -184,7 +192,6 @@ def test_regress_ctrl_c_stops_a_sweep_and_the_journal_resumes(case, tmp_path):
     assert p.returncode == 130, (out, err)
     assert "interrupted" in out
     assert latency < 2.0, latency  # within one point (≈ 10–50 ms) plus the 50 ms poll
-    journal = tmp_path / "map.csv.journal"
     assert not map_csv.exists() and journal.exists()
     finished = len(journal.read_text().splitlines()) - 1
     assert 0 < finished < 441
