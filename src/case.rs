@@ -301,28 +301,7 @@ impl Case {
     /// At most [`MAX_CASE_FILE_BYTES`] are read (a case is a few hundred bytes; this stops
     /// `/dev/zero` or a mistyped data file from being read without end).
     pub fn from_path(path: &Path) -> Result<Case, CaseError> {
-        use std::io::Read;
-        let label = escape_controls(&path.display().to_string());
-        let io = |what: String| CaseError::Io {
-            path: label.clone(),
-            what,
-        };
-        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
-        let mut bytes = Vec::new();
-        file.take(MAX_CASE_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| io(e.to_string()))?;
-        if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
-            return Err(io(format!(
-                "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
-            )));
-        }
-        let text = String::from_utf8(bytes).map_err(|e| {
-            io(format!(
-                "not UTF-8 text (byte {})",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
+        let (label, text) = read_case_text(path)?;
         Self::from_toml_str(&text, &label)
     }
 
@@ -396,6 +375,36 @@ impl Case {
 
 /// The largest case file [`Case::from_path`] reads, in bytes (1 MiB).
 pub const MAX_CASE_FILE_BYTES: u64 = 1 << 20;
+
+/// Reads a case file's text for every case loader (planar, 3D fly, mission): at most
+/// [`MAX_CASE_FILE_BYTES`] (a case is a few hundred bytes; this stops `/dev/zero` or a
+/// mistyped data file from being read without end), UTF-8 only. Returns the path as
+/// errors name it (control characters escaped) and the text.
+pub fn read_case_text(path: &Path) -> Result<(String, String), CaseError> {
+    use std::io::Read;
+    let label = escape_controls(&path.display().to_string());
+    let io = |what: String| CaseError::Io {
+        path: label.clone(),
+        what,
+    };
+    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_CASE_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
+        return Err(io(format!(
+            "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
+        )));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        io(format!(
+            "not UTF-8 text (byte {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    Ok((label, text))
+}
 
 /// Bounds on the physical inputs of a case: wide enough for any planet-centred orbit,
 /// narrow enough that `a0³/μ`, the canonical units and Ω⊕ stay finite and nonzero.

@@ -25,9 +25,6 @@ use crate::force::plate::FreeMolecular;
 use crate::force::shadow::ShadowModel;
 use crate::model::kepler::Keplerian;
 
-/// Largest case file read, bytes.
-const MAX_CASE_FILE_BYTES: u64 = 1 << 20;
-
 /// The case file as written.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -303,28 +300,7 @@ pub struct FlyCase {
 impl FlyCase {
     /// Reads and validates a case file.
     pub fn from_path(path: &Path) -> Result<FlyCase, CaseError> {
-        use std::io::Read;
-        let label = path.display().to_string();
-        let io = |what: String| CaseError::Io {
-            path: label.clone(),
-            what,
-        };
-        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
-        let mut bytes = Vec::new();
-        file.take(MAX_CASE_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| io(e.to_string()))?;
-        if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
-            return Err(io(format!(
-                "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
-            )));
-        }
-        let text = String::from_utf8(bytes).map_err(|e| {
-            io(format!(
-                "not UTF-8 text (byte {})",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
+        let (label, text) = crate::case::read_case_text(path)?;
         Self::from_toml_str(&text, &label)
     }
 

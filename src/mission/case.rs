@@ -248,29 +248,7 @@ impl MissionCase {
     /// [`CaseError::Io`] naming the path when it cannot be read, else as
     /// [`MissionCase::from_toml_str`].
     pub fn from_path(path: &std::path::Path) -> Result<Self, CaseError> {
-        use crate::case::MAX_CASE_FILE_BYTES;
-        use std::io::Read;
-        let label = crate::case::escape_controls(&path.display().to_string());
-        let io = |what: String| CaseError::Io {
-            path: label.clone(),
-            what,
-        };
-        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
-        let mut bytes = Vec::new();
-        file.take(MAX_CASE_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| io(e.to_string()))?;
-        if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
-            return Err(io(format!(
-                "larger than {MAX_CASE_FILE_BYTES} bytes, not a case file"
-            )));
-        }
-        let text = String::from_utf8(bytes).map_err(|e| {
-            io(format!(
-                "not UTF-8 text (byte {})",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
+        let (label, text) = crate::case::read_case_text(path)?;
         Self::from_toml_str(&text, &label)
     }
 
