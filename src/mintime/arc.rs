@@ -275,3 +275,132 @@ fn finish_at_target(
         ))
     }
 }
+
+/// What a bridge over a fold found.
+pub(super) enum Bridged {
+    /// A guess for the free-`L_f` extremal at the raise asked for.
+    Guess(Unknowns),
+    /// A converged free-`L_f` extremal of the next branch at a larger raise (km).
+    Landed(Here, f64),
+}
+
+/// Revolutions past the fold before a bridge accepts an extremal of the next branch.
+pub const BRIDGE_MIN_REV: f64 = 0.1;
+/// Revolutions past the fold after which a bridge gives up.
+pub const BRIDGE_MAX_REV: f64 = 1.5;
+
+/// A guess on the next branch of the raise walk, found by walking `L_f` (the raise an
+/// unknown) on from the extremal `fold` where the raise walk's branch ended: past the
+/// fold the extremals at fixed `L_f` first *lower* the raise (their `δ(L_f)` turns back,
+/// through negative values on the mirror branch that lowers `p`), and where they rise
+/// above `value_km` again — at least [`BRIDGE_MIN_REV`] later — the unknowns there,
+/// interpolated to `value_km`, are the guess for the free-`L_f` extremal at that raise.
+/// `None` when no such extremal appears within [`BRIDGE_MAX_REV`] revolutions.
+///
+/// When the step that rises above `value_km` comes from the mirror branch (a raise below
+/// zero before it) there is nothing to interpolate: the extremal reached is itself a
+/// free-`L_f` extremal at its own raise, and the walk can resume there
+/// ([`Bridged::Landed`]) if that raise is still below `limit_km`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn bridge_fold(
+    case: &DeorbitCase,
+    ocp: &GeoOcp,
+    targets: Targets,
+    active: ActiveSet,
+    fold: &Here,
+    value_km: f64,
+    limit_km: f64,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+    deadline: Instant,
+) -> Result<Option<Bridged>, Error> {
+    let tau = std::f64::consts::TAU;
+    let l0 = case.l0_rad;
+    let r0 = case.y0()[0];
+    let base = DeorbitShooting {
+        ocp,
+        l0,
+        y0: case.y0(),
+        targets,
+        active,
+        ode: flight_options(case.rtol),
+    };
+    let at = |l_f: f64| RaiseAtLongitude {
+        base: base.clone(),
+        l_f,
+    };
+    let lf_fold = fold.flown.l_f;
+    let d_fold = fold.flown.y_f[0] - r0;
+    let mut pts = vec![(lf_fold, at(lf_fold).scale(&fold.u, d_fold), d_fold)];
+    let (h0, h_max, h_min) = REV_STEP;
+    let mut h = h0 * tau;
+    while Instant::now() <= deadline {
+        let (lf_b, ub, db) = pts.last().cloned().expect("a point");
+        if lf_b - lf_fold > BRIDGE_MAX_REV * tau {
+            return Ok(None);
+        }
+        let lf = lf_b + h;
+        let guess = match pts.len() {
+            1 => ub.clone(),
+            n => {
+                let (lf_a, ua, _) = &pts[n - 2];
+                &ub + (&ub - ua) * (h / (lf_b - lf_a))
+            }
+        };
+        let pb = at(lf);
+        let it0 = stats.iterations;
+        let ok = match solve_problem(&pb, guess, &gauss_newton(case), stats) {
+            Ok(s) if s.status == Status::Converged => {
+                let (u, d) = pb.unscale(&s.unknowns);
+                let here = Here {
+                    u,
+                    flown: s.shot.flown,
+                    residual: s.shot.residual,
+                    norm: s.residual_norm,
+                    status: s.status,
+                    condition: condition(&s.rank.singular_values),
+                };
+                record(
+                    path,
+                    "bridge_revolutions",
+                    (lf - l0) / tau,
+                    &here,
+                    stats.iterations - it0,
+                    0.0,
+                    case,
+                );
+                if d >= value_km && lf - lf_fold >= BRIDGE_MIN_REV * tau {
+                    if db <= 0.0 {
+                        if d < limit_km {
+                            return Ok(Some(Bridged::Landed(here, d)));
+                        }
+                        let (x, _) = at(lf).unscale(&s.unknowns);
+                        return Ok(Some(Bridged::Guess(x)));
+                    }
+                    let w = if db < value_km {
+                        ((value_km - db) / (d - db)).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    let lf_g = lf_b + w * (lf - lf_b);
+                    let u_g = &ub + (&s.unknowns - &ub) * w;
+                    let (x, _) = at(lf_g).unscale(&u_g);
+                    return Ok(Some(Bridged::Guess(x)));
+                }
+                pts.push((lf, s.unknowns, d));
+                if stats.iterations - it0 <= 5 {
+                    h = (h * 1.5).min(h_max * tau);
+                }
+                true
+            }
+            _ => false,
+        };
+        if !ok {
+            h *= 0.5;
+            if h < h_min * tau {
+                return Ok(None);
+            }
+        }
+    }
+    Ok(None)
+}

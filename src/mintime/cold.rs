@@ -15,7 +15,9 @@
 //! A/m = 30 m²/kg, which stalls at `e_max` = 0.004695 (0.65 revolutions) with `ν_e` and
 //! `λ(L₀)` growing without bound. No local continuation passes a fold; the walk detects
 //! it ([`FOLD_CONDITION`], or [`MAX_HALVINGS`] / [`MAX_FAILURES`]) and looks for the
-//! neighbouring branch at the same parameter value with the final longitude's guess moved
+//! neighbouring branch at the same parameter value: first with the change the last jump
+//! made, then (on the raise walk) by a bridge in `L_f` from the fold to the next branch
+//! ([`super::arc::bridge_fold`]), then with the final longitude's guess moved
 //! on by [`BRANCH_JUMPS_REV`] revolutions (001's Algorithm 1 searches its revolution count
 //! `N` for the same reason). The path, with each step's condition number, crossings and
 //! jumps, is returned step by step.
@@ -24,7 +26,7 @@ use std::time::Instant;
 
 use nalgebra::DVector;
 
-use super::arc::walk_revolutions;
+use super::arc::{bridge_fold, walk_revolutions, Bridged};
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitFlown, DeorbitShooting, Targets, Unknowns, COST_SCALE_S,
     RP_SCALE_KM,
@@ -355,16 +357,17 @@ fn walk(
                         next,
                         (&ocp, targets, active),
                         &g,
+                        (&here, to),
                         learned.as_ref(),
                         path,
                         stats,
                         deadline,
                     )?;
                     match jumped {
-                        Some(h) => {
+                        Some((h, landed)) => {
                             learned = Some(difference(&h.u, &here.u));
                             here = h;
-                            at = next;
+                            at = landed;
                             step = 0.25 * step0;
                             halvings = 0;
                             failures = 0;
@@ -417,11 +420,12 @@ fn jump_branch(
     value: f64,
     problem: (&GeoOcp, Targets, ActiveSet),
     g: &Unknowns,
+    (fold, limit): (&Here, f64),
     learned: Option<&Unknowns>,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
     deadline: Instant,
-) -> Result<Option<Here>, Error> {
+) -> Result<Option<(Here, f64)>, Error> {
     let (ocp, targets, active) = problem;
     let mut guesses: Vec<Unknowns> = Vec::new();
     if let Some(d) = learned {
@@ -432,20 +436,55 @@ fn jump_branch(
             nu_rp: g.nu_rp + d.nu_rp,
         });
     }
-    guesses.extend(BRANCH_JUMPS_REV.iter().map(|dn| Unknowns {
-        l_f: g.l_f + dn * std::f64::consts::TAU,
-        ..*g
-    }));
-    for guess in guesses {
+    // The raise walk's fold: a bridge in L_f from the fold to the next branch.
+    let bridge = name == "delta_rp_km" && active.rp && !active.e && targets.kappa == 0.0;
+    let fixed: Vec<Unknowns> = BRANCH_JUMPS_REV
+        .iter()
+        .map(|dn| Unknowns {
+            l_f: g.l_f + dn * std::f64::consts::TAU,
+            ..*g
+        })
+        .collect();
+    let value_km = targets.rp_min_km - case.y0()[0];
+    let n_learned = guesses.len();
+    guesses.extend(fixed);
+    for (k, guess) in guesses.into_iter().enumerate() {
         if Instant::now() > deadline {
             break;
         }
+        let guess = if bridge && k == n_learned {
+            // Before the fixed guesses: the bridge.
+            let limit_km = limit;
+            match bridge_fold(
+                case, ocp, targets, active, fold, value_km, limit_km, path, stats, deadline,
+            )? {
+                Some(Bridged::Landed(h, d)) => {
+                    let dn = (h.flown.l_f - g.l_f) / std::f64::consts::TAU;
+                    record(path, name, d, &h, 0, dn.max(1e-9), case);
+                    return Ok(Some((h, d)));
+                }
+                Some(Bridged::Guess(b)) => {
+                    let it0 = stats.iterations;
+                    if let Ok(h) = solve_at(ocp, case, targets, active, &b, stats) {
+                        let dn = (b.l_f - g.l_f) / std::f64::consts::TAU;
+                        record(path, name, value, &h, stats.iterations - it0, dn.max(1e-9), case);
+                        if h.status == Status::Converged {
+                            return Ok(Some((h, value)));
+                        }
+                    }
+                    guess
+                }
+                None => guess,
+            }
+        } else {
+            guess
+        };
         let dn = (guess.l_f - g.l_f) / std::f64::consts::TAU;
         let it0 = stats.iterations;
         if let Ok(h) = solve_at(ocp, case, targets, active, &guess, stats) {
             record(path, name, value, &h, stats.iterations - it0, dn, case);
             if h.status == Status::Converged {
-                return Ok(Some(h));
+                return Ok(Some((h, value)));
             }
         }
     }

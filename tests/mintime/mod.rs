@@ -375,7 +375,7 @@ fn regress_p_raise_converges_from_a_cold_start() {
 /// Jacobian's condition number through 1e7 while the steps halve) and the walk jumps to
 /// the neighbouring branch that ends about a revolution after the start; the next fold
 /// (near 18.8 km, 1.6 revolutions) is passed the same way. Checks that each fold is
-/// detected, that the jumps converge, and the necessary conditions at the end (in the
+/// detected, that the first is bridged by a walk in `L_f` (`bridge_fold`), that the jumps converge, and the necessary conditions at the end (in the
 /// residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
 #[test]
 fn regress_raise_fold_is_crossed_by_a_branch_jump() {
@@ -409,11 +409,25 @@ fn regress_raise_fold_is_crossed_by_a_branch_jump() {
             .any(|p| p.converged && p.jacobian_condition > FOLD_CONDITION),
         "no fold before the jump"
     );
-    // Before the first jump: under 0.6 revolutions; two jumps to the end.
+    // Before the first jump: under 0.6 revolutions on the raise walk; two jumps to the end.
     assert!(s.path[..jump]
         .iter()
-        .filter(|p| p.converged)
+        .filter(|p| p.converged && p.parameter == "delta_rp_km")
         .all(|p| p.revolutions < 0.6));
+    // The first fold has no learned jump to try: it is bridged in L_f, through the
+    // mirror branch (a negative raise: p lowered as fast as possible) to the next branch,
+    // which ends about one revolution after the start.
+    let bridge: Vec<_> = s.path[..jump]
+        .iter()
+        .filter(|p| p.converged && p.parameter == "bridge_revolutions")
+        .collect();
+    assert!(bridge.iter().any(|p| p.p_raise_km < 0.0), "{bridge:?}");
+    assert!(bridge.iter().any(|p| p.p_raise_km > 9.0), "{bridge:?}");
+    assert!(
+        s.path[jump].revolutions > 0.9 && s.path[jump].revolutions < 1.2,
+        "{:?}",
+        s.path[jump]
+    );
     let jumps = s
         .path
         .iter()

@@ -50,7 +50,7 @@ pub fn is_min_time(path: &Path) -> bool {
 
 fn print_step(p: &PathStep) {
     eprintln!(
-        "  path: {:<18} {:>12.6} {} {:>2} it |r| {:.2e} t_f {:>9.4} d {:>8.4} rev cond {:.1e} crossings {}{}",
+        "  path: {:<18} {:>12.6} {} {:>2} it |r| {:.2e} t_f {:>9.4} d {:>8.4} rev raise {:>9.3} km cond {:.1e} crossings {}{}",
         p.parameter,
         p.value,
         if p.converged { "ok  " } else { "FAIL" },
@@ -58,6 +58,7 @@ fn print_step(p: &PathStep) {
         p.residual_norm,
         p.t_f_days,
         p.revolutions,
+        p.p_raise_km,
         p.jacobian_condition,
         p.crossings,
         if p.branch_jump_revs > 0.0 {
