@@ -37,7 +37,7 @@ pub const MAX_POINTS: usize = 1001;
 /// Most grid points per axis of the on-time map (`--map-points`): 101² = 10 201 solves.
 pub const MAX_MAP_POINTS: usize = 101;
 use crate::propagate::Scaled;
-use crate::shoot::{self, Fallback, Solution, SolveOptions, Status, WarmStart};
+use crate::shoot::{self, Failed, Fallback, Solution, SolveOptions, Status, WarmStart};
 
 /// One `n` of the region boundary.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -58,7 +58,7 @@ pub struct RegionRow {
     /// On-fraction of the optimal law at each boundary (1 and 0 when τ ≡ 1 / τ ≡ 0).
     pub min_on_fraction: f64,
     pub max_on_fraction: f64,
-    /// RHS evaluations of the solves that returned (a failed solve reports none).
+    /// RHS evaluations of both solves, of one that failed with an error too.
     pub rhs_evals: usize,
     /// TPBVP solves attempted for this row.
     pub solves: usize,
@@ -231,9 +231,9 @@ impl RegionSetup {
             lambda0: self.pilot_min.lambda0.map(|l| l * scale),
             a_pmin: self.a_star / n,
         });
-        let smin = shoot::solve_with(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o);
+        let smin = shoot::solve_accounted(&with_problem(&self.case, ProblemKind::MinAPmin, n), &o);
         o.warm_start = (!self.cold).then_some(self.pilot_max);
-        let smax = shoot::solve_with(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o);
+        let smax = shoot::solve_accounted(&with_problem(&self.case, ProblemKind::MaxAPmin, n), &o);
         let mut row = RegionRow::failed(n);
         row.a_pmin_min_eq41_mm_s2 = self.eq39_mm_s2 / n;
         row.a_pmin_max_eq39_mm_s2 = self.eq39_mm_s2;
@@ -247,7 +247,10 @@ impl RegionSetup {
                 row.min_on_fraction = s.law.law().on_fraction();
                 row.rhs_evals += s.stats.rhs_evals;
             }
-            Err(e) => errors.push(("min a_pmin", e)),
+            Err(f) => {
+                row.rhs_evals += f.stats.rhs_evals;
+                errors.push(("min a_pmin", &f.error));
+            }
         }
         match &smax {
             Ok(s) => {
@@ -257,7 +260,10 @@ impl RegionSetup {
                 row.max_on_fraction = s.law.law().on_fraction();
                 row.rhs_evals += s.stats.rhs_evals;
             }
-            Err(e) => errors.push(("max a_pmin", e)),
+            Err(f) => {
+                row.rhs_evals += f.stats.rhs_evals;
+                errors.push(("max a_pmin", &f.error));
+            }
         }
         if let Some((_, first)) = errors.first() {
             row.error_kind = Some(kind_of_exit_code(first.exit_code()).to_string());
@@ -317,11 +323,15 @@ impl RegionSetup {
                 // Unused: min_on_time takes a_pmin from the case.
                 a_pmin: self.units().accel_from_mm_s2(a),
             });
-            shoot::solve_with(&c, &o)
+            shoot::solve_accounted(&c, &o)
         };
         let converged =
-            |r: &Result<Solution, Error>| matches!(r, Ok(s) if s.status == Status::Converged);
-        let evals = |r: &Result<Solution, Error>| r.as_ref().map_or(0, |s| s.stats.rhs_evals);
+            |r: &Result<Solution, Failed>| matches!(r, Ok(s) if s.status == Status::Converged);
+        // The work of a solve that failed with an error counts too.
+        let evals = |r: &Result<Solution, Failed>| match r {
+            Ok(s) => s.stats.rhs_evals,
+            Err(f) => f.stats.rhs_evals,
+        };
         let order: &[(Option<[f64; 4]>, &str)] = match (guess, self.warm_first) {
             (None, _) => &[(None, "cold")],
             (Some(g), false) => &[(None, "cold"), (Some(g), "warm_after_cold")],
@@ -329,7 +339,7 @@ impl RegionSetup {
         };
         let mut rhs_evals = 0;
         let mut solves = 0;
-        let mut best: Option<(Result<Solution, Error>, &str)> = None;
+        let mut best: Option<(Result<Solution, Failed>, &str)> = None;
         for &(warm, label) in order {
             let r = attempt(warm);
             solves += 1;
@@ -365,8 +375,8 @@ impl RegionSetup {
                 row.a_pmin_mm_s2 = a;
                 row.rhs_evals = rhs_evals;
                 row.solves = solves;
-                row.error_kind = Some(kind_of_exit_code(e.exit_code()).to_string());
-                row.error = Some(e.to_string());
+                row.error_kind = Some(kind_of_exit_code(e.error.exit_code()).to_string());
+                row.error = Some(e.error.to_string());
                 return Ok(row);
             }
             None => return Err(Error::Other("no on-time solve attempted".into())),

@@ -27,7 +27,7 @@ pub mod variational;
 pub use error::{NotConverged, ShootError};
 pub use problem::solve_problem;
 pub use problem::{GaussNewton, JacobianKind, JacobianRank, ShootingProblem, Shot, Solved};
-pub use spsd::{a_star, sample, solve_with, switch_time, Admissible, Sample};
+pub use spsd::{a_star, sample, solve_accounted, solve_with, switch_time, Admissible, Sample};
 
 use crate::case::{Case, IntegratorKind, ProblemKind, SolverSettings};
 use crate::error::{CaseError, Error};
@@ -235,6 +235,32 @@ impl SolveStats {
         self.events_located += s.events_located;
         self.restarts += s.restarts;
         self.integrations += 1;
+    }
+}
+
+/// A solve that ended with an error, with every count of the work done before the error
+/// (the attempts that ran, the flights that stopped with an integrator error included)
+/// and the wall time up to it. [`solve_accounted`] returns it; it converts into the
+/// plain [`Error`] (dropping the counts) for callers that only need the error.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{error}")]
+pub struct Failed {
+    pub error: Error,
+    pub stats: SolveStats,
+}
+
+impl From<Failed> for Error {
+    fn from(f: Failed) -> Self {
+        f.error
+    }
+}
+
+impl Failed {
+    /// `error` with the work in `stats`, its wall time set to the time since `start`.
+    pub(crate) fn after(error: Error, stats: &SolveStats, start: std::time::Instant) -> Self {
+        let mut stats = *stats;
+        stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        Self { error, stats }
     }
 }
 

@@ -25,6 +25,10 @@ pub trait Structured {
     fn last_structure(&self) -> usize;
     /// Switches to a more accurate (costlier) Jacobian; false if there is none.
     fn refine_jacobian(&self) -> bool;
+    /// Called as each iteration begins, so that an operator counting the work counts
+    /// the iterations of a run that argmin aborts with an error too (argmin returns no
+    /// state then).
+    fn iteration_begins(&self) {}
 }
 
 /// Minimum-norm Gauss–Newton with backtracking on `‖r‖`.
@@ -103,6 +107,9 @@ where
             .ok_or_else(|| ArgminError::msg("residuals not set"))?
             .clone();
         let r_norm = r.norm();
+        if let Some(o) = problem.problem.as_ref() {
+            o.iteration_begins();
+        }
         // Structure of the current iterate (apply is cached for the base point).
         problem.apply(&p)?;
         let structure = |problem: &Problem<O>| problem.problem.as_ref().map(|o| o.last_structure());

@@ -195,6 +195,9 @@ impl<P: ShootingProblem> newton::Structured for Op<'_, P> {
     fn last_structure(&self) -> usize {
         self.last_structure.get()
     }
+    fn iteration_begins(&self) {
+        self.stats.borrow_mut().iterations += 1;
+    }
     /// Forward differences (or the exact Jacobian) → central differences, once.
     fn refine_jacobian(&self) -> bool {
         if self.kind.get() == JacobianKind::Central {
@@ -287,7 +290,7 @@ fn run_problem<P: ShootingProblem>(
         run.termination.as_ref(),
         run.iterations,
     );
-    stats.borrow_mut().iterations += run.iterations;
+    // The iterations are counted as they begin (`Structured::iteration_begins`).
     Ok(Solved {
         rank: JacobianRank {
             rank: solver.rank,

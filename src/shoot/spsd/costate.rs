@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use super::super::problem::{solve_problem, ShootingProblem, Shot};
 use super::super::variational::{self, Flow};
 use super::super::{
-    linear, ShootError, Solution, SolveOptions, SolveStats, SwitchingLawOut, WarmStart,
+    linear, Failed, ShootError, Solution, SolveOptions, SolveStats, SwitchingLawOut, WarmStart,
 };
 use super::{a_star, pmp_check, terminal_conditions};
 use crate::case::{Case, ProblemKind};
@@ -417,20 +417,24 @@ fn significant(x: f64, digits: i32) -> String {
 
 /// The reference sensitivities of the linearised cold start about the constant thrust
 /// `a_ref` (L/T²), with the options' integrator and grid.
+/// Its integration work is added to `stats`, whether it succeeds or not.
 fn reference_sensitivity(
     scaled: &Scaled,
     opts: &SolveOptions,
     a_ref: f64,
+    stats: &mut SolveStats,
 ) -> Result<linear::Sensitivity, Error> {
     let mut st = opts.stepper()?;
-    linear::sensitivity(
+    let r = linear::sensitivity(
         &mut st,
         scaled.dynamics,
         scaled.e0,
         scaled.om,
         a_ref,
         opts.n_grid,
-    )
+    );
+    stats.add(st.stats());
+    r
 }
 
 /// The linearised cold start's reference sensitivities of `case`'s orbit about the
@@ -449,12 +453,35 @@ pub fn cold_start_sensitivity(
     let case = case
         .spsd_equivalent()
         .ok_or_else(|| CaseError::invalid("thrust.model", "a steered_sail has no switching law"))?;
-    reference_sensitivity(&Scaled::from_case(&case), opts, a_star)
+    reference_sensitivity(
+        &Scaled::from_case(&case),
+        opts,
+        a_star,
+        &mut SolveStats::default(),
+    )
 }
 
-/// Costate shooting alone (see [`solve_with`]).
-pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
+/// Costate shooting alone (see [`solve_with`]): the solution with its work, or the error
+/// that stopped it with the work done before it.
+pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution, Failed> {
     let start = Instant::now();
+    let mut stats = SolveStats::default();
+    match costate_attempt(case, opts, &mut stats) {
+        Ok(mut s) => {
+            stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+            s.stats = stats;
+            Ok(s)
+        }
+        Err(e) => Err(Failed::after(e, &stats, start)),
+    }
+}
+
+/// [`solve_costate`] counting its work into `stats` as it goes (so that an error keeps it).
+fn costate_attempt(
+    case: &Case,
+    opts: &SolveOptions,
+    stats: &mut SolveStats,
+) -> Result<Solution, Error> {
     let case = &case.spsd_equivalent().ok_or_else(|| {
         CaseError::invalid(
             "thrust.model",
@@ -465,10 +492,9 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
     let units = scaled.units;
     let n = case.thrust.n;
     let kind = case.problem;
-    let mut stats = SolveStats::default();
     let a_star_v = match opts.a_star_hint {
         Some(a) => a,
-        None => a_star(&scaled, opts, &mut stats)?.a_star,
+        None => a_star(&scaled, opts, stats)?.a_star,
     };
     let interval = [
         units.accel_to_mm_s2(a_star_v / n),
@@ -517,13 +543,12 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
             let sens = match opts.sensitivity_hint.as_deref() {
                 Some(s) if s.a_ref == a_ref && s.nu.len() == opts.n_grid => s,
                 _ => {
-                    computed = reference_sensitivity(&scaled, opts, a_ref)?;
-                    stats.add(computed.stats);
+                    computed = reference_sensitivity(&scaled, opts, a_ref, stats)?;
                     &computed
                 }
             };
             let g = linear::solve_linear(sens, kind, n, a_fixed)?;
-            stats.linear_newton_iterations = g.newton_iterations;
+            stats.linear_newton_iterations += g.newton_iterations;
             if !g.converged() {
                 // Not fatal (the exact shooting corrects it), but said.
                 cold_note = format!(
@@ -575,12 +600,7 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
     if with_a {
         u0.push(1.0);
     }
-    let solved = solve_problem(
-        &problem,
-        DVector::from_vec(u0),
-        &opts.gauss_newton(),
-        &mut stats,
-    )?;
+    let solved = solve_problem(&problem, DVector::from_vec(u0), &opts.gauss_newton(), stats)?;
     let (lam0, a_pmin) = problem.unpack(&solved.unknowns);
     let bang = solved.shot.flown;
     let residual = solved.shot.residual;
@@ -593,23 +613,14 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
     // the state alone (max|ω − δ|, t_f, and the terminal conditions it really meets).
     let mut sys = problem.base;
     sys.a_pmin = a_pmin;
-    let check = pmp_check(
-        sys,
-        &scaled,
-        opts,
-        bang.tau0,
-        &lam0,
-        &bang.switches,
-        &mut stats,
-    )?;
-    let flight = super::reflight(&scaled, opts, Spsd { n, a_pmin }, &law, &mut stats)?;
+    let check = pmp_check(sys, &scaled, opts, bang.tau0, &lam0, &bang.switches, stats)?;
+    let flight = super::reflight(&scaled, opts, Spsd { n, a_pmin }, &law, stats)?;
     let status = super::judge(solved.status, &flight, &check, opts);
     let a_mm = units.accel_to_mm_s2(a_pmin);
     let j = match kind {
         ProblemKind::MinOnTime => 0.0 - law.on_fraction() * std::f64::consts::TAU,
         _ => -a_mm,
     };
-    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     Ok(Solution {
         status,
         problem: kind,
@@ -641,6 +652,6 @@ pub(crate) fn solve_costate(case: &Case, opts: &SolveOptions) -> Result<Solution
                 "linearised cold"
             }
         ),
-        stats,
+        stats: *stats,
     })
 }

@@ -11,6 +11,8 @@
 
 pub mod costate;
 pub mod switch_time;
+#[cfg(test)]
+mod tests;
 
 use std::time::Instant;
 
@@ -18,12 +20,14 @@ pub use costate::{cold_start_sensitivity, jacobians_at, sample, Sample};
 
 use super::continuation::{self, Step};
 use super::{
-    Fallback, NotConverged, PmpCheck, ShootError, Solution, SolveOptions, SolveStats, Status,
+    Failed, Fallback, NotConverged, PmpCheck, ShootError, Solution, SolveOptions, SolveStats,
+    Status,
 };
 use crate::case::{Case, ProblemKind};
 use crate::error::{CaseError, Error};
 use crate::numerics::roots::{self, RootStatus, RootTolerance};
 use crate::ocp::pmp::{PmpSystem, DIM};
+use crate::ode::Stepper;
 use crate::propagate::{self, Flight, Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
 
@@ -56,9 +60,10 @@ pub fn a_star(
     // Only the end state counts here: no extremum events.
     let fly = |a: f64, stats: &mut SolveStats| -> Result<[f64; 4], Error> {
         let mut st = opts.stepper()?;
-        let (x_f, st) = propagate::fly_end(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law)?;
-        stats.add(st);
-        Ok(x_f)
+        let r = propagate::fly_end(&mut st, scaled, Spsd { n: 1.0, a_pmin: a }, &law);
+        // The stepper's own counts: those of a flight that failed too.
+        stats.add(st.stats());
+        r.map(|(x_f, _)| x_f)
     };
     let psi = |x_f: &[f64; 4]| x_f[2] - scaled.om * x_f[3];
     // ω(2π) − Ω⊕ t(2π) is nearly linear in a: the secant starts from a = 0 (ω stays 0,
@@ -112,33 +117,61 @@ pub fn a_star(
 /// [`switch_time::END_ZONE`] of an end of `[a*/n, a*]` (where the optimal arcs or gaps
 /// become too thin for costate shooting), then continuation from a slightly larger
 /// `a_pmin` — until one converges. [`Solution::method`] says which answered and what was
-/// tried; [`Solution::stats`] counts the work of every attempt.
+/// tried.
+///
+/// **Accounting.** [`Solution::stats`] is the sum of the work of every attempt — the
+/// first, and each fallback whether it converged, did not converge, did not apply or
+/// stopped with an error — plus the wall time of the whole solve. A fallback's error
+/// does not end the solve (it is reported in `method`, its work counted). An error that
+/// ends the solve (invalid options, a case outside the interval, a first attempt that
+/// cannot be flown) is a [`Failed`]: the error with the work done before it.
 ///
 /// # Errors
-/// [`Error::Case`] for invalid options or a case outside the interval; [`Error::Ode`] /
-/// [`Error::Shoot`] when the first attempt cannot be flown at all. A fallback's failure
-/// is reported in `method`, not returned.
-pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
-    opts.validate()?;
+/// [`Failed`] with [`Error::Case`] for invalid options or a case outside the interval,
+/// [`Error::Ode`] / [`Error::Shoot`] when the first attempt cannot be flown at all.
+pub fn solve_accounted(case: &Case, opts: &SolveOptions) -> Result<Solution, Failed> {
     let start = Instant::now();
-    let first = solve_costate(case, opts)?;
+    opts.validate()
+        .map_err(|e| Failed::after(e.into(), &SolveStats::default(), start))?;
+    let first = match solve_costate(case, opts) {
+        Ok(s) => s,
+        Err(f) => return Err(Failed::after(f.error, &f.stats, start)),
+    };
+    with_fallbacks(case, opts, first, &FALLBACKS, start)
+}
+
+/// The fallbacks of [`solve_accounted`], in the order they are tried.
+const FALLBACKS: [(&str, Attempt); 2] = [
+    ("switch-time shooting", switch_time::solve_near_end),
+    ("continuation from above", solve_from_above),
+];
+
+/// `first` if it converged or is not `min_on_time`; otherwise the first of `attempts`
+/// that converges, or the best of all by residual norm. The solution's stats are the
+/// sum of `first`'s and every attempt's, its wall time the time since `start`.
+fn with_fallbacks(
+    case: &Case,
+    opts: &SolveOptions,
+    first: Solution,
+    attempts: &[(&str, Attempt)],
+    start: Instant,
+) -> Result<Solution, Failed> {
     if first.status == Status::Converged || first.problem != ProblemKind::MinOnTime {
         return Ok(first);
     }
-    let spsd = case
-        .spsd_equivalent()
-        .ok_or_else(|| CaseError::invalid("thrust.model", "a steered_sail has no switching law"))?;
     let mut work = first.stats;
+    let Some(spsd) = case.spsd_equivalent() else {
+        let e = CaseError::invalid("thrust.model", "a steered_sail has no switching law");
+        return Err(Failed::after(e.into(), &work, start));
+    };
     let mut tried = Vec::new();
     let mut best = first.clone();
-    let attempts: [(&str, Attempt); 2] = [
-        ("switch-time shooting", switch_time::solve_near_end),
-        ("continuation from above", solve_from_above),
-    ];
-    for (name, attempt) in attempts {
-        match attempt(&spsd, opts, &first) {
+    for &(name, attempt) in attempts {
+        let mut part = SolveStats::default();
+        let outcome = attempt(&spsd, opts, &first, &mut part);
+        work.absorb(&part);
+        match outcome {
             Ok(Some(s)) => {
-                work.absorb(&s.stats);
                 if s.status == Status::Converged {
                     best = s;
                     break;
@@ -160,39 +193,61 @@ pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
     Ok(best)
 }
 
-/// A fallback of [`solve_with`]: `Ok(None)` when it does not apply.
-type Attempt = fn(&Case, &SolveOptions, &Solution) -> Result<Option<Solution>, Error>;
+/// [`solve_accounted`] for callers that need only the error when the solve fails (the
+/// work counts of a failed solve are dropped; a solution always carries them).
+///
+/// # Errors
+/// As [`solve_accounted`].
+pub fn solve_with(case: &Case, opts: &SolveOptions) -> Result<Solution, Error> {
+    solve_accounted(case, opts).map_err(Error::from)
+}
+
+/// A fallback of [`solve_accounted`]: `Ok(None)` when it does not apply. Every count of
+/// its work goes into the `stats` argument as it is done, whatever it returns.
+pub(crate) type Attempt =
+    fn(&Case, &SolveOptions, &Solution, &mut SolveStats) -> Result<Option<Solution>, Error>;
 
 /// Retries a failed `min_on_time` solve inside `[a*/n, a*]` by continuation from a larger
 /// `a_pmin`. Cold starts fail mostly where the switching structure changes, typically
 /// where the two on-arcs are about to merge at apogee; a little higher up the gap between
 /// them is wider, the cold start converges, and warm-started steps back down follow the
 /// gap as it closes (the direction in which shooting can follow a structure change: a gap
-/// that closes, not one that must be born). `None` when no start above converges. The
-/// returned solution's stats are this fallback's own work.
+/// that closes, not one that must be born). `None` when no start above converges (a cold
+/// start that stops with an error counts as one that did not converge). The returned
+/// solution's stats are this fallback's own work, as is what it adds to `stats`.
 fn solve_from_above(
     case: &Case,
     opts: &SolveOptions,
     failed: &Solution,
+    stats: &mut SolveStats,
 ) -> Result<Option<Solution>, Error> {
     let (lo, hi) = (failed.a_star / failed.n, failed.a_star);
     let frac = (failed.a_pmin - lo) / (hi - lo);
     let units = Scaled::from_case(case).units;
     let mut base = opts.clone();
     base.a_star_hint = Some(failed.a_star);
-    let mut stats = SolveStats::default();
     let at = |f: f64| {
         let mut c = case.clone();
         c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(lo + f * (hi - lo)));
         c
     };
+    // This fallback's work, for the solution it returns.
+    let mut own = SolveStats::default();
     for up in [0.01, 0.03, 0.1] {
         let start = frac + up;
         if start > 1.0 - switch_time::END_ZONE {
             break;
         }
         base.warm_start = None;
-        let cold = solve_costate(&at(start), &base)?;
+        let cold = match solve_costate(&at(start), &base) {
+            Ok(s) => s,
+            Err(f) => {
+                own.absorb(&f.stats);
+                stats.absorb(&f.stats);
+                continue;
+            }
+        };
+        own.absorb(&cold.stats);
         stats.absorb(&cold.stats);
         if cold.status != Status::Converged {
             continue;
@@ -207,9 +262,14 @@ fn solve_from_above(
             } else {
                 at(step.parameter)
             };
-            let s = solve_costate(&c, &base)?;
-            stats.absorb(&s.stats);
-            Ok(s)
+            let r = solve_costate(&c, &base);
+            let part = match &r {
+                Ok(s) => s.stats,
+                Err(f) => f.stats,
+            };
+            own.absorb(&part);
+            stats.absorb(&part);
+            r.map_err(Error::from)
         })?;
         if let continuation::Walk::Reached(mut s) = end {
             s.fallback = Some(Fallback::FromAbove);
@@ -218,7 +278,7 @@ fn solve_from_above(
                 start,
                 failed.status.label()
             );
-            s.stats = stats;
+            s.stats = own;
             return Ok(Some(s));
         }
     }
@@ -289,7 +349,8 @@ pub(crate) fn reflight(
     stats: &mut SolveStats,
 ) -> Result<Flight, Error> {
     let mut st = opts.stepper()?;
-    let f = propagate::fly(&mut st, scaled, spsd, law)?;
-    stats.add(f.stats);
-    Ok(f)
+    let f = propagate::fly(&mut st, scaled, spsd, law);
+    // The stepper's own counts (equal to `f.stats` when the flight succeeds).
+    stats.add(st.stats());
+    f
 }

@@ -25,7 +25,7 @@ use super::super::{
 use crate::case::{Case, ProblemKind};
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
-use crate::ode::{Stepper, Stop};
+use crate::ode::{AnyStepper, Stepper, Stop};
 use crate::propagate::{Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
 
@@ -210,7 +210,7 @@ impl Problem<'_> {
         lam0: &[f64; 4],
         switches: &[f64],
         stats: &mut SolveStats,
-        mut probe: Option<(usize, &mut Probe)>,
+        probe: Option<(usize, &mut Probe)>,
     ) -> Result<Prescribed, Error> {
         let tau_end = std::f64::consts::TAU;
         let mut prev = 0.0;
@@ -220,10 +220,24 @@ impl Problem<'_> {
             }
             prev = s;
         }
+        let mut st = self.opts.stepper()?;
+        let r = self.fly_with(&mut st, lam0, switches, probe);
+        // The stepper's counts, of a flight that stopped with an error too.
+        stats.add(st.stats());
+        r
+    }
+
+    fn fly_with(
+        &self,
+        st: &mut AnyStepper,
+        lam0: &[f64; 4],
+        switches: &[f64],
+        mut probe: Option<(usize, &mut Probe)>,
+    ) -> Result<Prescribed, Error> {
+        let tau_end = std::f64::consts::TAU;
         let mut sys = self.sys;
         let mut tau = self.tau0;
         sys.control = Control::Fixed(f64::from(tau));
-        let mut st = self.opts.stepper()?;
         st.restart(&sys, 0.0, &self.y0(lam0))?;
         let mut indicator = Vec::with_capacity(switches.len());
         let mut start = 0.0;
@@ -261,7 +275,6 @@ impl Problem<'_> {
                 start = target;
             }
         }
-        stats.add(st.stats());
         let mut y_f = [0.0; DIM];
         y_f.copy_from_slice(st.y());
         Ok(Prescribed { y_f, indicator })
@@ -383,6 +396,20 @@ pub(crate) fn solve_near_end(
     case: &Case,
     opts: &SolveOptions,
     failed: &Solution,
+    work: &mut SolveStats,
+) -> Result<Option<Solution>, Error> {
+    let mut stats = SolveStats::default();
+    let r = near_end(case, opts, failed, &mut stats);
+    work.absorb(&stats);
+    r
+}
+
+/// [`solve_near_end`], counting its work into `stats` as it is done.
+fn near_end(
+    case: &Case,
+    opts: &SolveOptions,
+    failed: &Solution,
+    stats: &mut SolveStats,
 ) -> Result<Option<Solution>, Error> {
     if case.problem != ProblemKind::MinOnTime {
         return Ok(None);
@@ -397,7 +424,6 @@ pub(crate) fn solve_near_end(
         return Ok(None);
     }
     let start = std::time::Instant::now();
-    let mut stats = SolveStats::default();
     let at = |d: f64| {
         if top {
             hi - d * (hi - lo)
@@ -414,8 +440,13 @@ pub(crate) fn solve_near_end(
     for d in ANCHORS {
         let mut c = case.clone();
         c.thrust.a_pmin_mm_s2 = Some(units.accel_to_mm_s2(at(d)));
-        let Ok(s) = super::solve_costate(&c, &base) else {
-            continue;
+        let s = match super::solve_costate(&c, &base) {
+            Ok(s) => s,
+            Err(f) => {
+                // An anchor that cannot be flown: its work counts, the next is tried.
+                stats.absorb(&f.stats);
+                continue;
+            }
         };
         stats.absorb(&s.stats);
         if s.status == Status::Converged && !s.law.switches_rad.is_empty() {
@@ -509,13 +540,13 @@ pub(crate) fn solve_near_end(
             jacobian: JacobianKind::Forward,
             fd_step: opts.fd_step,
         };
-        let run = solve_problem(&pb, u0, &gn, &mut stats).ok();
+        let run = solve_problem(&pb, u0, &gn, stats).ok();
         steps += 1;
         let run = run.filter(|r| r.residual_norm <= opts.tol_residual);
         let probed = run.and_then(|run| {
             let (lam0, switches) = pb.unpack(&run.unknowns);
             let mut probe = Vec::new();
-            let flown = pb.fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
+            let flown = pb.fly(&lam0, &switches, stats, Some((PROBES, &mut probe)));
             flown.ok().map(|_| (run.rank, lam0, switches, probe))
         });
         let Some((solver, lam0, switches, probe)) = probed else {
@@ -577,7 +608,7 @@ pub(crate) fn solve_near_end(
     let (tau0, lam0, switches) = (last.tau0, last.lam0, last.switches);
     let pb = problem_at(a, tau0, switches.len());
     let mut probe = Vec::new();
-    let flown = pb.fly(&lam0, &switches, &mut stats, Some((PROBES, &mut probe)));
+    let flown = pb.fly(&lam0, &switches, stats, Some((PROBES, &mut probe)));
     let residual = match &flown {
         Ok(p) => pb.residual(p),
         Err(_) => DVector::from_element(4 + switches.len(), f64::NAN),
@@ -607,9 +638,10 @@ pub(crate) fn solve_near_end(
         tau0,
         switches_rad: switches.clone(),
     };
-    let flight = super::reflight(&scaled, opts, Spsd { n, a_pmin: a }, &law, &mut stats)?;
+    let flight = super::reflight(&scaled, opts, Spsd { n, a_pmin: a }, &law, stats)?;
     let status = super::judge(status, &flight, &check, opts);
-    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut own = *stats;
+    own.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let on = law.on_fraction();
     Ok(Some(Solution {
         status,
@@ -639,7 +671,7 @@ pub(crate) fn solve_near_end(
             if top { "a*" } else { "a*/n" },
             failed.status.label()
         ),
-        stats,
+        stats: own,
     }))
 }
 
