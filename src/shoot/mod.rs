@@ -246,7 +246,8 @@ impl SolveStats {
 #[error("{error}")]
 pub struct Failed {
     pub error: Error,
-    pub stats: SolveStats,
+    /// Boxed to keep the `Result` small.
+    pub stats: Box<SolveStats>,
 }
 
 impl From<Failed> for Error {
@@ -258,7 +259,7 @@ impl From<Failed> for Error {
 impl Failed {
     /// `error` with the work in `stats`, its wall time set to the time since `start`.
     pub(crate) fn after(error: Error, stats: &SolveStats, start: std::time::Instant) -> Self {
-        let mut stats = *stats;
+        let mut stats = Box::new(*stats);
         stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
         Self { error, stats }
     }

@@ -265,7 +265,7 @@ fn solve_from_above(
             let r = solve_costate(&c, &base);
             let part = match &r {
                 Ok(s) => s.stats,
-                Err(f) => f.stats,
+                Err(f) => *f.stats,
             };
             own.absorb(&part);
             stats.absorb(&part);
