@@ -9,7 +9,8 @@
 //! - [`forces`]: 001's force model (degree-2 gravity, Sun, Moon, ideal sail, conical
 //!   shadow), generic over num-dual;
 //! - [`ocp`]: the sail law maximising `H`, the state–costate right-hand side and the
-//!   costate jumps at the shadow boundaries.
+//!   costate jumps at the shadow boundaries;
+//! - [`refly`]: the independent Cartesian re-flight of an extremal's control history.
 
 pub mod arc;
 pub mod case;
@@ -22,6 +23,7 @@ pub mod forces;
 pub mod generated;
 pub mod meoe;
 pub mod ocp;
+pub mod refly;
 pub mod sky;
 pub mod summary;
 

@@ -9,6 +9,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod cli;
+mod refly;
 
 use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;

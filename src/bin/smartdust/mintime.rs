@@ -7,6 +7,7 @@ use std::path::Path;
 use smartdust::fly::FlyCase;
 use smartdust::mintime::case::{deorbit_case, min_time_kind};
 use smartdust::mintime::cold::{solve_deorbit_cold, PathStep};
+use smartdust::mintime::refly::{refly_deorbit, DeorbitRefly};
 use smartdust::mintime::summary::history;
 use smartdust::report::mintime::DeorbitReport;
 
@@ -90,10 +91,21 @@ pub fn run(
     );
     let s = solve_deorbit_cold(&case)?;
     let rep = DeorbitReport::new(&fc.name, &case, &s);
+    // Issue 11 item 6: the returned control history re-flown by the engine (Cartesian).
+    let refly = refly_deorbit(&fc, &case, &s).map_err(|e| {
+        Failure::new(
+            4,
+            format!("Cartesian re-flight of the control history: {e}"),
+        )
+    })?;
     if json {
-        print_json(&rep)?;
+        print_json(&WithRefly {
+            report: &rep,
+            refly: &refly,
+        })?;
     } else {
         print_table(&rep);
+        print_refly(&refly);
     }
     if let Some(p) = csv {
         let rows = history(&case, &s, HISTORY_STEP_DEG.to_radians())
@@ -146,6 +158,44 @@ pub fn run(
             ),
         ))
     }
+}
+
+/// `--json`: the report with the re-flight under `refly` (spec "Interfaces").
+#[derive(serde::Serialize)]
+struct WithRefly<'a> {
+    #[serde(flatten)]
+    report: &'a DeorbitReport,
+    refly: &'a DeorbitRefly,
+}
+
+fn print_refly(r: &DeorbitRefly) {
+    let f = &r.refly;
+    println!(
+        "  re-flight    : {} — {} form, {} rtol {:e}, {} nodes every {} rad of L on {} lit arcs",
+        if f.within_tolerance {
+            "holds"
+        } else {
+            "DOES NOT HOLD"
+        },
+        f.state_form,
+        f.integrator,
+        f.rtol,
+        f.nodes,
+        f.node_step_rad,
+        f.lit_arcs
+    );
+    println!(
+        "    margins    : r_p − r_p,min {:+.6} km, e_max − e {:+.3e} (minus the solution's: {:+.3e} km, {:+.3e})",
+        r.constraint_margins.rp_km, r.constraint_margins.e, r.margin_differences.rp_km, r.margin_differences.e
+    );
+    println!(
+        "    vs MEOE    : dp {:+.3e} km, de {:+.3e}, dr_p {:+.3e} km, di {:+.2e} deg, dL {:+.2e} rad, |dr| {:.3e} km (tolerance {} km in p, {:e} in e)",
+        f.dp_km, f.de, f.drp_km, f.di_deg, f.dl_rad, f.dposition_km, f.tolerance_p_km, f.tolerance_e
+    );
+    println!(
+        "    engine     : {} eclipses ({:.4} h), {} steps, {} rhs evaluations, {:.0} ms wall",
+        f.eclipse_count, f.eclipse_hours, f.steps, f.rhs_evals, f.wall_ms
+    );
 }
 
 fn print_table(r: &DeorbitReport) {
