@@ -467,7 +467,15 @@ fn jump_branch(
                     let it0 = stats.iterations;
                     if let Ok(h) = solve_at(ocp, case, targets, active, &b, stats) {
                         let dn = (b.l_f - g.l_f) / std::f64::consts::TAU;
-                        record(path, name, value, &h, stats.iterations - it0, dn.max(1e-9), case);
+                        record(
+                            path,
+                            name,
+                            value,
+                            &h,
+                            stats.iterations - it0,
+                            dn.max(1e-9),
+                            case,
+                        );
                         if h.status == Status::Converged {
                             return Ok(Some((h, value)));
                         }
