@@ -281,7 +281,7 @@ pub(super) enum Bridged {
     /// A guess for the free-`L_f` extremal at the raise asked for.
     Guess(Unknowns),
     /// A converged free-`L_f` extremal of the next branch at a larger raise (km).
-    Landed(Here, f64),
+    Landed(Box<Here>, f64),
 }
 
 /// Revolutions past the fold before a bridge accepts an extremal of the next branch.
@@ -372,7 +372,7 @@ pub(super) fn bridge_fold(
                 if d >= value_km && lf - lf_fold >= BRIDGE_MIN_REV * tau {
                     if db <= 0.0 {
                         if d < limit_km {
-                            return Ok(Some(Bridged::Landed(here, d)));
+                            return Ok(Some(Bridged::Landed(Box::new(here), d)));
                         }
                         let (x, _) = at(lf).unscale(&s.unknowns);
                         return Ok(Some(Bridged::Guess(x)));

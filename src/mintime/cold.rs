@@ -461,7 +461,7 @@ fn jump_branch(
                 Some(Bridged::Landed(h, d)) => {
                     let dn = (h.flown.l_f - g.l_f) / std::f64::consts::TAU;
                     record(path, name, d, &h, 0, dn.max(1e-9), case);
-                    return Ok(Some((h, d)));
+                    return Ok(Some((*h, d)));
                 }
                 Some(Bridged::Guess(b)) => {
                     let it0 = stats.iterations;
