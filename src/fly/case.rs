@@ -132,6 +132,11 @@ pub struct RunTable {
     pub sample_minutes: Option<f64>,
     pub target_a_km: Option<f64>,
     pub target_e: Option<f64>,
+    /// Stop when the osculating perigee radius `a(1 − e)` reaches this (km).
+    pub target_rp_km: Option<f64>,
+    /// With `target_rp_km`: stop only when `r_p ≥ target_rp_km` and `e ≤ target_e_max`
+    /// ([`super::targets`]).
+    pub target_e_max: Option<f64>,
     pub reentry_altitude_km: Option<f64>,
     pub escape: Option<bool>,
 }
@@ -265,6 +270,9 @@ pub struct RunSpec {
     /// Time-history sampling interval, minutes.
     pub sample_minutes: f64,
     pub terminal: Terminal,
+    /// `[run] target_e_max`: the run ends at the first instant `r_p ≥ target_rp_km` and
+    /// `e ≤` this ([`super::targets`]).
+    pub target_e_max: Option<f64>,
 }
 
 /// A validated 3D case.

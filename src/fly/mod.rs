@@ -7,7 +7,8 @@
 //!   extension point);
 //! - [`build`]: the case → [`EngineSystem`](crate::engine::system::EngineSystem), run
 //!   settings and integrator options;
-//! - [`fly`]: builds and runs it, with a progress callback that can stop the run.
+//! - [`fly`]: builds and runs it, with a progress callback that can stop the run;
+//! - [`targets`]: the run to `r_p ≥ target_rp_km` and `e ≤ target_e_max` together.
 //!
 //! ```
 //! let case = smartdust::fly::FlyCase::from_toml_str(r#"
@@ -30,6 +31,7 @@ pub mod build;
 pub mod case;
 pub mod control;
 pub mod presets;
+pub mod targets;
 mod validate;
 
 pub use case::FlyCase;
@@ -86,6 +88,9 @@ pub fn fly(
         if target.met_by(now) {
             return Ok(not_flown(case, &mut setup, term_names, days));
         }
+    }
+    if let (Some(e_max), Some(rp)) = (case.run.target_e_max, case.run.terminal.target_rp_km) {
+        return targets::fly_to_both(case, days, rp, e_max, progress);
     }
     let dop = case.run.integrator == case::Integrator::Dop853;
     let mut stepper = AnyStepper::new(dop, setup.options.clone())?;

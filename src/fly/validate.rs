@@ -498,6 +498,26 @@ pub(super) fn validate_run(r: &RunTable, c: &Constants) -> Result<RunSpec, CaseE
             return Err(CaseError::bounds("run.target_e", e, "in [0, 1)"));
         }
     }
+    if let Some(rp) = r.target_rp_km {
+        if !(rp.is_finite() && rp > c.r_earth_km) {
+            return Err(CaseError::bounds(
+                "run.target_rp_km",
+                rp,
+                format!("> R⊕ = {} km", c.r_earth_km),
+            ));
+        }
+    }
+    if let Some(e) = r.target_e_max {
+        if !(e > 0.0 && e < 1.0) {
+            return Err(CaseError::bounds("run.target_e_max", e, "in (0, 1)"));
+        }
+        if r.target_rp_km.is_none() || r.target_e.is_some() {
+            return Err(CaseError::invalid(
+                "run.target_e_max",
+                "needs run.target_rp_km and no run.target_e (the run stops when r_p ≥ target_rp_km and e ≤ target_e_max)",
+            ));
+        }
+    }
     let reentry = r.reentry_altitude_km.unwrap_or(100.0);
     if !(reentry.is_finite() && reentry >= 0.0) {
         return Err(CaseError::bounds(
@@ -519,7 +539,9 @@ pub(super) fn validate_run(r: &RunTable, c: &Constants) -> Result<RunSpec, CaseE
             escape: r.escape.unwrap_or(true),
             target_a_km: r.target_a_km,
             target_e: r.target_e,
+            target_rp_km: r.target_rp_km,
             ..Terminal::default()
         },
+        target_e_max: r.target_e_max,
     })
 }

@@ -8,6 +8,7 @@ mod laws;
 mod parametric;
 mod point_orbit;
 mod schema;
+mod targets;
 
 use std::process::Command;
 
