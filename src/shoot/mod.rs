@@ -52,6 +52,17 @@ pub struct SolveOptions {
     /// How the shooting Jacobian is obtained (exact by default; finite differences are
     /// the cross-check).
     pub jacobian: JacobianKind,
+    /// How the steered sail's shooting Jacobian is obtained: forward differences by
+    /// default, because its exact Jacobian (variational equations with `dα/dy` from a
+    /// num-dual Hessian of `H`) costs more than the five extra flights (see the README
+    /// "## Method").
+    pub steered_jacobian: JacobianKind,
+    /// How the switch-time fallback's Jacobian is obtained: forward differences by
+    /// default. Its exact Jacobian (variational equations with the switch times as
+    /// unknowns) takes half the RHS evaluations where both converge, but its
+    /// continuation fails near `a*/n` at 1e-5 of the interval where the differences
+    /// succeed (see the README "## Method").
+    pub switch_time_jacobian: JacobianKind,
     /// Integration tolerance (`rtol = atol`) of the variational equations, at least the
     /// case's own. The Jacobian only steers the Gauss–Newton steps — every residual and
     /// the convergence test come from flights at the case's tolerance — and a relative
@@ -93,6 +104,8 @@ impl SolveOptions {
             n_grid: 721,
             fd_step: 1e-7,
             jacobian: JacobianKind::Variational,
+            steered_jacobian: JacobianKind::Forward,
+            switch_time_jacobian: JacobianKind::Forward,
             variational_tol: VARIATIONAL_TOL,
             max_switches: 40,
             warm_start: None,

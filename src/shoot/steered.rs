@@ -17,7 +17,11 @@ use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 
+use nalgebra::SVector;
+use num_dual::{Dual2SVec64, DualNum};
+
 use super::problem::{solve_problem, JacobianKind, ShootingProblem, Shot};
+use super::variational::{self, Flow};
 use super::{linear, ShootError, SolveOptions, SolveStats, Status};
 use crate::error::Error;
 use crate::model::Dynamics;
@@ -26,7 +30,7 @@ use crate::ode::{AnyStepper, OdeSystem, Stepper, Stop};
 use crate::propagate::Scaled;
 use crate::thrust::steered::{
     locally_optimal_cone_angle, optimal_alpha, optimal_alpha_counted, primer_angle_from_sun_line,
-    sun_line_angle,
+    sail_components, sun_line_angle,
 };
 
 /// State–costate system of the steered sail: `y = [x(4), λ(4), λ_ac]`.
@@ -54,14 +58,11 @@ impl SteeredSystem {
     }
 }
 
-impl OdeSystem for SteeredSystem {
-    fn dim(&self) -> usize {
-        9
-    }
-    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+impl SteeredSystem {
+    /// The right-hand side at the cone angle `al` (the optimal one in a flight).
+    fn rhs_at(&self, nu: f64, y: &[f64], al: f64, dy: &mut [f64]) {
         let x = [y[0], y[1], y[2], y[3]];
         let lam = [y[4], y[5], y[6], y[7]];
-        let al = optimal_alpha(self.dynamics, nu, &x, &lam, self.ac, 1.0, self.om);
         let (f, g, h) = match self.dynamics {
             Dynamics::Paper => (
                 paper::state_rhs(nu, &x, self.ac, al, 1.0, self.om),
@@ -77,6 +78,96 @@ impl OdeSystem for SteeredSystem {
         dy[..4].copy_from_slice(&f);
         dy[4..8].copy_from_slice(&g);
         dy[8] = -h;
+    }
+}
+
+impl OdeSystem for SteeredSystem {
+    fn dim(&self) -> usize {
+        9
+    }
+    fn rhs(&self, nu: f64, y: &[f64], dy: &mut [f64]) {
+        self.rhs_at(nu, y, self.alpha(nu, y), dy);
+    }
+}
+
+/// `H = λ·f(x, a_c, α)` of the steered sail, generic so that num-dual differentiates it:
+/// `z = [x (4), λ (4), a_c, α]`. The same Hamiltonian as the generated one (a test checks
+/// the two agree), built from the generic Gauss equations and sail thrust.
+pub fn hamiltonian_generic<D: DualNum<f64> + Copy>(
+    dynamics: Dynamics,
+    nu: f64,
+    z: &[D; 10],
+    om: f64,
+) -> D {
+    let x = [z[0], z[1], z[2], z[3]];
+    let (ar, at) = sail_components(nu, z[2], z[3], z[8], z[9], om);
+    let f = crate::model::rates_rt(dynamics, nu, x, ar, at, 1.0);
+    f[0] * z[4] + f[1] * z[5] + f[2] * z[6] + f[3] * z[7]
+}
+
+/// The steered sail's state–costate system for the variational equations: the optimal
+/// cone angle `α(ν, y, a_c)` is defined implicitly by `H_α = 0`, so the Jacobian of the
+/// right-hand side `G(y, a_c, α(y, a_c))` is `G_y + G_α α_y` with, by the implicit-function
+/// theorem, `α_y = −H_αy / H_αα` (and the same for `a_c`). All second derivatives of `H`
+/// come from one num-dual Hessian in `[x, λ, a_c, α]`. Parameter `p = [a_c]`.
+struct SteeredFlow {
+    sys: SteeredSystem,
+    /// Whether `G_α α_y` is included (always in a solve; a test drops it to show that it
+    /// matters).
+    implicit: bool,
+}
+
+impl Flow for SteeredFlow {
+    fn dim(&self) -> usize {
+        9
+    }
+    fn n_params(&self) -> usize {
+        1
+    }
+    fn set_segment(&mut self, _k: usize) {}
+    fn rhs_jacobian(&self, t: f64, y: &[f64], f: &mut [f64], jy: &mut [f64], jp: &mut [f64]) {
+        let sys = &self.sys;
+        let al = sys.alpha(t, y);
+        sys.rhs_at(t, y, al, f);
+        let z = SVector::<f64, 10>::from_fn(|i, _| match i {
+            0..=7 => y[i],
+            8 => sys.ac,
+            _ => al,
+        });
+        let (_, _, h) = num_dual::hessian(
+            |v: SVector<Dual2SVec64<10>, 10>| {
+                let z: [Dual2SVec64<10>; 10] = std::array::from_fn(|i| v[i]);
+                hamiltonian_generic(sys.dynamics, t, &z, sys.om)
+            },
+            &z,
+        );
+        // Rows of ∂G/∂[x, λ, a_c, α]: f = H_λ, λ' = −H_x, λ_ac' = −H_ac.
+        let row = |r: usize, c: usize| match r {
+            0..=3 => h[(4 + r, c)],
+            4..=7 => -h[(r - 4, c)],
+            _ => -h[(8, c)],
+        };
+        let haa = h[(9, 9)];
+        // dα/d[x, λ, a_c] (zero where H_αα vanishes: no interior maximum to follow).
+        let dalpha = |c: usize| {
+            if self.implicit && haa != 0.0 {
+                -h[(9, c)] / haa
+            } else {
+                0.0
+            }
+        };
+        for r in 0..9 {
+            let g_alpha = row(r, 9);
+            for c in 0..8 {
+                jy[r * 9 + c] = row(r, c) + g_alpha * dalpha(c);
+            }
+            jy[r * 9 + 8] = 0.0; // λ_ac enters no rate
+            jp[r] = row(r, 8) + g_alpha * dalpha(8);
+        }
+    }
+    fn switch_gradient(&self, _k: usize, _t: f64, _y: &[f64]) -> (Vec<f64>, Vec<f64>, f64) {
+        // A smooth control: the flight has no switches.
+        (vec![0.0; 9], vec![0.0], 1.0)
     }
 }
 
@@ -109,6 +200,10 @@ pub struct SteeredSolution {
     pub samples: Vec<SteeredSample>,
     pub max_abs_omega_minus_delta_deg: f64,
     pub t_f_days: f64,
+    /// How the shooting Jacobian was obtained.
+    pub jacobian: JacobianKind,
+    /// How the solution was obtained, for people.
+    pub method: String,
     pub stats: SolveStats,
 }
 
@@ -226,6 +321,71 @@ impl ShootingProblem for SteeredProblem<'_> {
             structure: 0,
             flown: (),
         })
+    }
+
+    /// The variational equations of [`SteeredFlow`] (with `dα/dy` by the
+    /// implicit-function theorem): one integration of the 9 × 6 augmented system.
+    fn variational_jacobian(
+        &self,
+        u: &DVector<f64>,
+        _at: &Shot<()>,
+        stats: &mut SolveStats,
+    ) -> Option<Result<DMatrix<f64>, Error>> {
+        Some(self.variational(u, stats, true))
+    }
+}
+
+impl SteeredProblem<'_> {
+    /// The variational Jacobian, with `dα/dy` (`implicit`) or without it.
+    fn variational(
+        &self,
+        u: &DVector<f64>,
+        stats: &mut SolveStats,
+        implicit: bool,
+    ) -> Result<DMatrix<f64>, Error> {
+        {
+            let (lam0, ac) = self.unpack(u);
+            let mut flow = SteeredFlow {
+                sys: SteeredSystem {
+                    dynamics: self.scaled.dynamics,
+                    om: self.scaled.om,
+                    ac,
+                },
+                implicit,
+            };
+            let mut y0 = [0.0; 9];
+            y0[..4].copy_from_slice(&self.scaled.x0());
+            y0[4..8].copy_from_slice(&lam0);
+            y0[8] = 1.0;
+            let mut phi0 = vec![0.0; 9 * 5];
+            for i in 0..4 {
+                phi0[(4 + i) * 5 + i] = self.scale[i];
+            }
+            let mut dp = vec![0.0; 5];
+            dp[4] = self.scale[4];
+            let mut st = self.opts.variational_stepper()?;
+            let r = variational::integrate(
+                &mut flow,
+                &mut st,
+                0.0,
+                &y0,
+                &phi0,
+                &dp,
+                &[],
+                std::f64::consts::TAU,
+            );
+            stats.add_variational(st.stats());
+            let phi = DMatrix::from_row_slice(9, 5, &r?.phi);
+            let mut g = DMatrix::zeros(5, 9);
+            g[(0, 0)] = 1.0;
+            g[(1, 1)] = 1.0;
+            g[(2, 2)] = 1.0;
+            g[(2, 3)] = -self.scaled.om;
+            g[(3, 7)] = 1.0 / self.lambda_scale;
+            g[(3, 6)] = self.scaled.om / self.lambda_scale;
+            g[(4, 8)] = 1.0;
+            Ok(g * phi)
+        }
     }
 }
 
@@ -406,9 +566,10 @@ pub fn solve_min_ac(
     };
     let mut u0: Vec<f64> = lam0.iter().map(|l| l / lambda_scale).collect();
     u0.push(1.0);
+    // Forward differences by default (`SolveOptions::steered_jacobian`); the exact one
+    // (`SteeredFlow`) on request.
     let mut gn = opts.gauss_newton();
-    // No variational equations for the steered sail yet: forward differences.
-    gn.jacobian = JacobianKind::Forward;
+    gn.jacobian = opts.steered_jacobian;
     let run = solve_problem(&op, DVector::from_vec(u0), &gn, &mut stats)?;
     let (lam0, ac) = op.unpack(&run.unknowns);
     let m = n_samples.max(2);
@@ -466,6 +627,20 @@ pub fn solve_min_ac(
         samples,
         max_abs_omega_minus_delta_deg: max_wd,
         t_f_days: scaled.units.time_to_days(y_f[3], scaled.day_s),
+        jacobian: gn.jacobian,
+        method: format!(
+            "costate shooting from the linearised cold start, {} Jacobian",
+            match gn.jacobian {
+                JacobianKind::Variational =>
+                    "exact (variational equations with dα/dy = −H_αα⁻¹ H_αy)",
+                JacobianKind::Forward => "forward-difference",
+                JacobianKind::Central => "central-difference",
+            }
+        ),
         stats,
     })
 }
+
+#[cfg(test)]
+#[path = "steered_tests.rs"]
+mod tests;

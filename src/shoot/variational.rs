@@ -9,7 +9,10 @@
 //! `Φ⁺ = H (Φ⁻ + F⁻ ∂t_k/∂z) − F⁺ ∂t_k/∂z`, `∂t_k/∂z = −(g_y Φ⁻ + g_p P) / (g_t + g_y F⁻)`
 //!
 //! (`H = ∂h/∂y`, the identity without a jump): the saltation matrix of a transversal
-//! crossing. The switch times are those of the flight being differentiated; the augmented
+//! crossing. When the switch times are themselves unknowns (switch-time shooting),
+//! `∂t_k/∂z` is given ([`Flow::switch_time_derivative`]) instead of following from `g_k`,
+//! and the total derivative of the state at each switch, `dy(t_k⁻)/dz = Φ⁻ + F⁻ ∂t_k/∂z`,
+//! is returned for residuals evaluated there. The switch times are those of the flight being differentiated; the augmented
 //! system is integrated to each of them exactly, so no event is located twice.
 
 use std::cell::RefCell;
@@ -34,6 +37,13 @@ pub trait Flow {
     /// The jump at switch `k`: applies `y⁺ = h(y⁻)` to `y` and returns `∂h/∂y` (row-major),
     /// or `None` for no jump (the state is continuous; only the right-hand side changes).
     fn jump(&self, _k: usize, _t: f64, _y: &mut [f64]) -> Option<Vec<f64>> {
+        None
+    }
+    /// `∂t_k/∂z` (length `m`) when switch `k`'s time is prescribed — an unknown itself, or
+    /// a function of the unknowns — rather than a root of the switching function; `None`
+    /// (the default) for a switch located by `g_k = 0`, whose `∂t_k/∂z` follows from the
+    /// implicit-function theorem.
+    fn switch_time_derivative(&self, _k: usize, _m: usize) -> Option<Vec<f64>> {
         None
     }
 }
@@ -91,6 +101,9 @@ impl<F: Flow> OdeSystem for Augmented<'_, F> {
 pub struct Sensitivities {
     pub y: Vec<f64>,
     pub phi: Vec<f64>,
+    /// At each switch `k`: the state there, `y(t_k⁻)`, and its total derivative
+    /// `dy(t_k⁻)/dz = Φ⁻ + F⁻ ∂t_k/∂z` (row-major `dim × m`).
+    pub at_switches: Vec<(Vec<f64>, Vec<f64>)>,
     pub stats: Stats,
 }
 
@@ -129,6 +142,7 @@ pub fn integrate<F: Flow>(
     let (mut f_minus, mut f_plus) = (vec![0.0; d], vec![0.0; d]);
     let (mut jy, mut jp) = (vec![0.0; d * d], vec![0.0; d * np]);
     let before = stepper.stats();
+    let mut at_switches = Vec::with_capacity(switches.len());
     for (k, &target) in switches.iter().chain([t_end].iter()).enumerate() {
         flow.set_segment(k);
         {
@@ -158,31 +172,46 @@ pub fn integrate<F: Flow>(
         // Saltation at switch k.
         let (ys, phi) = w.split_at_mut(d);
         flow.rhs_jacobian(t, ys, &mut f_minus, &mut jy, &mut jp);
-        let (gy, gp, gt) = flow.switch_gradient(k, t, ys);
-        let rate = gt + gy.iter().zip(&f_minus).map(|(a, b)| a * b).sum::<f64>();
-        if !(rate.is_finite() && rate != 0.0) {
-            return Err(ShootError::Singular {
-                what: "saltation at a tangential switch",
+        let dtdz: Vec<f64> = match flow.switch_time_derivative(k, m) {
+            Some(v) if v.len() == m => v,
+            Some(v) => {
+                return Err(ShootError::Shape {
+                    what: "switch-time derivative",
+                    expected: m,
+                    found: v.len(),
+                }
+                .into())
             }
-            .into());
-        }
-        // ∂t_k/∂z = −(g_y Φ⁻ + g_p P) / rate.
-        let dtdz: Vec<f64> = (0..m)
-            .map(|j| {
-                let a: f64 = (0..d).map(|i| gy[i] * phi[i * m + j]).sum();
-                let b: f64 = (0..np).map(|q| gp[q] * dp[q * m + j]).sum();
-                -(a + b) / rate
-            })
-            .collect();
-        flow.set_segment(k + 1);
-        let h = flow.jump(k, t, ys);
-        flow.rhs_jacobian(t, ys, &mut f_plus, &mut jy, &mut jp);
-        // Φ⁺ = H (Φ⁻ + F⁻ ∂t/∂z) − F⁺ ∂t/∂z.
+            None => {
+                let (gy, gp, gt) = flow.switch_gradient(k, t, ys);
+                let rate = gt + gy.iter().zip(&f_minus).map(|(a, b)| a * b).sum::<f64>();
+                if !(rate.is_finite() && rate != 0.0) {
+                    return Err(ShootError::Singular {
+                        what: "saltation at a tangential switch",
+                    }
+                    .into());
+                }
+                // ∂t_k/∂z = −(g_y Φ⁻ + g_p P) / rate.
+                (0..m)
+                    .map(|j| {
+                        let a: f64 = (0..d).map(|i| gy[i] * phi[i * m + j]).sum();
+                        let b: f64 = (0..np).map(|q| gp[q] * dp[q * m + j]).sum();
+                        -(a + b) / rate
+                    })
+                    .collect()
+            }
+        };
+        // Φ⁻ + F⁻ ∂t/∂z: the total derivative of y(t_k⁻).
         for i in 0..d {
             for j in 0..m {
                 phi[i * m + j] += f_minus[i] * dtdz[j];
             }
         }
+        at_switches.push((ys.to_vec(), phi.to_vec()));
+        flow.set_segment(k + 1);
+        let h = flow.jump(k, t, ys);
+        flow.rhs_jacobian(t, ys, &mut f_plus, &mut jy, &mut jp);
+        // Φ⁺ = H (Φ⁻ + F⁻ ∂t/∂z) − F⁺ ∂t/∂z.
         if let Some(h) = h {
             let old = phi.to_vec();
             for i in 0..d {
@@ -207,5 +236,10 @@ pub fn integrate<F: Flow>(
         restarts: after.restarts - before.restarts,
         max_order_used: after.max_order_used,
     };
-    Ok(Sensitivities { y: w, phi, stats })
+    Ok(Sensitivities {
+        y: w,
+        phi,
+        at_switches,
+        stats,
+    })
 }

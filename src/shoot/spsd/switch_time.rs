@@ -16,12 +16,14 @@
 //! `d`. The answer is then checked against the maximum principle on a fine grid: `τ = 1`
 //! exactly where `S_W > 1`. It is a fallback: used only when the costate shooting fails.
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::super::problem::{solve_problem, GaussNewton, JacobianKind, ShootingProblem, Shot};
+use super::super::variational::{self, Flow};
 use super::super::{
     PmpCheck, ShootError, Solution, SolveOptions, SolveStats, Status, SwitchingLawOut,
 };
+use super::costate::PmpFlow;
 use crate::case::{Case, ProblemKind};
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
@@ -182,6 +184,46 @@ struct Problem<'a> {
     n_switches: usize,
 }
 
+/// [`ShootError::SwitchOrder`] unless `switches` increase strictly inside `(0, 2π)`.
+fn check_order(switches: &[f64]) -> Result<(), ShootError> {
+    let mut prev = 0.0;
+    for (index, &s) in switches.iter().enumerate() {
+        if !(s > prev && s < std::f64::consts::TAU) {
+            return Err(ShootError::SwitchOrder { index });
+        }
+        prev = s;
+    }
+    Ok(())
+}
+
+/// [`PmpFlow`] with the switch times among the unknowns: switch `k` is unknown `4 + k`.
+struct Unknown {
+    inner: PmpFlow,
+}
+
+impl Flow for Unknown {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn n_params(&self) -> usize {
+        self.inner.n_params()
+    }
+    fn set_segment(&mut self, k: usize) {
+        self.inner.set_segment(k);
+    }
+    fn rhs_jacobian(&self, t: f64, y: &[f64], f: &mut [f64], jy: &mut [f64], jp: &mut [f64]) {
+        self.inner.rhs_jacobian(t, y, f, jy, jp);
+    }
+    fn switch_gradient(&self, k: usize, t: f64, y: &[f64]) -> (Vec<f64>, Vec<f64>, f64) {
+        self.inner.switch_gradient(k, t, y)
+    }
+    fn switch_time_derivative(&self, k: usize, m: usize) -> Option<Vec<f64>> {
+        let mut e = vec![0.0; m];
+        e[4 + k] = 1.0;
+        Some(e)
+    }
+}
+
 /// The shortest segment between consecutive switches (0 and 2π included), at most 1 rad.
 fn shortest_segment(switches: &[f64]) -> f64 {
     let mut prev = 0.0;
@@ -212,14 +254,7 @@ impl Problem<'_> {
         stats: &mut SolveStats,
         probe: Option<(usize, &mut Probe)>,
     ) -> Result<Prescribed, Error> {
-        let tau_end = std::f64::consts::TAU;
-        let mut prev = 0.0;
-        for (index, &s) in switches.iter().enumerate() {
-            if !(s > prev && s < tau_end) {
-                return Err(ShootError::SwitchOrder { index }.into());
-            }
-            prev = s;
-        }
+        check_order(switches)?;
         let mut st = self.opts.stepper()?;
         let r = self.fly_with(&mut st, lam0, switches, probe);
         // The stepper's counts, of a flight that stopped with an error too.
@@ -280,6 +315,18 @@ impl Problem<'_> {
         Ok(Prescribed { y_f, indicator })
     }
 
+    /// `∂/∂y_f` of the four terminal conditions (rows) of [`Self::residual`].
+    fn terminal_gradient(&self) -> DMatrix<f64> {
+        let mut g = DMatrix::zeros(4, DIM);
+        g[(0, 0)] = 1.0;
+        g[(1, 1)] = 1.0;
+        g[(2, 2)] = 1.0;
+        g[(2, 3)] = -self.scaled.om;
+        g[(3, 7)] = 1.0 / self.lambda_scale;
+        g[(3, 6)] = self.scaled.om / self.lambda_scale;
+        g
+    }
+
     fn residual(&self, p: &Prescribed) -> DVector<f64> {
         let mut r = super::terminal_conditions(self.scaled, &p.y_f, self.lambda_scale);
         r.extend_from_slice(&p.indicator);
@@ -318,6 +365,63 @@ impl ShootingProblem for Problem<'_> {
             structure: 0, // the structure is prescribed
             flown: (),
         })
+    }
+
+    /// The variational equations of the 9-state system with `τ` flipping at the
+    /// prescribed switches: one integration of the 9 × (1 + m) augmented system. The
+    /// switch times are unknowns, so `∂s_k/∂u` is the unit vector of `s_k` and the
+    /// saltation `(F⁻ − F⁺) ∂s_k/∂u` carries the terminal conditions' dependence on them;
+    /// the switching conditions `g(s_k, y(s_k))` differentiate as
+    /// `g_ν e_k + g_y dy(s_k⁻)/du`.
+    fn variational_jacobian(
+        &self,
+        u: &DVector<f64>,
+        _at: &Shot<()>,
+        stats: &mut SolveStats,
+    ) -> Option<Result<DMatrix<f64>, Error>> {
+        Some((|| {
+            let (lam0, switches) = self.unpack(u);
+            check_order(&switches)?;
+            let m = self.n_unknowns();
+            let mut flow = Unknown {
+                inner: PmpFlow {
+                    sys: self.sys,
+                    tau0: self.tau0,
+                    tau: 0.0,
+                },
+            };
+            // Φ0 = ∂y0/∂u: the costates are the first four unknowns, scaled.
+            let mut phi0 = vec![0.0; DIM * m];
+            for i in 0..4 {
+                phi0[(4 + i) * m + i] = self.lambda_scale;
+            }
+            let dp = vec![0.0; m]; // a_pmin is fixed
+            let mut st = self.opts.variational_stepper()?;
+            let r = variational::integrate(
+                &mut flow,
+                &mut st,
+                0.0,
+                &self.y0(&lam0),
+                &phi0,
+                &dp,
+                &switches,
+                std::f64::consts::TAU,
+            );
+            stats.add_variational(st.stats());
+            let s = r?;
+            let phi = DMatrix::from_row_slice(DIM, m, &s.phi);
+            let mut jac = DMatrix::zeros(m, m);
+            let term = self.terminal_gradient() * phi;
+            jac.rows_mut(0, 4).copy_from(&term);
+            for (k, (y_k, dy_k)) in s.at_switches.iter().enumerate() {
+                let (gy, _, gt) = self.sys.indicator_gradient(switches[k], y_k);
+                for j in 0..m {
+                    jac[(4 + k, j)] = (0..DIM).map(|i| gy[i] * dy_k[i * m + j]).sum::<f64>();
+                }
+                jac[(4 + k, 4 + k)] += gt;
+            }
+            Ok(jac)
+        })())
     }
 
     /// Steps on the switches stay a small part of the thinnest segment, however thin, so
@@ -537,7 +641,7 @@ fn near_end(
             tol: 1e-3 * opts.tol_residual,
             rank_rtol: opts.rank_rtol,
             max_iterations: 12,
-            jacobian: JacobianKind::Forward,
+            jacobian: opts.switch_time_jacobian,
             fd_step: opts.fd_step,
         };
         let run = solve_problem(&pb, u0, &gn, stats).ok();
@@ -667,7 +771,12 @@ fn near_end(
         a_star: failed.a_star,
         fallback: Some(super::Fallback::SwitchTime),
         method: format!(
-            "switch-time shooting with the S_W = 1 conditions, continued in {steps} solves ({births} arc births) from {d_anchor} to {d_target:.3e} of the interval from {} (the costate shooting failed: {})",
+            "switch-time shooting with the S_W = 1 conditions ({} Jacobian), continued in {steps} solves ({births} arc births) from {d_anchor} to {d_target:.3e} of the interval from {} (the costate shooting failed: {})",
+            match opts.switch_time_jacobian {
+                JacobianKind::Variational => "exact variational",
+                JacobianKind::Forward => "forward-difference",
+                JacobianKind::Central => "central-difference",
+            },
             if top { "a*" } else { "a*/n" },
             failed.status.label()
         ),
@@ -676,82 +785,5 @@ fn near_end(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::f64::consts::TAU;
-
-    fn probes(switches: &[f64], tau0: u8, g: impl Fn(f64) -> f64) -> Vec<(f64, u8, f64)> {
-        // 100 probes per segment, τ alternating from tau0.
-        let mut out = Vec::new();
-        let mut lo = 0.0;
-        let mut tau = tau0;
-        for hi in switches.iter().copied().chain([TAU]) {
-            for j in 1..=100 {
-                let nu = lo + (hi - lo) * j as f64 / 101.0;
-                out.push((nu, tau, g(nu)));
-            }
-            lo = hi;
-            tau = 1 - tau;
-        }
-        out
-    }
-
-    #[test]
-    fn an_arc_is_born_inside_an_off_segment() {
-        // Off everywhere but [1, 2); S_W − 1 > 0 also on (4, 4.5): an arc must be born there.
-        let sw = [1.0, 2.0];
-        let p = probes(&sw, 0, |nu| {
-            if (1.0..2.0).contains(&nu) || (4.0..4.5).contains(&nu) {
-                0.1
-            } else {
-                -0.1
-            }
-        });
-        let vs = violations(&p, &sw);
-        assert_eq!(vs.len(), 1);
-        let (t0, new) = insert_all(0, &sw, &vs);
-        assert_eq!(t0, 0);
-        assert_eq!(new.len(), 4);
-        assert!(
-            (new[2] - 4.0).abs() < 0.05 && (new[3] - 4.5).abs() < 0.05,
-            "{new:?}"
-        );
-    }
-
-    #[test]
-    fn a_gap_born_at_perigee_flips_tau0_and_adds_one_switch_at_each_end() {
-        // Off on [0, 0.3) and [5.9, 2π), on between; S_W − 1 > 0 near ν = 0 (and 2π) too.
-        let sw = [0.3, 5.9];
-        let on = |nu: f64| !(0.1..=TAU - 0.1).contains(&nu) || (0.3..5.9).contains(&nu);
-        let p = probes(&sw, 0, |nu| if on(nu) { 0.1 } else { -0.1 });
-        let vs = violations(&p, &sw);
-        assert_eq!(vs.len(), 2);
-        assert!(vs[0].at_start && vs[1].at_end);
-        let (t0, new) = insert_all(0, &sw, &vs);
-        assert_eq!(t0, 1, "on at ν = 0 now");
-        assert_eq!(new.len(), 4);
-        assert!(
-            (new[0] - 0.1).abs() < 0.01 && (new[3] - (TAU - 0.1)).abs() < 0.01,
-            "{new:?}"
-        );
-        assert!(new.windows(2).all(|w| w[0] < w[1]));
-    }
-
-    #[test]
-    fn a_consistent_law_has_no_violation() {
-        let sw = [1.0, 2.0];
-        let p = probes(
-            &sw,
-            0,
-            |nu| if (1.0..2.0).contains(&nu) { 0.1 } else { -0.1 },
-        );
-        assert!(violations(&p, &sw).is_empty());
-        // Wrong-sign values within SIGN_TOL are rounding next to a switch.
-        let p = probes(
-            &sw,
-            0,
-            |nu| if (1.0..2.0).contains(&nu) { 0.1 } else { 1e-12 },
-        );
-        assert!(violations(&p, &sw).is_empty());
-    }
-}
+#[path = "switch_time_tests.rs"]
+mod tests;
