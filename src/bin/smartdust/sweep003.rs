@@ -353,8 +353,14 @@ fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
         (265.5, "Sep equinox"),
         (355.5, "Dec solstice"),
     ] {
+        // The December label goes left of its line: right of it is the plot's edge.
+        let place = if day > 300.0 {
+            LabelPlace::BottomLeft
+        } else {
+            LabelPlace::BottomRight
+        };
         c.ref_lines
-            .push(RefLine::vertical(day, label, palette::GREY).place(LabelPlace::BottomRight));
+            .push(RefLine::vertical(day, label, palette::GREY).place(place));
     }
     c.legend = LegendPos::UpperRight;
     let lo = pick(&|r| r.outward_days)
