@@ -240,6 +240,18 @@ fn in_range(field: &str, v: f64, [lo, hi]: [f64; 2]) -> Result<f64, CaseError> {
 }
 
 impl MissionCase {
+    /// Reads and validates a mission case file (at most
+    /// [`MAX_CASE_FILE_BYTES`](crate::case::MAX_CASE_FILE_BYTES), UTF-8), as
+    /// `smartdust mission` and the Python binding read it.
+    ///
+    /// # Errors
+    /// [`CaseError::Io`] naming the path when it cannot be read, else as
+    /// [`MissionCase::from_toml_str`].
+    pub fn from_path(path: &std::path::Path) -> Result<Self, CaseError> {
+        let (label, text) = crate::case::read_case_text(path)?;
+        Self::from_toml_str(&text, &label)
+    }
+
     /// Parses and validates mission case text; `label` names the source in errors.
     ///
     /// # Errors

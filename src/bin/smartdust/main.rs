@@ -12,6 +12,7 @@ mod fly;
 mod merge;
 mod mintime;
 mod mission;
+mod parametric;
 mod plot;
 mod propagate;
 mod region;
@@ -63,6 +64,9 @@ enum Command {
     /// Propagate a 3D Earth-orbit case (forces, shadow, attitude) for days or to an event.
     #[command(allow_negative_numbers = true)]
     Fly(fly::Args),
+    /// Seed 000 §5's sweep: a locally optimal law from circular Sun-synchronous orbits over altitude × a_c × LTAN × solar activity.
+    #[command(allow_negative_numbers = true)]
+    Parametric(parametric::Args),
     /// Seed 003 sweeps: round trip against start date, or escape time against a_c.
     #[command(allow_negative_numbers = true)]
     Sweep003(sweep003::Args),
@@ -81,6 +85,7 @@ impl Command {
             Command::Ephem(_) => "ephem",
             Command::Mission(_) => "mission",
             Command::Fly(_) => "fly",
+            Command::Parametric(_) => "parametric",
             Command::Sweep003(_) => "sweep003",
         }
     }
@@ -96,6 +101,7 @@ impl Command {
             Command::Ephem(a) => a.json,
             Command::Mission(a) => a.json,
             Command::Fly(a) => a.json,
+            Command::Parametric(a) => a.json,
             Command::Sweep003(a) => a.json,
             Command::Plot(_) | Command::Merge(_) => false,
         }
@@ -113,6 +119,7 @@ impl Command {
             Command::Ephem(a) => ephem::run(a),
             Command::Mission(a) => mission::run(a),
             Command::Fly(a) => fly::run(a),
+            Command::Parametric(a) => parametric::run(a),
             Command::Sweep003(a) => sweep003::run(a),
         }
     }
