@@ -19,6 +19,11 @@
 //! tolerance_e = 5e-4               # arrival |e − e_t| (default 5e-4)
 //! control_hold_s = 100.0           # the law's output is held this long (default 100)
 //! law = "and"                      # and (AⁿD blend, default) | piecewise (003 §IV.C)
+//! outward = "rp"                   # the outward terms (003 prints no outward targets): rp
+//!                                  # (the r_p law alone, default for and) | a_only (a raised
+//!                                  # until the r_p event, default for piecewise) | a_up_e_down
+//!                                  # (a to r_p0 + Δr_p one-sided, e down to target_e)
+//! deficit = "towards_target"       # eq 35's reading: towards_target (default) | signed
 //! inner_a_km = 0.1                 # piecewise tolerances (003 §V.B.1's, the defaults)
 //! outer_a_km = 1.0
 //! inner_e = 1e-5
@@ -38,7 +43,7 @@ use serde::Deserialize;
 use super::requirements::delta_rp_badhwar_km;
 use crate::error::CaseError;
 use crate::fly::case::SailTable;
-use crate::steering::blending::PiecewiseTolerances;
+use crate::steering::blending::{DeficitReading, PiecewiseTolerances};
 use crate::steering::sep::{Sep, SepDirection};
 
 /// `[mission]` as written.
@@ -60,6 +65,8 @@ pub struct MissionTable {
     pub tolerance_e: Option<f64>,
     pub control_hold_s: Option<f64>,
     pub law: Option<String>,
+    pub outward: Option<String>,
+    pub deficit: Option<String>,
     pub inner_a_km: Option<f64>,
     pub outer_a_km: Option<f64>,
     pub inner_e: Option<f64>,
@@ -110,6 +117,32 @@ pub enum MissionLaw {
     Piecewise(PiecewiseTolerances),
 }
 
+/// The outward leg's blended terms: 003 prints the inward targets (Table 1) but not the
+/// outward ones, and says (§V.B.1) that the `r_p` law alone gives the same outward leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OutwardTerms {
+    /// `a` raised (one-sided, to `r_p0 + Δr_p`, `M_W,o`) and `e` lowered to the target `e`
+    /// (multiplier 1): the reading of the previous sessions.
+    AUpEDown,
+    /// `a` alone (no `e` term, no `a` target): raised until the `r_p` event. Piecewise:
+    /// the `a` phase never ends on this leg.
+    AOnly,
+    /// The locally optimal `r_p` law alone (003 §V.B.1's "Anal. comp.": identical to the
+    /// AⁿD outward leg of Fig. 10). The default for the blend.
+    #[default]
+    Rp,
+}
+
+impl OutwardTerms {
+    pub fn name(self) -> &'static str {
+        match self {
+            OutwardTerms::AUpEDown => "a_up_e_down",
+            OutwardTerms::AOnly => "a_only",
+            OutwardTerms::Rp => "rp",
+        }
+    }
+}
+
 /// A validated 003 round trip.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DebrisMission {
@@ -131,6 +164,8 @@ pub struct DebrisMission {
     /// Zero-order hold of the law's output, s ([`crate::engine::system::EngineSystem::control_hold_s`]).
     pub control_hold_s: f64,
     pub law: MissionLaw,
+    pub outward: OutwardTerms,
+    pub deficit: DeficitReading,
     pub sep: Option<SepSpec>,
 }
 
@@ -291,6 +326,41 @@ pub fn validate(
         ));
     }
     let law = validate_law(m)?;
+    // Default: the r_p law for the blend (003 §V.B.1: the AⁿD outward leg is the r_p
+    // law's), the open a phase for piecewise (its a/e alternation needs an a target,
+    // which 003 does not print; open, the a phase runs until the r_p event).
+    let default_outward = if law == MissionLaw::And {
+        "rp"
+    } else {
+        "a_only"
+    };
+    let outward = match m.outward.as_deref().unwrap_or(default_outward) {
+        "a_up_e_down" => OutwardTerms::AUpEDown,
+        "a_only" => OutwardTerms::AOnly,
+        "rp" => OutwardTerms::Rp,
+        other => {
+            return Err(CaseError::invalid(
+                "mission.outward",
+                format!("unknown outward terms {other:?}: must be a_up_e_down | a_only | rp"),
+            ))
+        }
+    };
+    let deficit = match m.deficit.as_deref().unwrap_or("towards_target") {
+        "towards_target" => DeficitReading::TowardsTarget,
+        "signed" => DeficitReading::Signed,
+        other => {
+            return Err(CaseError::invalid(
+                "mission.deficit",
+                format!("unknown deficit reading {other:?}: must be towards_target | signed"),
+            ))
+        }
+    };
+    if law != MissionLaw::And && outward == OutwardTerms::Rp {
+        return Err(CaseError::invalid(
+            "mission.outward",
+            "rp: only with mission.law = \"and\" (piecewise steers a and e: a_only | a_up_e_down)",
+        ));
+    }
     let sep = match sep {
         None => None,
         Some(s) => {
@@ -353,6 +423,8 @@ pub fn validate(
         tolerance_e,
         control_hold_s,
         law,
+        outward,
+        deficit,
         sep,
     })))
 }
@@ -397,6 +469,8 @@ fn validate_escape(
         ("mission.tolerance_e", m.tolerance_e.is_some()),
         ("mission.control_hold_s", m.control_hold_s.is_some()),
         ("mission.law", m.law.is_some()),
+        ("mission.outward", m.outward.is_some()),
+        ("mission.deficit", m.deficit.is_some()),
         ("mission.inner_a_km", m.inner_a_km.is_some()),
         ("mission.outer_a_km", m.outer_a_km.is_some()),
         ("mission.inner_e", m.inner_e.is_some()),

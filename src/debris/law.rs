@@ -3,8 +3,10 @@
 //!
 //! At every right-hand-side call, from the osculating state:
 //! 1. for each blended element (`a`, `e` or `r_p`) its gradient `λ_k` ([`primers`]),
-//!    its value and target; an element whose gradient does not exist (the `e` and `r_p`
-//!    primers at `e < 1e-12`, a circular orbit) drops out of the blend for that call;
+//!    its value and target; an element whose gradient does not exist (the `e` primer at
+//!    `e < 1e-12`, a circular orbit) drops out of the blend for that call; the `r_p`
+//!    primer there takes its `e → 0` limit along the apsides' mean, `λ_a` (on a circular
+//!    orbit `ṙ_p = ȧ − a|ė|`, largest with no `e` growth, i.e. along `v̂`);
 //! 2. the sail acceleration scale `a_SRP = ν_s a_c (AU/d)² m_ref/m` (what eq 12 gives at
 //!    `α = 0`, in shadow 0) and the SEP's `T/m`;
 //! 3. the AⁿD weights and blended direction `λ̂_b` ([`blend_hybrid`]);
@@ -23,7 +25,7 @@ use crate::force::attitude::AttitudeLaw;
 use crate::force::sail::sunlight;
 use crate::force::Environment;
 use crate::model::vec3::V3;
-use crate::steering::blending::{blend_hybrid, Blend, BlendTerm};
+use crate::steering::blending::{blend_read, Blend, BlendTerm, DeficitReading};
 use crate::steering::cone::locally_optimal_normal;
 use crate::steering::names::Element;
 use crate::steering::primers::{elements, gradient};
@@ -60,6 +62,8 @@ pub struct BlendedLaw {
     pub au_km: f64,
     pub parallel_rays: bool,
     pub sep_direction: SepDirection,
+    /// How eq 35 is read ([`DeficitReading`]).
+    pub reading: DeficitReading,
 }
 
 /// What the law decided at one state (for tests and diagnostics).
@@ -105,6 +109,9 @@ impl BlendedLaw {
             };
             let grad = match gradient(g.element, r, v, self.mu_km3_s2) {
                 Ok(l) => l,
+                Err(SteeringError::Degenerate { .. }) if g.element == Element::PerigeeRadius => {
+                    gradient(Element::SemiMajorAxis, r, v, self.mu_km3_s2)?
+                }
                 // No gradient at e = 0: the element drops out of this call's blend.
                 Err(SteeringError::Degenerate { .. }) => [0.0; 3],
                 Err(e) => return Err(e),
@@ -123,7 +130,14 @@ impl BlendedLaw {
             (self.au_km / d_km).powi(self.distance_exponent)
         };
         let a_srp = self.a_c_km_s2 * dist * env.mass_ratio * env.shadow_factor;
-        let blend = blend_hybrid(&terms, s_hat, a_srp, env.sep_accel_km_s2, &[0.0; 3])?;
+        let blend = blend_read(
+            &terms,
+            s_hat,
+            a_srp,
+            env.sep_accel_km_s2,
+            &[0.0; 3],
+            self.reading,
+        )?;
         Ok(match blend.direction {
             Some(lb) => {
                 let cone = locally_optimal_normal(s_hat, &lb)?;

@@ -11,6 +11,9 @@
 //!    `|a − a_t| < tol_a` and `|e − e_t| < tol_e` (event `arrived`, 003 §V's 1 km and
 //!    5e-4).
 //!
+//! `mission.outward` chooses other outward terms (`a` alone, or the `r_p` law alone) and
+//! `mission.deficit` the signed reading of eq 35 ([`crate::steering::blending`]).
+//!
 //! 003 prints the inward targets (Table 1) but not the outward ones; the outward `a`
 //! target here is where the leg would end on a circular orbit (`r_p0 + Δr_p`), one-sided
 //! (`a` is only ever raised on this leg: once past the target the `a` term keeps its
@@ -23,7 +26,7 @@
 
 use std::sync::Arc;
 
-use super::case::{DebrisMission, Legs, MissionLaw};
+use super::case::{DebrisMission, Legs, MissionLaw, OutwardTerms};
 use super::law::{BlendedLaw, Goal};
 use super::piecewise::PiecewiseLaw;
 use crate::engine::run::{run_until, Eclipse, RunResult, TerminalReason};
@@ -138,15 +141,16 @@ pub fn fly_mission(
         let (goals, target_rp_km, arrival) = match kind {
             LegKind::Outward => {
                 let rp_t = el0.rp + mission.delta_rp_km;
-                (
-                    vec![
-                        Goal {
-                            element: Element::SemiMajorAxis,
-                            target: rp_t / (1.0 - mission.target_e),
-                            multiplier: mission.multiplier_outward,
-                            one_sided: true,
-                            start_above: false,
-                        },
+                let a_goal = Goal {
+                    element: Element::SemiMajorAxis,
+                    target: rp_t / (1.0 - mission.target_e),
+                    multiplier: mission.multiplier_outward,
+                    one_sided: true,
+                    start_above: false,
+                };
+                let goals = match mission.outward {
+                    OutwardTerms::AUpEDown => vec![
+                        a_goal,
                         Goal {
                             element: Element::Eccentricity,
                             target: mission.target_e,
@@ -155,9 +159,23 @@ pub fn fly_mission(
                             start_above: false,
                         },
                     ],
-                    Some(rp_t),
-                    None,
-                )
+                    // `a` raised until the leg's `r_p` event: no `a` target of its own
+                    // (an infinite one, never met; a single term's weights do not matter).
+                    OutwardTerms::AOnly => vec![Goal {
+                        target: f64::INFINITY,
+                        multiplier: 1.0,
+                        one_sided: false,
+                        ..a_goal
+                    }],
+                    OutwardTerms::Rp => vec![Goal {
+                        element: Element::PerigeeRadius,
+                        target: rp_t,
+                        multiplier: 1.0,
+                        one_sided: true,
+                        start_above: false,
+                    }],
+                };
+                (goals, Some(rp_t), None)
             }
             LegKind::Inward => {
                 let arr = Arrival {
@@ -218,11 +236,12 @@ pub fn fly_mission(
                 au_km: c.au_km,
                 parallel_rays: leg_case.parallel_rays,
                 sep_direction,
+                reading: mission.deficit,
             })),
             MissionLaw::Piecewise(tol) => {
                 // The same targets as the blend's goals: a first, then e.
                 let a_t = goals[0].target;
-                let e_t = goals[1].target;
+                let e_t = goals.get(1).map_or(mission.target_e, |g| g.target);
                 let ctl = Piecewise::new(tol, a_t, e_t, el0.a, el0.e)?;
                 Attitude::Law(Arc::new(PiecewiseLaw::new(ctl, c.mu_km3_s2, sep_direction)))
             }

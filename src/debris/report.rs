@@ -63,6 +63,13 @@ pub struct MissionSummary {
     pub weight_multiplier_inward: f64,
     pub sep_thrust_mn: f64,
     pub sep_direction: Option<&'static str>,
+    /// The outward blend's terms and eq 35's reading ([`super::case::OutwardTerms`]).
+    pub outward_terms: &'static str,
+    pub deficit_reading: &'static str,
+    /// Largest `a − a0` (km) and `e` over the trip's samples and leg ends (003 Table 5's
+    /// "Max Δa", "Max Δe" from `e0 = 0`).
+    pub max_delta_a_km: f64,
+    pub max_e: f64,
     pub outward_days: Option<f64>,
     pub inward_days: Option<f64>,
     /// Outward + inward when both reached their goals.
@@ -146,6 +153,20 @@ impl MissionReport {
             (true, Some(o), Some(i)) => Some(o + i),
             _ => None,
         };
+        let a0 = f.combined.initial.a_km;
+        let (mut max_a, mut max_e) = (f64::NEG_INFINITY, 0.0_f64);
+        let mu = case.constants.mu_km3_s2;
+        let samples = f.combined.result.samples.iter().map(|s| (s.r_km, s.v_km_s));
+        let ends = f.legs.iter().map(|l| {
+            let s = &l.flown.result.last;
+            (s.r_km, s.v_km_s)
+        });
+        for (r, v) in samples.chain(ends) {
+            if let Ok((el, _)) = crate::steering::primers::elements(&r, &v, mu) {
+                max_a = max_a.max(el.a);
+                max_e = max_e.max(el.e);
+            }
+        }
         let mission = MissionSummary {
             kind: "debris_removal",
             complete: f.complete,
@@ -163,6 +184,10 @@ impl MissionReport {
                 crate::steering::sep::SepDirection::Primer => "primer",
                 crate::steering::sep::SepDirection::SailNormal => "sail_normal",
             }),
+            outward_terms: m.outward.name(),
+            deficit_reading: m.deficit.name(),
+            max_delta_a_km: max_a - a0,
+            max_e,
             outward_days,
             inward_days,
             round_trip_days,

@@ -17,6 +17,16 @@
 //! * `W_k = M_k (S_acc,k + S_def,k)` and `λ̂_b = Σ W_k d̂_k / |Σ W_k|` (eq 32; the
 //!   directions are blended as unit vectors since the gradients carry different units).
 //!
+//! # The signed reading of eq 35 ([`DeficitReading::Signed`])
+//! 003 never says "minus λ to decrease" inside the blend: its `λ_k` are Gauss' raising
+//! gradients (eqs 24–28) and eq 32 divides by `|Σ W_k|`, which only matters if a weight
+//! can be negative. Read literally: `d̂_k = λ̂_k` (raise), the rate of eq 35 under `k`'s own
+//! optimal raising normal, `t_end,k = (k_target − k)/k̇_k` with its sign, normalised by the
+//! largest `|t_end|` (so `S_def ∈ [−1, 1]`), `W_k = M_k (S_acc,k + S_def,k)` and
+//! `λ̂_b ∝ Σ W_k λ̂_k`: an element past its target, or whose target is below it, gets a
+//! negative deficit and is lowered once `|S_def,k| > S_acc,k`, raised otherwise. On 003's
+//! outward leg from `e = 0` (target `e` 0) this raises `e` while `e` is small.
+//!
 //! # Piecewise (§IV.C)
 //! Steer `a` until `|a − a_t| < T_inner(a)`, then `e` until `|e − e_t| < T_inner(e)`; then
 //! back to `a` if `|a − a_t| ≥ T_outer(a)`; done when both are within their outer
@@ -28,6 +38,28 @@ use super::cone::locally_optimal_normal;
 use super::names::Element;
 use super::v3::{dot, scale, unit, V3};
 use super::SteeringError;
+
+/// How eq 35's deficit and the directions' signs are read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeficitReading {
+    /// Each direction points towards its target (`sign(k_target − k) λ̂_k`); an element
+    /// that cannot move towards its target is maximally deficient; weights `≥ 0`.
+    #[default]
+    TowardsTarget,
+    /// The literal reading (module docs): raising directions, signed deficits normalised
+    /// by the largest `|t_end|`, weights of either sign.
+    Signed,
+}
+
+impl DeficitReading {
+    pub fn name(self) -> &'static str {
+        match self {
+            DeficitReading::TowardsTarget => "towards_target",
+            DeficitReading::Signed => "signed",
+        }
+    }
+}
 
 /// One element's part in the blend.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,6 +121,29 @@ pub fn blend_hybrid(
     a_sep: f64,
     a_other: &V3,
 ) -> Result<Blend, SteeringError> {
+    blend_read(
+        terms,
+        s_hat,
+        a_srp,
+        a_sep,
+        a_other,
+        DeficitReading::TowardsTarget,
+    )
+}
+
+/// [`blend_hybrid`] with eq 35 read as `reading` says.
+///
+/// # Errors
+/// As [`blend_hybrid`].
+pub fn blend_read(
+    terms: &[BlendTerm],
+    s_hat: &V3,
+    a_srp: f64,
+    a_sep: f64,
+    a_other: &V3,
+    reading: DeficitReading,
+) -> Result<Blend, SteeringError> {
+    let signed = reading == DeficitReading::Signed;
     if !(a_sep.is_finite() && a_sep >= 0.0) {
         return Err(SteeringError::NonFinite {
             what: "a_sep",
@@ -107,12 +162,18 @@ pub fn blend_hybrid(
             });
         }
         let gap = t.target - t.value;
-        let sign = if gap < 0.0 { -1.0 } else { 1.0 };
+        let sign = if gap < 0.0 && !signed { -1.0 } else { 1.0 };
         let d = unit(&scale(sign, &t.gradient));
         let Some(d) = d else {
             dirs.push(None);
             acc.push(0.0);
-            t_end.push(if gap == 0.0 { 0.0 } else { f64::INFINITY });
+            t_end.push(if gap == 0.0 {
+                0.0
+            } else if signed {
+                gap.signum() * f64::INFINITY
+            } else {
+                f64::INFINITY
+            });
             continue;
         };
         let cone = locally_optimal_normal(s_hat, &d)?;
@@ -129,6 +190,14 @@ pub fn blend_hybrid(
         let rate = dot(&t.gradient, &a_tot);
         let te = if gap == 0.0 {
             0.0
+        } else if signed {
+            // A rate of zero leaves the target out of reach on the side of the gap.
+            let te = gap / rate;
+            if te.is_finite() {
+                te
+            } else {
+                gap.signum() * f64::INFINITY
+            }
         } else {
             let te = gap / rate;
             if te > 0.0 && te.is_finite() {
@@ -153,8 +222,25 @@ pub fn blend_hybrid(
             .map(|x| if m > 0.0 { x / m } else { 0.0 })
             .collect()
     };
+    // Signed: by the largest |t_end|, an infinite one being ±1 and the finite ones 0.
+    let normalise_signed = |v: &[f64]| -> Vec<f64> {
+        if v.iter().any(|x| x.is_infinite()) {
+            return v
+                .iter()
+                .map(|x| if x.is_infinite() { x.signum() } else { 0.0 })
+                .collect();
+        }
+        let m = v.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        v.iter()
+            .map(|x| if m > 0.0 { x / m } else { 0.0 })
+            .collect()
+    };
     let accessibility = normalise(&acc);
-    let deficit = normalise(&t_end);
+    let deficit = if signed {
+        normalise_signed(&t_end)
+    } else {
+        normalise(&t_end)
+    };
     let weights: Vec<f64> = terms
         .iter()
         .zip(accessibility.iter().zip(&deficit))
@@ -171,8 +257,12 @@ pub fn blend_hybrid(
             wsum += w;
         }
     }
-    let direction = if all_met || wsum == 0.0 {
+    // Eq 32 divides by |Σ W_k|, a positive scale; in the signed reading the weights may
+    // cancel in sum while the directions do not, so only the sum's own length decides.
+    let direction = if all_met || (wsum == 0.0 && !signed) {
         None
+    } else if signed {
+        unit(&sum)
     } else {
         unit(&scale(1.0 / wsum.abs(), &sum))
     };

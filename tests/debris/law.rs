@@ -11,6 +11,7 @@ use smartdust::force::shadow::ShadowModel;
 use smartdust::force::{Environment, ForceTerm};
 use smartdust::model::vec3::V3;
 use smartdust::steering::names::Element;
+use smartdust::steering::blending::DeficitReading;
 use smartdust::steering::sep::SepDirection;
 
 use crate::engine::{fly, system, Fixed, MU};
@@ -41,6 +42,7 @@ fn law(goals: Vec<Goal>, a_c: f64) -> BlendedLaw {
         au_km: AU,
         parallel_rays: false,
         sep_direction: SepDirection::Primer,
+        reading: DeficitReading::TowardsTarget,
     }
 }
 

@@ -183,6 +183,21 @@ fn regress_law_and_escape_tables_bad_input_names_the_field() {
         ),
         (
             "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\noutward = \"e_up\"",
+            "mission.outward",
+        ),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\ndeficit = \"absolute\"",
+            "mission.deficit",
+        ),
+        (
+            "debris_mass_kg = 500.0",
+            "debris_mass_kg = 500.0\nlaw = \"piecewise\"\noutward = \"rp\"",
+            "mission.outward",
+        ),
+        (
+            "debris_mass_kg = 500.0",
             "debris_mass_kg = 500.0\ncontrol_hold_s = 0.0",
             "mission.control_hold_s",
         ),
@@ -246,4 +261,43 @@ fn regress_piecewise_mission_flies_and_reports_its_law() {
     assert!(
         legs[0]["rp_end_km"].as_f64().unwrap() > legs[0]["rp_start_km"].as_f64().unwrap() + 10.0
     );
+}
+
+/// The outward leg of a reading, 20 days at most: (days, a − a0 km, e) at the release.
+fn outward_of(reading: &str, name: &str) -> (f64, f64, f64) {
+    let text = MISSION.replace(
+        "debris_mass_kg = 500.0",
+        &format!("debris_mass_kg = 500.0\n{reading}"),
+    );
+    let text = text.replace(
+        "kind = \"debris_removal\"",
+        "kind = \"debris_removal\"\nlegs = \"outward\"",
+    );
+    let p = write_case(name, &text);
+    let (code, out, err) = smartdust(&["fly", p.to_str().unwrap(), "--json", "--quiet"]);
+    assert_eq!(code, 0, "{reading}: {err}");
+    let v = json(&out);
+    let o = &v["legs"][0];
+    assert_eq!(o["terminal_reason"], "target_rp", "{reading}");
+    let a = o["final_elements"]["a_km"].as_f64().unwrap();
+    let e = o["final_elements"]["e"].as_f64().unwrap();
+    assert_eq!(v["mission"]["outward_terms"], reading.split('"').nth(1).unwrap_or("rp"));
+    (o["days"].as_f64().unwrap(), a - 42167.0, e)
+}
+
+#[test]
+fn regress_outward_readings_end_where_003_says_or_not() {
+    // 003 (Fig. 10, Table 5): the AⁿD outward leg, identical to the r_p law's (§V.B.1),
+    // ends quickly with a large a and e (Table 5: Δa ≈ 3 Δr_p, a e ≈ Δa − Δr_p). The
+    // default (r_p law) does; the previous reading (e lowered) ends near-circular.
+    let (d, da, e) = outward_of("", "out_rp.toml");
+    assert!(d > 5.0 && d < 10.0, "rp: {d} d");
+    assert!(da > 2.5 * 243.0 && e > 8e-3, "rp: Δa {da}, e {e}");
+    // r_p = a(1 − e) at the release is the target (the event): Δa − a e = Δr_p.
+    assert!((da - (42167.0 + da) * e - 243.0).abs() < 0.01, "{da} {e}");
+    let (d, da, e) = outward_of("outward = \"a_up_e_down\"", "out_down.toml");
+    assert!(d > 10.0 && da < 1.5 * 243.0 && e < 2e-3, "a_up_e_down: {d} d, Δa {da}, e {e}");
+    // a alone pumps e more than the r_p law.
+    let (_, da_a, e_a) = outward_of("outward = \"a_only\"", "out_a.toml");
+    assert!(da_a > 1.5 * 690.0 && e_a > 2e-2, "a_only: Δa {da_a}, e {e_a}");
 }

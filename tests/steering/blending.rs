@@ -110,3 +110,60 @@ fn analytic_sep_thrust_and_mass_flow() {
     assert_eq!(mass_kg(500.0, 100.0, true, 1.0), 599.0);
     assert_eq!(mass_kg(500.0, 100.0, false, 1.0), 499.0);
 }
+
+#[test]
+fn analytic_signed_deficit_reading_hand_computed() {
+    use smartdust::steering::blending::{blend_read, DeficitReading};
+    // As above: sunlight along x, term 1's primer ⊥ sunlight (cos²α* = 2/3, rate
+    // 2·(2/3)·sin α* = 0.7698), term 2's along it (rate 1). Term 1 is to be lowered by 1.
+    let s = [1.0, 0.0, 0.0];
+    let t1 = BlendTerm {
+        gradient: [0.0, 2.0, 0.0],
+        value: 0.0,
+        target: -1.0,
+        multiplier: 1.0,
+    };
+    let t2 = BlendTerm {
+        gradient: [1.0, 0.0, 0.0],
+        value: 0.0,
+        target: 1.0,
+        multiplier: 1.0,
+    };
+    let rate1 = 2.0 * (2.0 / 3.0) * (1.0f64 / 3.0).sqrt();
+    let signed = DeficitReading::Signed;
+    let b = blend_read(&[t1, t2], &s, 1.0, 0.0, &[0.0; 3], signed).unwrap();
+    // t_end keeps its sign (−1/rate1 under term 1's raising normal), normalised by the
+    // largest |t_end|: S_def = −1 and 1/1.299 = rate1.
+    assert!((b.time_to_target[0] + 1.0 / rate1).abs() < 1e-14);
+    assert!((b.deficit[0] + 1.0).abs() < 1e-15 && (b.deficit[1] - rate1).abs() < 1e-14);
+    let (w1, w2) = (2.0 / 3.0 - 1.0, 1.0 + rate1);
+    assert!((b.weights[0] - w1).abs() < 1e-14 && (b.weights[1] - w2).abs() < 1e-14);
+    // The negative weight lowers term 1 along its raising primer: direction ∝ (w2, w1).
+    let d = b.direction.unwrap();
+    let n = (w1 * w1 + w2 * w2).sqrt();
+    assert!((d[0] - w2 / n).abs() < 1e-14 && (d[1] - w1 / n).abs() < 1e-14);
+    // A small gap below: |S_def| < S_acc, so the literal reading still raises term 1,
+    // where the towards-target reading lowers it.
+    let near = BlendTerm { target: -0.1, ..t1 };
+    let b = blend_read(&[near, t2], &s, 1.0, 0.0, &[0.0; 3], signed).unwrap();
+    assert!((b.deficit[0] + 0.1 / rate1).abs() < 1e-14);
+    assert!(b.weights[0] > 0.0 && b.direction.unwrap()[1] > 0.0);
+    let b = blend(&[near, t2], &s, 1.0, &[0.0; 3]).unwrap();
+    assert!(b.direction.unwrap()[1] < 0.0);
+    // No gradient (no rate at all) with a gap below: t_end = −∞, S_def = −1, the finite
+    // one 0 (the towards-target reading: +1, maximally deficient).
+    let stuck = BlendTerm {
+        gradient: [0.0, 0.0, 0.0],
+        value: 0.0,
+        target: -1.0,
+        multiplier: 1.0,
+    };
+    let b = blend_read(&[stuck, t2], &s, 1.0, 0.0, &[0.0; 3], signed).unwrap();
+    assert_eq!(b.deficit, vec![-1.0, 0.0]);
+    let b = blend(&[stuck, t2], &s, 1.0, &[0.0; 3]).unwrap();
+    assert_eq!(b.deficit, vec![1.0, 0.0]);
+    // Every target met: no direction.
+    let met = BlendTerm { target: 0.0, ..t1 };
+    let b = blend_read(&[met], &s, 1.0, 0.0, &[0.0; 3], signed).unwrap();
+    assert_eq!(b.direction, None);
+}

@@ -184,6 +184,7 @@ fn finish_mission(
     }
     if let Some(dir) = &a.png {
         write_png(dir, case, flown)?;
+        write_mission_png(dir, case, mission, m)?;
     }
     let report = smartdust::debris::report::MissionReport::new(case, mission, m);
     if a.json {
@@ -201,6 +202,10 @@ fn finish_mission(
             s.weight_multiplier_outward,
             s.weight_multiplier_inward,
             s.sep_thrust_mn
+        );
+        println!(
+            "  readings     : outward terms {}, deficit {}; max Δa {:.3} km, max e {:.4e} (trip samples and leg ends)",
+            s.outward_terms, s.deficit_reading, s.max_delta_a_km, s.max_e
         );
         for l in &report.legs {
             println!(
@@ -308,6 +313,83 @@ fn write_png(dir: &Path, case: &FlyCase, f: &Flown) -> Result<(), Failure> {
     ));
     let path = dir.join("elements.png");
     fig.render_png(&path, 1200, 1400)?;
+    Ok(())
+}
+
+/// 003 Fig. 10's view of a round trip: `a(t)` and `e(t)` with the release (end of the
+/// outward leg), the inward targets and the arrival box (`mission.png`).
+fn write_mission_png(
+    dir: &Path,
+    case: &FlyCase,
+    mission: &smartdust::debris::DebrisMission,
+    m: &smartdust::debris::MissionFlown,
+) -> Result<(), Failure> {
+    use smartdust::plot::{LabelPlace, RefLine};
+    let rows: Vec<(f64, f64, f64)> = m
+        .combined
+        .result
+        .samples
+        .iter()
+        .map(|s| {
+            let k = smartdust::fly::build::elements_in_frame(case, &s.r_km, &s.v_km_s);
+            (s.t_s / 86_400.0, k.a_km, k.e)
+        })
+        .collect();
+    let release = m
+        .legs
+        .iter()
+        .find(|l| l.kind == smartdust::debris::mission::LegKind::Outward)
+        .map(|l| l.flown.result.last.t_s / 86_400.0);
+    let end = m.combined.result.last.t_s / 86_400.0;
+    let mut a = LineChart::new("semi-major axis", "time since start (days)", "a (km)");
+    a.series.push(Series::line(
+        "a (osculating)",
+        rows.iter().map(|r| (r.0, r.1)).collect(),
+        palette::BLUE,
+    ));
+    let mut e = LineChart::new("eccentricity", "time since start (days)", "e (-)");
+    e.series.push(Series::line(
+        "e (osculating)",
+        rows.iter().map(|r| (r.0, r.2)).collect(),
+        palette::BLUE,
+    ));
+    let ta = mission.target_a_km;
+    a.ref_lines.push(
+        RefLine::horizontal(ta, format!("target a {ta} km (±{} km)", mission.tolerance_a_km), palette::GREY)
+            .place(LabelPlace::BottomRight),
+    );
+    e.ref_lines.push(
+        RefLine::horizontal(
+            mission.target_e + mission.tolerance_e,
+            format!("target e + tolerance {:.1e}", mission.target_e + mission.tolerance_e),
+            palette::GREY,
+        )
+        .place(LabelPlace::TopRight),
+    );
+    for c in [&mut a, &mut e] {
+        // One curve per panel, named by the axis: the legend would hide the release label.
+        c.legend = smartdust::plot::LegendPos::None;
+        if let Some(t) = release {
+            c.ref_lines.push(
+                RefLine::vertical(t, format!("release, day {t:.1}"), palette::RED)
+                    .place(LabelPlace::BottomRight),
+            );
+        }
+        if m.complete {
+            c.ref_lines.push(
+                RefLine::vertical(end, format!("arrival, day {end:.1}"), palette::GREEN)
+                    .place(LabelPlace::TopLeft),
+            );
+        }
+    }
+    let mut fig = Figure::stacked(vec![a, e], vec![1.0; 2]);
+    fig.title = Some(format!(
+        "{} — outward terms {}, deficit {}",
+        case.name,
+        mission.outward.name(),
+        mission.deficit.name()
+    ));
+    fig.render_png(&dir.join("mission.png"), 1200, 900)?;
     Ok(())
 }
 
