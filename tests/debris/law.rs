@@ -10,8 +10,8 @@ use smartdust::force::sail::IdealSail;
 use smartdust::force::shadow::ShadowModel;
 use smartdust::force::{Environment, ForceTerm};
 use smartdust::model::vec3::V3;
-use smartdust::steering::names::Element;
 use smartdust::steering::blending::DeficitReading;
+use smartdust::steering::names::Element;
 use smartdust::steering::sep::SepDirection;
 
 use crate::engine::{fly, system, Fixed, MU};

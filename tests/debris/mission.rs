@@ -281,7 +281,10 @@ fn outward_of(reading: &str, name: &str) -> (f64, f64, f64) {
     assert_eq!(o["terminal_reason"], "target_rp", "{reading}");
     let a = o["final_elements"]["a_km"].as_f64().unwrap();
     let e = o["final_elements"]["e"].as_f64().unwrap();
-    assert_eq!(v["mission"]["outward_terms"], reading.split('"').nth(1).unwrap_or("rp"));
+    assert_eq!(
+        v["mission"]["outward_terms"],
+        reading.split('"').nth(1).unwrap_or("rp")
+    );
     (o["days"].as_f64().unwrap(), a - 42167.0, e)
 }
 
@@ -296,8 +299,14 @@ fn regress_outward_readings_end_where_003_says_or_not() {
     // r_p = a(1 − e) at the release is the target (the event): Δa − a e = Δr_p.
     assert!((da - (42167.0 + da) * e - 243.0).abs() < 0.01, "{da} {e}");
     let (d, da, e) = outward_of("outward = \"a_up_e_down\"", "out_down.toml");
-    assert!(d > 10.0 && da < 1.5 * 243.0 && e < 2e-3, "a_up_e_down: {d} d, Δa {da}, e {e}");
+    assert!(
+        d > 10.0 && da < 1.5 * 243.0 && e < 2e-3,
+        "a_up_e_down: {d} d, Δa {da}, e {e}"
+    );
     // a alone pumps e more than the r_p law.
     let (_, da_a, e_a) = outward_of("outward = \"a_only\"", "out_a.toml");
-    assert!(da_a > 1.5 * 690.0 && e_a > 2e-2, "a_only: Δa {da_a}, e {e_a}");
+    assert!(
+        da_a > 1.5 * 690.0 && e_a > 2e-2,
+        "a_only: Δa {da_a}, e {e_a}"
+    );
 }

@@ -355,13 +355,20 @@ fn write_mission_png(
     ));
     let ta = mission.target_a_km;
     a.ref_lines.push(
-        RefLine::horizontal(ta, format!("target a {ta} km (±{} km)", mission.tolerance_a_km), palette::GREY)
-            .place(LabelPlace::BottomRight),
+        RefLine::horizontal(
+            ta,
+            format!("target a {ta} km (±{} km)", mission.tolerance_a_km),
+            palette::GREY,
+        )
+        .place(LabelPlace::BottomRight),
     );
     e.ref_lines.push(
         RefLine::horizontal(
             mission.target_e + mission.tolerance_e,
-            format!("target e + tolerance {:.1e}", mission.target_e + mission.tolerance_e),
+            format!(
+                "target e + tolerance {:.1e}",
+                mission.target_e + mission.tolerance_e
+            ),
             palette::GREY,
         )
         .place(LabelPlace::TopRight),
