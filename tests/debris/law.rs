@@ -10,6 +10,7 @@ use smartdust::force::sail::IdealSail;
 use smartdust::force::shadow::ShadowModel;
 use smartdust::force::{Environment, ForceTerm};
 use smartdust::model::vec3::V3;
+use smartdust::steering::blending::DeficitReading;
 use smartdust::steering::names::Element;
 use smartdust::steering::sep::SepDirection;
 
@@ -41,6 +42,7 @@ fn law(goals: Vec<Goal>, a_c: f64) -> BlendedLaw {
         au_km: AU,
         parallel_rays: false,
         sep_direction: SepDirection::Primer,
+        reading: DeficitReading::TowardsTarget,
     }
 }
 
