@@ -32,7 +32,8 @@ ACS3 = CASES / "seed000_acs3.toml"
 @pytest.mark.parametrize("path", FLY_CASES, ids=lambda p: p.stem)
 def test_regress_fly_equals_cli_json(path):
     code, cli, err = run_cli("fly", str(path), "--days", DAYS, "--json", "--quiet")
-    assert code == 0, err
+    # A case with [run] targets not reached within DAYS reports them and exits 3.
+    assert code == (3 if cli.get("status") == "target_not_reached" else 0), err
     case = smartdust.load_case(path)
     assert isinstance(case, smartdust.FlyCase) and case.kind == "fly"
     f = smartdust.fly(case, days=float(DAYS))

@@ -134,3 +134,25 @@ pub fn fly_to_both(
     )
     .into())
 }
+
+/// The `[run]` targets a flight was asked to reach and did not: `Some("run.target_a_km,
+/// …")` when the case sets any of `target_a_km`, `target_e`, `target_rp_km` (with
+/// `target_e_max`) and the run ended by its duration instead, `None` otherwise.
+pub fn unreached(case: &FlyCase, flown: &Flown) -> Option<String> {
+    let t = &case.run.terminal;
+    let mut keys = Vec::new();
+    if t.target_a_km.is_some() {
+        keys.push("run.target_a_km");
+    }
+    if t.target_e.is_some() {
+        keys.push("run.target_e");
+    }
+    if t.target_rp_km.is_some() {
+        keys.push("run.target_rp_km");
+    }
+    if case.run.target_e_max.is_some() {
+        keys.push("run.target_e_max");
+    }
+    let ended_by_duration = flown.result.reason == TerminalReason::Duration;
+    (!keys.is_empty() && ended_by_duration && !flown.target_met_at_start).then(|| keys.join(", "))
+}

@@ -195,6 +195,8 @@ impl FlyReport {
         FlyReport {
             status: if r.reason == TerminalReason::Interrupted {
                 "interrupted"
+            } else if crate::fly::targets::unreached(case, f).is_some() {
+                "target_not_reached"
             } else {
                 "ok"
             },

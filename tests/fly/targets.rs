@@ -79,3 +79,28 @@ fn target_e_max_needs_target_rp_and_names_the_field() {
     let e = FlyCase::from_toml_str(&bad, "t").unwrap_err().to_string();
     assert!(e.contains("run.target_e_max"), "{e}");
 }
+
+#[test]
+fn a_run_that_ends_at_its_duration_short_of_its_targets_says_so_and_exits_3() {
+    // One day of the 001 deorbit by the r_p law: the perigee target is ~90 days away.
+    let (code, out, err) = super::smartdust(&[
+        "fly",
+        "cases/geo_lo_rp_autumnal_no_eclipse.toml",
+        "--days",
+        "1",
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    let j = super::json(&out);
+    assert_eq!(j["status"], "target_not_reached");
+    assert_eq!(j["terminal_reason"], "duration");
+    assert!(
+        err.contains("run.target_rp_km, run.target_e_max: not reached in 1 days"),
+        "{err}"
+    );
+    // A run that reaches its targets is "ok" and exits 0 (A/m 30, `a` primer, 100 km).
+    let f = fly(&case(None), None, &mut |_| true).unwrap();
+    assert_eq!(f.result.reason, TerminalReason::TargetRp);
+    assert!(smartdust::fly::targets::unreached(&case(None), &f).is_none());
+}

@@ -125,6 +125,15 @@ pub fn run(a: Args) -> Result<(), Failure> {
             ),
         ));
     }
+    if let Some(keys) = smartdust::fly::targets::unreached(&case, &flown) {
+        return Err(Failure::reported(
+            3,
+            format!(
+                "{keys}: not reached in {} days (the run stopped at its duration); what was flown is reported",
+                report.days_requested
+            ),
+        ));
+    }
     Ok(())
 }
 
