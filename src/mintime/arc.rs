@@ -99,14 +99,7 @@ pub(super) fn walk_revolutions(
 ) -> Result<(Here, Option<String>), Error> {
     let tau = std::f64::consts::TAU;
     let l0 = case.l0_rad;
-    let base = DeorbitShooting {
-        ocp,
-        l0,
-        y0: case.y0(),
-        targets,
-        active,
-        ode: flight_options(case.rtol),
-    };
+    let base = deorbit_shooting(case, ocp, targets, active);
     let at = |l_f: f64| RaiseAtLongitude {
         base: base.clone(),
         l_f,
@@ -199,6 +192,23 @@ pub(super) fn walk_revolutions(
                 ));
             }
         }
+    }
+}
+
+/// The deorbit shooting problem from `case`'s start, on which both walks vary `L_f`.
+fn deorbit_shooting<'a>(
+    case: &DeorbitCase,
+    ocp: &'a GeoOcp,
+    targets: Targets,
+    active: ActiveSet,
+) -> DeorbitShooting<'a> {
+    DeorbitShooting {
+        ocp,
+        l0: case.l0_rad,
+        y0: case.y0(),
+        targets,
+        active,
+        ode: flight_options(case.rtol),
     }
 }
 
@@ -317,14 +327,7 @@ pub(super) fn bridge_fold(
     let tau = std::f64::consts::TAU;
     let l0 = case.l0_rad;
     let r0 = case.y0()[0];
-    let base = DeorbitShooting {
-        ocp,
-        l0,
-        y0: case.y0(),
-        targets,
-        active,
-        ode: flight_options(case.rtol),
-    };
+    let base = deorbit_shooting(case, ocp, targets, active);
     let at = |l_f: f64| RaiseAtLongitude {
         base: base.clone(),
         l_f,
