@@ -124,40 +124,17 @@ pub fn fly_escape(
     days: Option<f64>,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<crate::fly::Flown, crate::error::Error> {
-    use crate::fly::build;
-    use crate::ode::{AnyStepper, Stepper};
     let days = days.unwrap_or(case.run.days);
     if !(days.is_finite() && days > 0.0 && days <= 36_525.0) {
         return Err(crate::error::CaseError::bounds("--days", days, "in (0, 36525]").into());
     }
     let mut leg = case.clone();
     leg.run.terminal.escape = true;
-    let mut setup = build::build(&leg, days)?;
+    let mut setup = crate::fly::build::build(&leg, days)?;
     setup.system.attitude =
         crate::force::attitude::Attitude::Law(std::sync::Arc::new(EscapeBlend {
             mu_km3_s2: case.constants.mu_km3_s2,
         }));
-    let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
-    let dop = case.run.integrator == crate::fly::case::Integrator::Dop853;
-    let mut stepper = AnyStepper::new(dop, setup.options.clone())?;
-    let result = crate::engine::run::run_until(
-        &mut stepper,
-        &mut setup.system,
-        &setup.r0_km,
-        &setup.v0_km_s,
-        &setup.settings,
-        progress,
-    )?;
-    let initial = build::elements_in_frame(case, &result.initial.r_km, &result.initial.v_km_s);
-    let last = build::elements_in_frame(case, &result.last.r_km, &result.last.v_km_s);
-    Ok(crate::fly::Flown {
-        term_names,
-        days_requested: days,
-        initial,
-        last,
-        roundoff_rtol_min: stepper.roundoff_limit().map(|l| l.rtol_min),
-        target_met_at_start: false,
-        law_counts: Vec::new(),
-        result,
-    })
+    // EscapeBlend keeps no counts: the report's law_counts stay empty.
+    crate::fly::fly_setup(case, &mut setup, days, progress)
 }

@@ -2,6 +2,9 @@
 //!
 //! * [`seasonal`]: the round trip of a `[mission]` case for a list of start epochs (003
 //!   §VI.A, Fig. 17: mission time against start date);
+//! * [`trips`]: the same on a grid of start epochs × sail areas × SEP variants (003
+//!   §VI.C, Fig. 20: round trip against sail area with and without SEP, averaged over
+//!   start dates); [`area_means`] averages its rows per variant and area;
 //! * [`escape`]: the Earth-escape check for a list of characteristic accelerations (003
 //!   Appendix A.2, Fig. A.6).
 //!
@@ -12,19 +15,158 @@
 use hifitime::Epoch;
 use serde::{Deserialize, Serialize};
 
-use super::case::DebrisMission;
+use super::case::{DebrisMission, SepSpec};
 use super::escape::fly_escape;
 use super::mission::{fly_mission, LegKind};
 use crate::astro::time::format_iso_utc;
 use crate::engine::run::TerminalReason;
 use crate::fly::case::SailModel;
 use crate::fly::FlyCase;
+use crate::steering::sep::SepDirection;
 use crate::sweep::{self, SweepError, SweepOptions};
+
+/// What SEP a trip of [`trips`] flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SepVariant {
+    /// The case's `[sep]` as written (none if it has none).
+    Case,
+    /// No SEP, whatever the case says.
+    Off,
+    /// The case's `[sep]` engine pointed along the blended primer (003's derivation).
+    Primer,
+    /// The case's `[sep]` engine pointed along the sail normal (003's printed choice).
+    SailNormal,
+}
+
+impl SepVariant {
+    /// The CLI name (`--sep`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SepVariant::Case => "case",
+            SepVariant::Off => "off",
+            SepVariant::Primer => "primer",
+            SepVariant::SailNormal => "sail_normal",
+        }
+    }
+
+    /// # Errors
+    /// [`crate::error::CaseError`] naming `--sep` for an unknown name.
+    pub fn parse(s: &str) -> Result<Self, crate::error::CaseError> {
+        match s {
+            "case" => Ok(SepVariant::Case),
+            "off" => Ok(SepVariant::Off),
+            "primer" => Ok(SepVariant::Primer),
+            "sail_normal" => Ok(SepVariant::SailNormal),
+            _ => Err(crate::error::CaseError::invalid(
+                "--sep",
+                format!("unknown {s:?} (case, off, primer or sail_normal)"),
+            )),
+        }
+    }
+
+    /// The SEP a trip flies, from the case's.
+    ///
+    /// # Errors
+    /// `--sep` when a direction is asked of a case without `[sep]`.
+    pub fn apply(
+        self,
+        case_sep: Option<SepSpec>,
+    ) -> Result<Option<SepSpec>, crate::error::CaseError> {
+        let with = |direction: SepDirection| {
+            let mut s = case_sep.ok_or_else(|| {
+                crate::error::CaseError::invalid(
+                    "--sep",
+                    format!(
+                        "{} needs a [sep] table in the case (thrust, I_sp, propellant)",
+                        self.name()
+                    ),
+                )
+            })?;
+            s.sep.direction = direction;
+            Ok(Some(s))
+        };
+        match self {
+            SepVariant::Case => Ok(case_sep),
+            SepVariant::Off => Ok(None),
+            SepVariant::Primer => with(SepDirection::Primer),
+            SepVariant::SailNormal => with(SepDirection::SailNormal),
+        }
+    }
+}
+
+/// The SEP a row flew: `none`, `primer` or `sail_normal`.
+fn sep_name(sep: Option<SepSpec>) -> &'static str {
+    match sep.map(|s| s.sep.direction) {
+        None => "none",
+        Some(SepDirection::Primer) => "primer",
+        Some(SepDirection::SailNormal) => "sail_normal",
+    }
+}
+
+/// One trip of [`trips`]: its start, sail area and SEP.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TripPoint {
+    pub epoch: Epoch,
+    pub sail_area_m2: f64,
+    pub sep: Option<SepSpec>,
+}
+
+/// The grid `areas × epochs × seps` (SEP variants fastest, so that an interrupted sweep
+/// holds matched pairs), each SEP variant applied to the mission's `[sep]`; an empty
+/// `areas` means the mission's own area, an empty `seps` the case's SEP.
+///
+/// # Errors
+/// `--sail-area-m2` for an area that is not positive and finite (at most 1e7 m²), `--sep`
+/// as [`SepVariant::apply`].
+pub fn trip_grid(
+    mission: &DebrisMission,
+    epochs: &[Epoch],
+    areas: &[f64],
+    seps: &[SepVariant],
+) -> Result<Vec<TripPoint>, crate::error::CaseError> {
+    for &a in areas {
+        if !(a.is_finite() && a > 0.0 && a <= 1e7) {
+            return Err(crate::error::CaseError::bounds(
+                "--sail-area-m2",
+                a,
+                "in (0, 1e7]",
+            ));
+        }
+    }
+    let areas = if areas.is_empty() {
+        vec![mission.sail_area_m2]
+    } else {
+        areas.to_vec()
+    };
+    let seps = if seps.is_empty() {
+        vec![SepVariant::Case]
+    } else {
+        seps.to_vec()
+    };
+    let seps = seps
+        .iter()
+        .map(|v| v.apply(mission.sep))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut points = Vec::new();
+    for &sail_area_m2 in &areas {
+        for &epoch in epochs {
+            points.extend(seps.iter().map(|&sep| TripPoint {
+                epoch,
+                sail_area_m2,
+                sep,
+            }));
+        }
+    }
+    Ok(points)
+}
 
 /// One start date of the seasonal sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeasonalRow {
     pub start_epoch_utc: String,
+    pub sail_area_m2: f64,
+    /// `none`, `primer` or `sail_normal`.
+    pub sep: String,
     /// Days since January 1st 00:00 UTC of the start's year.
     pub start_day_of_year_days: f64,
     pub outward_days: f64,
@@ -108,13 +250,44 @@ pub fn seasonal(
     days: Option<f64>,
     opts: &SweepOptions,
 ) -> Result<Vec<(usize, SeasonalRow)>, SweepError> {
-    sweep::run(epochs, opts, |_, &epoch| {
+    let points: Vec<TripPoint> = epochs
+        .iter()
+        .map(|&epoch| TripPoint {
+            epoch,
+            sail_area_m2: mission.sail_area_m2,
+            sep: mission.sep,
+        })
+        .collect();
+    trips(case, mission, &points, days, opts)
+}
+
+/// The round trip `mission` of `case` for each of `points` (its start, sail area and SEP
+/// replacing the case's).
+///
+/// # Errors
+/// As [`seasonal`].
+pub fn trips(
+    case: &FlyCase,
+    mission: &DebrisMission,
+    points: &[TripPoint],
+    days: Option<f64>,
+    opts: &SweepOptions,
+) -> Result<Vec<(usize, SeasonalRow)>, SweepError> {
+    sweep::run(points, opts, |_, p| {
+        let epoch = p.epoch;
         let mut c = case.clone();
         c.epoch = epoch;
+        let mission = &DebrisMission {
+            sail_area_m2: p.sail_area_m2,
+            sep: p.sep,
+            ..mission.clone()
+        };
         let start = format_iso_utc(epoch);
         let nan = f64::NAN;
         let mut row = SeasonalRow {
             start_epoch_utc: start,
+            sail_area_m2: p.sail_area_m2,
+            sep: sep_name(p.sep).into(),
             start_day_of_year_days: day_of_year(epoch),
             outward_days: nan,
             inward_days: nan,
@@ -173,6 +346,58 @@ pub fn seasonal(
         }
         row
     })
+}
+
+/// One SEP variant and sail area of a [`trips`] sweep, averaged over its start dates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AreaMean {
+    pub sep: String,
+    pub sail_area_m2: f64,
+    /// Start dates with a complete round trip, and all of them.
+    pub complete: usize,
+    pub points: usize,
+    /// Mean over the complete trips (NaN if none); `None`-free so it plots directly.
+    pub mean_round_trip_days: f64,
+    pub mean_outward_days: f64,
+    pub mean_inward_days: f64,
+}
+
+/// The rows averaged per SEP variant and sail area, in the rows' first-seen order. A mean
+/// over fewer than all its start dates says so in `complete < points`.
+pub fn area_means(rows: &[(usize, SeasonalRow)]) -> Vec<AreaMean> {
+    let mut keys: Vec<(String, f64)> = Vec::new();
+    for (_, r) in rows {
+        let k = (r.sep.clone(), r.sail_area_m2);
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys.into_iter()
+        .map(|(sep, area)| {
+            let of: Vec<&SeasonalRow> = rows
+                .iter()
+                .map(|(_, r)| r)
+                .filter(|r| r.sep == sep && r.sail_area_m2 == area)
+                .collect();
+            let done: Vec<&&SeasonalRow> = of.iter().filter(|r| r.complete).collect();
+            let mean = |f: &dyn Fn(&SeasonalRow) -> f64| {
+                if done.is_empty() {
+                    f64::NAN
+                } else {
+                    done.iter().map(|r| f(r)).sum::<f64>() / done.len() as f64
+                }
+            };
+            AreaMean {
+                sail_area_m2: area,
+                complete: done.len(),
+                points: of.len(),
+                mean_round_trip_days: mean(&|r| r.round_trip_days),
+                mean_outward_days: mean(&|r| r.outward_days),
+                mean_inward_days: mean(&|r| r.inward_days),
+                sep,
+            }
+        })
+        .collect()
 }
 
 /// The Earth-escape check (the case's model, [`super::escape::EscapeBlend`]) for each of

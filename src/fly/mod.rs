@@ -79,19 +79,34 @@ pub fn fly(
         return Err(CaseError::bounds("--days", days, "in (0, 36525]").into());
     }
     let mut setup = build::build(case, days)?;
-    let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
     if let Some(target) = case.control.target() {
         let now = match target.element {
             crate::steering::names::Element::Eccentricity => case.elements.e,
             _ => case.elements.a_km,
         };
         if target.met_by(now) {
+            let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
             return Ok(not_flown(case, &mut setup, term_names, days));
         }
     }
     if let (Some(e_max), Some(rp)) = (case.run.target_e_max, case.run.terminal.target_rp_km) {
         return targets::fly_to_both(case, days, rp, e_max, progress);
     }
+    fly_setup(case, &mut setup, days, progress)
+}
+
+/// Integrates a built `setup` of `case` (flown for `days`, its attitude possibly replaced
+/// by the caller's law) with the case's integrator, and reports it as a [`Flown`].
+///
+/// # Errors
+/// [`Error::Ode`] when the integrator fails.
+pub fn fly_setup(
+    case: &FlyCase,
+    setup: &mut build::FlySetup,
+    days: f64,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Flown, Error> {
+    let term_names = setup.system.terms.iter().map(|t| t.name()).collect();
     let dop = case.run.integrator == case::Integrator::Dop853;
     let mut stepper = AnyStepper::new(dop, setup.options.clone())?;
     let result = run_until(

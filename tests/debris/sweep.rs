@@ -90,7 +90,7 @@ fn regress_seasonal_sweep_rows_csv_and_exit_3_when_incomplete() {
     assert!(rows[0]["max_delta_a_km"].as_f64().unwrap() > 1.0);
     let text = std::fs::read_to_string(&csv).unwrap();
     let header = text.lines().next().unwrap();
-    assert!(header.starts_with("index,start_epoch_utc,start_day_of_year_days,outward_days,inward_days,round_trip_days,complete"), "{header}");
+    assert!(header.starts_with("index,start_epoch_utc,sail_area_m2,sep,start_day_of_year_days,outward_days,inward_days,round_trip_days,complete"), "{header}");
     assert_eq!(text.lines().count(), 3);
 }
 
@@ -124,7 +124,40 @@ fn regress_sweep003_bad_input_names_the_flag() {
     let trip = write_case("sweep_bad.toml", TRIP);
     let esc = write_case("sweep_bad_esc.toml", ESCAPE);
     let (t, e) = (trip.to_str().unwrap(), esc.to_str().unwrap());
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 8] = [
+        (
+            &[
+                "sweep003",
+                t,
+                "--epochs",
+                "2000-01-01T00:00:00Z",
+                "--sail-area-m2",
+                "0",
+            ],
+            "--sail-area-m2",
+        ),
+        (
+            &[
+                "sweep003",
+                t,
+                "--epochs",
+                "2000-01-01T00:00:00Z",
+                "--sep",
+                "primer",
+            ],
+            "--sep",
+        ),
+        (
+            &[
+                "sweep003",
+                t,
+                "--epochs",
+                "2000-01-01T00:00:00Z",
+                "--sep",
+                "both",
+            ],
+            "--sep",
+        ),
         (
             &[
                 "sweep003",
@@ -152,4 +185,111 @@ fn regress_sweep003_bad_input_names_the_flag() {
         assert!(err.contains(flag), "{args:?}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
+}
+
+const TRIP_SEP: &str = r#"
+[sep]
+thrust_mn = 0.5
+isp_s = 4000.0
+propellant_kg = 20.0
+"#;
+
+#[test]
+fn regress_area_sweep_grid_pairs_sep_variants_and_means_per_area() {
+    let p = write_case("sweep_area.toml", &format!("{TRIP}{TRIP_SEP}"));
+    let (code, out, err) = smartdust(&[
+        "sweep003",
+        p.to_str().unwrap(),
+        "--epochs",
+        "2000-06-21T00:00:00Z",
+        "--sail-area-m2",
+        "7500,15000",
+        "--sep",
+        "off,sail_normal",
+        "--days",
+        "0.5",
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    let v = json(&out);
+    let rows = v["rows"].as_array().unwrap();
+    let got: Vec<(f64, &str)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["sail_area_m2"].as_f64().unwrap(),
+                r["sep"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    // SEP variants fastest: an interrupted sweep holds matched pairs.
+    assert_eq!(
+        got,
+        [
+            (7500.0, "none"),
+            (7500.0, "sail_normal"),
+            (15000.0, "none"),
+            (15000.0, "sail_normal")
+        ]
+    );
+    // Twice the area, twice a_c: the half-day's largest Δa nearly doubles (the
+    // osculating a's own J2 and lunisolar swing does not scale: 15.1 → 27.4 km).
+    let da = |k: usize| rows[k]["max_delta_a_km"].as_f64().unwrap();
+    assert!(
+        da(2) / da(0) > 1.6 && da(2) / da(0) < 2.1,
+        "{} {}",
+        da(0),
+        da(2)
+    );
+    // SEP burns propellant, the sail alone none.
+    assert_eq!(rows[0]["propellant_used_kg"].as_f64().unwrap(), 0.0);
+    assert!(rows[1]["propellant_used_kg"].as_f64().unwrap() > 0.0);
+    let means = v["area_means"].as_array().unwrap();
+    assert_eq!(means.len(), 4);
+    assert_eq!(means[0]["complete"], 0);
+    assert_eq!(means[0]["points"], 1);
+}
+
+#[test]
+fn area_means_average_complete_trips_only() {
+    use smartdust::debris::sweep::{area_means, SeasonalRow};
+    let row = |sep: &str, area: f64, days: f64, complete: bool| SeasonalRow {
+        start_epoch_utc: String::new(),
+        sail_area_m2: area,
+        sep: sep.into(),
+        start_day_of_year_days: 0.0,
+        outward_days: 10.0,
+        inward_days: days - 10.0,
+        round_trip_days: if complete { days } else { f64::NAN },
+        complete,
+        terminal_reason: String::new(),
+        max_delta_a_km: 0.0,
+        max_delta_e: 0.0,
+        propellant_used_kg: 0.0,
+        eclipse_count: 0,
+        eclipse_hours: 0.0,
+        rhs_evals: 0,
+        wall_ms: 0.0,
+        error: String::new(),
+    };
+    let rows: Vec<(usize, SeasonalRow)> = [
+        row("none", 7500.0, 400.0, true),
+        row("primer", 7500.0, 300.0, true),
+        row("none", 7500.0, 500.0, true),
+        row("primer", 7500.0, 999.0, false),
+        row("none", 15000.0, 350.0, true),
+    ]
+    .into_iter()
+    .enumerate()
+    .collect();
+    let m = area_means(&rows);
+    assert_eq!(m.len(), 3);
+    assert_eq!((m[0].sep.as_str(), m[0].sail_area_m2), ("none", 7500.0));
+    assert_eq!(m[0].mean_round_trip_days, 450.0);
+    assert_eq!((m[0].complete, m[0].points), (2, 2));
+    assert_eq!(m[1].sep, "primer");
+    assert_eq!(m[1].mean_round_trip_days, 300.0);
+    assert_eq!((m[1].complete, m[1].points), (1, 2));
+    assert_eq!(m[2].mean_round_trip_days, 350.0);
 }

@@ -382,13 +382,32 @@ fn write_mission_png(
         )
         .place(LabelPlace::TopRight),
     );
+    // Head room above the curves for the release and arrival labels (the release label
+    // at the bottom sat on the target line and on the e curve), a margin below the
+    // target lines for their labels.
+    let span = |lo: f64, hi: f64| (lo - 0.08 * (hi - lo), hi + 0.15 * (hi - lo));
+    let (a_lo, a_hi) = rows
+        .iter()
+        .fold((ta - mission.tolerance_a_km, ta), |(l, h), r| {
+            (l.min(r.1), h.max(r.1))
+        });
+    let (e_lo, e_hi) = rows.iter().fold(
+        (0.0f64, mission.target_e + mission.tolerance_e),
+        |(l, h), r| (l.min(r.2), h.max(r.2)),
+    );
+    if a_hi > a_lo {
+        a.y_range = Some(span(a_lo, a_hi));
+    }
+    if e_hi > e_lo {
+        e.y_range = Some(span(e_lo, e_hi));
+    }
     for c in [&mut a, &mut e] {
         // One curve per panel, named by the axis: the legend would hide the release label.
         c.legend = smartdust::plot::LegendPos::None;
         if let Some(t) = release {
             c.ref_lines.push(
                 RefLine::vertical(t, format!("release, day {t:.1}"), palette::RED)
-                    .place(LabelPlace::BottomRight),
+                    .place(LabelPlace::TopRight),
             );
         }
         if m.complete {

@@ -1,12 +1,13 @@
 //! `smartdust sweep003`: seed 003's sweeps — the round trip against its start date
-//! (a `debris_removal` case, 003 Fig. 17) or the escape time against `a_c` (an
+//! (a `debris_removal` case, 003 Fig. 17), optionally also against the sail area and the
+//! SEP (003 Fig. 20: `--sail-area-m2`, `--sep`), or the escape time against `a_c` (an
 //! `earth_escape` case, 003 Fig. A.6) — on the parallel, resumable, shardable sweep
 //! machinery.
 
 use std::path::{Path, PathBuf};
 
 use smartdust::astro::time::parse_epoch_utc;
-use smartdust::debris::sweep::{self as dsweep, EscapeRow, SeasonalRow};
+use smartdust::debris::sweep::{self as dsweep, AreaMean, EscapeRow, SeasonalRow, SepVariant};
 use smartdust::debris::Mission;
 use smartdust::fly::FlyCase;
 use smartdust::plot::{palette, LabelPlace, LegendPos, LineChart, Marker, RefLine, Series};
@@ -30,6 +31,14 @@ pub struct Args {
     /// Explicit start dates instead, comma-separated ISO UTC.
     #[arg(long, value_delimiter = ',')]
     epochs: Vec<String>,
+    /// Sail areas (m², comma-separated) for a debris_removal case: each start date is flown
+    /// at each area (003 Fig. 20).
+    #[arg(long, value_delimiter = ',')]
+    sail_area_m2: Vec<String>,
+    /// SEP variants (comma-separated: case, off, primer, sail_normal) for a debris_removal
+    /// case; primer and sail_normal point the case's [sep] engine that way.
+    #[arg(long, value_delimiter = ',')]
+    sep: Vec<String>,
     /// Characteristic accelerations (mm/s², comma-separated) for an earth_escape case.
     #[arg(long, value_delimiter = ',')]
     a_c_mm_s2: Vec<String>,
@@ -69,6 +78,9 @@ struct Report<'a, R> {
     mean_days: Option<f64>,
     /// (max − min) / mean, percent.
     spread_percent: Option<f64>,
+    /// Seasonal: the mean round trip per SEP variant and sail area.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    area_means: Option<Vec<AreaMean>>,
 }
 
 fn stats(v: &[f64]) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
@@ -134,19 +146,36 @@ pub fn run(a: Args) -> Result<(), Failure> {
                 let step = parse_f64("--step-days", &need(&a.step_days, "--step-days")?)?;
                 dsweep::start_epochs(from, to, step)?
             };
+            let areas = a
+                .sail_area_m2
+                .iter()
+                .map(|s| parse_f64("--sail-area-m2", s.trim()))
+                .collect::<Result<Vec<_>, _>>()?;
+            let seps = a
+                .sep
+                .iter()
+                .map(|s| SepVariant::parse(s.trim()))
+                .collect::<Result<Vec<_>, _>>()?;
+            let points = dsweep::trip_grid(&m, &epochs, &areas, &seps)?;
             let desc = format!(
-                "sweep003 seasonal: {:?} days {:?} epochs {:?}\n{case_text}",
-                a.case, days, epochs
+                "sweep003 seasonal: {:?} days {:?} epochs {:?} areas {:?} sep {:?}\n{case_text}",
+                a.case, days, epochs, areas, a.sep
             );
-            let rows = dsweep::seasonal(&case, &m, &epochs, days, &opts(desc))
+            let rows = dsweep::trips(&case, &m, &points, days, &opts(desc))
                 .map_err(|e| Failure::new(e.exit_code(), e.to_string()))?;
-            finish_seasonal(&a, &case, &rows)
+            finish_seasonal(&a, &case, &rows, areas.len() > 1)
         }
         Some(Mission::EarthEscape) => {
-            if !a.epochs.is_empty() || a.from.is_some() || a.to.is_some() || a.step_days.is_some() {
+            if !a.epochs.is_empty()
+                || a.from.is_some()
+                || a.to.is_some()
+                || a.step_days.is_some()
+                || !a.sail_area_m2.is_empty()
+                || !a.sep.is_empty()
+            {
                 return Err(Failure::new(
                     2,
-                    "--epochs/--from/--to/--step-days: only with a debris_removal case",
+                    "--epochs/--from/--to/--step-days/--sail-area-m2/--sep: only with a debris_removal case",
                 ));
             }
             if a.a_c_mm_s2.is_empty() {
@@ -188,25 +217,56 @@ fn exit_for(failed: usize, incomplete: usize) -> Result<(), Failure> {
     Ok(())
 }
 
-fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> Result<(), Failure> {
-    let failed = rows.iter().filter(|(_, r)| !r.error.is_empty()).count();
+/// What [`finish`] needs to know of a sweep's row type.
+struct RowKind<R> {
+    kind: &'static str,
+    /// What the text report's first line says the sweep is.
+    what: &'static str,
+    header: &'static str,
+    line: fn(&R) -> String,
+    /// The row's time (NaN where the goal was not reached).
+    days: fn(&R) -> f64,
+    error: fn(&R) -> &str,
+    /// The flight reached its goal.
+    reached: fn(&R) -> bool,
+}
+
+/// The common end of both sweeps: counts, the figure, the JSON or text report and the
+/// exit code (4 when a point failed, 3 when one did not reach its goal).
+fn finish<R: serde::Serialize>(
+    a: &Args,
+    case: &FlyCase,
+    rows: &[(usize, R)],
+    k: &RowKind<R>,
+    draw: &dyn Fn(&Path) -> Result<(), Failure>,
+    area_means: Option<Vec<AreaMean>>,
+) -> Result<(), Failure> {
+    let failed = rows
+        .iter()
+        .filter(|(_, r)| !(k.error)(r).is_empty())
+        .count();
     let incomplete = rows
         .iter()
-        .filter(|(_, r)| r.error.is_empty() && !r.complete)
+        .filter(|(_, r)| (k.error)(r).is_empty() && !(k.reached)(r))
         .count();
-    let trips: Vec<f64> = rows.iter().map(|(_, r)| r.round_trip_days).collect();
-    let (min, max, mean, spread) = stats(&trips);
+    let t: Vec<f64> = rows.iter().map(|(_, r)| (k.days)(r)).collect();
+    let (min, max, mean, spread) = stats(&t);
+    let mut drawn = false;
     if let Some(png) = &a.png {
         if a.shard.is_some() {
             eprintln!("note: --png skipped for a shard (run the sweep unsharded to plot it)");
+        } else if t.iter().any(|x| x.is_finite()) {
+            parent_dir(png)?;
+            draw(png)?;
+            drawn = true;
         } else {
-            draw_seasonal(png, case, rows)?;
+            eprintln!("note: --png skipped: no point reached its goal, nothing to plot");
         }
     }
     if a.json {
         print_json(&Report {
             case: &case.name,
-            kind: "seasonal",
+            kind: k.kind,
             shard: a.shard.clone(),
             rows: rows.iter().map(|(_, r)| r).collect(),
             points: rows.len(),
@@ -216,90 +276,112 @@ fn finish_seasonal(a: &Args, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
             max_days: max,
             mean_days: mean,
             spread_percent: spread,
+            area_means,
         })?;
-    } else {
-        println!(
-            "smartdust sweep003 — {} (round trip against start date)",
-            case.name
-        );
-        println!("  start (UTC)               outward (d)  inward (d)  round trip (d)  max Δa (km)  max Δe     stop");
-        for (_, r) in rows {
+        return exit_for(failed, incomplete);
+    }
+    println!("smartdust sweep003 — {} ({})", case.name, k.what);
+    println!("{}", k.header);
+    for (_, r) in rows {
+        let err = (k.error)(r);
+        let tail = if err.is_empty() {
+            String::new()
+        } else {
+            format!(" ERROR {err}")
+        };
+        println!("{}{tail}", (k.line)(r));
+    }
+    if let (Some(min), Some(max), Some(mean), Some(s)) = (min, max, mean, spread) {
+        println!("  {}: min {min:.2} d, max {max:.2} d, mean {mean:.2} d, spread (max−min)/mean {s:.1} %", k.kind);
+    }
+    if let Some(means) = &area_means {
+        println!("  mean over start dates:   SEP          sail area (m²)  complete  outward (d)  inward (d)  round trip (d)");
+        for m in means {
             println!(
-                "  {:<25} {:>11.3} {:>11.3} {:>15.3} {:>12.1} {:>10.3e}  {}{}",
+                "                           {:<12} {:>14.1} {:>5}/{:<3} {:>11.3} {:>11.3} {:>15.3}",
+                m.sep,
+                m.sail_area_m2,
+                m.complete,
+                m.points,
+                m.mean_outward_days,
+                m.mean_inward_days,
+                m.mean_round_trip_days
+            );
+        }
+    }
+    print_files(a.csv.as_deref(), a.png.as_deref().filter(|_| drawn));
+    exit_for(failed, incomplete)
+}
+
+fn finish_seasonal(
+    a: &Args,
+    case: &FlyCase,
+    rows: &[(usize, SeasonalRow)],
+    by_area: bool,
+) -> Result<(), Failure> {
+    let variants = {
+        let mut v: Vec<&str> = rows.iter().map(|(_, r)| r.sep.as_str()).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len()
+    };
+    let means = (by_area || variants > 1).then(|| dsweep::area_means(rows));
+    let kind = RowKind {
+        kind: "seasonal",
+        what: if by_area {
+            "round trip against start date, sail area and SEP"
+        } else {
+            "round trip against start date"
+        },
+        header: "  start (UTC)               area (m²)  SEP          outward (d)  inward (d)  round trip (d)  max Δa (km)  max Δe     stop",
+        line: |r: &SeasonalRow| {
+            format!(
+                "  {:<25} {:>9.1}  {:<12} {:>11.3} {:>11.3} {:>15.3} {:>12.1} {:>10.3e}  {}",
                 r.start_epoch_utc,
+                r.sail_area_m2,
+                r.sep,
                 r.outward_days,
                 r.inward_days,
                 r.round_trip_days,
                 r.max_delta_a_km,
                 r.max_delta_e,
-                r.terminal_reason,
-                if r.error.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ERROR {}", r.error)
-                }
-            );
-        }
-        if let (Some(min), Some(max), Some(mean), Some(s)) = (min, max, mean, spread) {
-            println!("  round trip: min {min:.2} d, max {max:.2} d, mean {mean:.2} d, spread (max−min)/mean {s:.1} %");
-        }
-        print_files(a.csv.as_deref(), a.png.as_deref());
-    }
-    exit_for(failed, incomplete)
+                r.terminal_reason
+            )
+        },
+        days: |r| r.round_trip_days,
+        error: |r| &r.error,
+        reached: |r| r.complete,
+    };
+    let draw = |png: &Path| match &means {
+        Some(m) if by_area => draw_area(png, case, m),
+        _ => draw_seasonal(png, case, rows),
+    };
+    finish(a, case, rows, &kind, &draw, means.clone())
 }
 
 fn finish_escape(a: &Args, case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Result<(), Failure> {
-    let failed = rows.iter().filter(|(_, r)| !r.error.is_empty()).count();
-    let incomplete = rows
-        .iter()
-        .filter(|(_, r)| r.error.is_empty() && !r.escaped)
-        .count();
-    let t: Vec<f64> = rows.iter().map(|(_, r)| r.escape_days).collect();
-    let (min, max, mean, spread) = stats(&t);
-    if let Some(png) = &a.png {
-        if a.shard.is_some() {
-            eprintln!("note: --png skipped for a shard (run the sweep unsharded to plot it)");
-        } else {
-            draw_escape(png, case, rows)?;
-        }
-    }
-    if a.json {
-        print_json(&Report {
-            case: &case.name,
-            kind: "escape",
-            shard: a.shard.clone(),
-            rows: rows.iter().map(|(_, r)| r).collect(),
-            points: rows.len(),
-            failed,
-            incomplete,
-            min_days: min,
-            max_days: max,
-            mean_days: mean,
-            spread_percent: spread,
-        })?;
-    } else {
-        println!(
-            "smartdust sweep003 — {} (escape time against a_c)",
-            case.name
-        );
-        println!("  a_c (mm/s²)  escape (d)  stop        rhs evals");
-        for (_, r) in rows {
-            println!(
-                "  {:>11.4} {:>11.3}  {:<10} {:>10}{}",
-                r.a_c_mm_s2,
-                r.escape_days,
-                r.terminal_reason,
-                r.rhs_evals,
-                if r.error.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ERROR {}", r.error)
-                }
-            );
-        }
-        print_files(a.csv.as_deref(), a.png.as_deref());
-    }
-    exit_for(failed, incomplete)
+    let kind = RowKind {
+        kind: "escape",
+        what: "escape time against a_c",
+        header: "  a_c (mm/s²)  escape (d)  stop        rhs evals",
+        line: |r: &EscapeRow| {
+            format!(
+                "  {:>11.4} {:>11.3}  {:<10} {:>10}",
+                r.a_c_mm_s2, r.escape_days, r.terminal_reason, r.rhs_evals
+            )
+        },
+        days: |r| r.escape_days,
+        error: |r| &r.error,
+        reached: |r| r.escaped,
+    };
+    finish(
+        a,
+        case,
+        rows,
+        &kind,
+        &|png: &Path| draw_escape(png, rows),
+        None,
+    )
 }
 
 fn print_files(csv: Option<&Path>, png: Option<&Path>) {
@@ -319,7 +401,6 @@ fn parent_dir(path: &Path) -> Result<(), Failure> {
 }
 
 fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> Result<(), Failure> {
-    parent_dir(png)?;
     let pick = |f: &dyn Fn(&SeasonalRow) -> f64| -> Vec<(f64, f64)> {
         rows.iter()
             .map(|(_, r)| (r.start_day_of_year_days, f(r)))
@@ -334,18 +415,41 @@ fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
         "start date (days since Jan 1st, UTC)",
         "time (days)",
     );
-    c.series.push(
-        Series::line("round trip", pick(&|r| r.round_trip_days), palette::BLUE)
-            .line_markers(Marker::Circle),
-    );
-    c.series.push(
-        Series::line("outward leg", pick(&|r| r.outward_days), palette::ORANGE)
-            .line_markers(Marker::Square),
-    );
-    c.series.push(
-        Series::line("inward leg", pick(&|r| r.inward_days), palette::GREEN)
-            .line_markers(Marker::Triangle),
-    );
+    let seps = unique(rows.iter().map(|(_, r)| r.sep.as_str()));
+    if seps.len() > 1 {
+        // One round-trip line per SEP variant (the legs would crowd the panel).
+        let colors = [palette::BLUE, palette::ORANGE, palette::GREEN];
+        for (k, sep) in seps.iter().enumerate() {
+            let pts = pick(&|r| {
+                if r.sep == *sep {
+                    r.round_trip_days
+                } else {
+                    f64::NAN
+                }
+            });
+            c.series.push(
+                Series::line(
+                    format!("round trip, SEP {sep}"),
+                    pts,
+                    colors[k % colors.len()],
+                )
+                .line_markers(Marker::Circle),
+            );
+        }
+    } else {
+        c.series.push(
+            Series::line("round trip", pick(&|r| r.round_trip_days), palette::BLUE)
+                .line_markers(Marker::Circle),
+        );
+        c.series.push(
+            Series::line("outward leg", pick(&|r| r.outward_days), palette::ORANGE)
+                .line_markers(Marker::Square),
+        );
+        c.series.push(
+            Series::line("inward leg", pick(&|r| r.inward_days), palette::GREEN)
+                .line_markers(Marker::Triangle),
+        );
+    }
     // The year's equinoxes and solstices (2000-2030: within a day of these days of year).
     for (day, label) in [
         (79.5, "Mar equinox"),
@@ -378,8 +482,7 @@ fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
     Ok(())
 }
 
-fn draw_escape(png: &Path, _case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Result<(), Failure> {
-    parent_dir(png)?;
+fn draw_escape(png: &Path, rows: &[(usize, EscapeRow)]) -> Result<(), Failure> {
     let pts: Vec<(f64, f64)> = rows
         .iter()
         .map(|(_, r)| (r.a_c_mm_s2, r.escape_days))
@@ -395,6 +498,60 @@ fn draw_escape(png: &Path, _case: &FlyCase, rows: &[(usize, EscapeRow)]) -> Resu
     c.legend = LegendPos::UpperRight;
     c.render_png(png, 1200, 700)?;
     Ok(())
+}
+
+/// 003 Fig. 20's view: the round trip against the sail area, averaged over the start
+/// dates, one line per SEP variant.
+fn draw_area(png: &Path, case: &FlyCase, means: &[AreaMean]) -> Result<(), Failure> {
+    let mut c = LineChart::new(
+        format!(
+            "Round trip against sail area, mean over start dates (003 Fig. 20 set-up), {}",
+            short(&case.name)
+        ),
+        "sail area (m²)",
+        "round trip, mean over start dates (days)",
+    );
+    let styles = [
+        (palette::BLUE, Marker::Circle),
+        (palette::ORANGE, Marker::Square),
+        (palette::GREEN, Marker::Triangle),
+    ];
+    let seps = unique(means.iter().map(|m| m.sep.as_str()));
+    let mut hi = 0.0f64;
+    for (k, sep) in seps.iter().enumerate() {
+        let pts: Vec<(f64, f64)> = means
+            .iter()
+            .filter(|m| m.sep == *sep && m.mean_round_trip_days.is_finite())
+            .map(|m| (m.sail_area_m2, m.mean_round_trip_days))
+            .collect();
+        hi = pts.iter().map(|p| p.1).fold(hi, f64::max);
+        let label = match *sep {
+            "none" => "sail only".to_string(),
+            "primer" => "sail + SEP along the primer".to_string(),
+            "sail_normal" => "sail + SEP along the sail normal".to_string(),
+            other => other.to_string(),
+        };
+        let (color, marker) = styles[k % styles.len()];
+        c.series
+            .push(Series::line(label, pts, color).line_markers(marker));
+    }
+    c.legend = LegendPos::UpperRight;
+    if hi > 0.0 {
+        c.y_range = Some((0.0, hi * 1.3));
+    }
+    c.render_png(png, 1200, 700)?;
+    Ok(())
+}
+
+/// The distinct items, in first-seen order.
+fn unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut v: Vec<&str> = Vec::new();
+    for s in items {
+        if !v.contains(&s) {
+            v.push(s);
+        }
+    }
+    v
 }
 
 /// A case name cut to fit a panel title.
