@@ -5,7 +5,7 @@ use serde::Serialize;
 use super::{arcs_deg, TerminalResidual};
 use crate::case::{Case, ThrustKind};
 use crate::shoot::steered::SteeredSolution;
-use crate::shoot::{PmpCheck, Solution, SolveOptions, SolveStats};
+use crate::shoot::{JacobianKind, PmpCheck, Solution, SolveOptions, SolveStats};
 
 /// Work counts of a shooting solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -51,6 +51,8 @@ pub struct SolveReport {
     pub status: String,
     pub command: &'static str,
     pub method: String,
+    /// How the shooting Jacobian of the answering formulation was obtained.
+    pub jacobian: JacobianKind,
     pub case: String,
     pub thrust_model: &'static str,
     /// The case's problem (for a sail, its own, not the equivalent smart dust's).
@@ -133,6 +135,7 @@ impl SolveReport {
             status: sol.status.label(),
             command: "solve",
             method: sol.method.clone(),
+            jacobian: sol.jacobian,
             case: case.name.clone(),
             thrust_model: case.model.name(),
             problem: case.problem.name(),
@@ -188,6 +191,11 @@ pub const STEERED_ALPHA_SAMPLES: usize = 73;
 pub struct SteeredSolveReport {
     pub status: String,
     pub command: &'static str,
+    /// Formulation, start and Jacobian, for people.
+    pub method: String,
+    /// How the shooting Jacobian was obtained (`variational`: exact, with
+    /// `dα/dy = −H_αα⁻¹ H_αy`; `forward` / `central`: finite differences).
+    pub jacobian: JacobianKind,
     pub case: String,
     pub thrust_model: &'static str,
     pub problem: &'static str,
@@ -216,6 +224,8 @@ impl SteeredSolveReport {
         Self {
             status: s.status.label(),
             command: "solve",
+            method: s.method.clone(),
+            jacobian: s.jacobian,
             case: case.name.clone(),
             thrust_model: case.model.name(),
             problem: case.problem.name(),

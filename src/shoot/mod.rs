@@ -327,6 +327,8 @@ pub struct Solution {
     pub a_star: f64,
     /// How the solution was obtained (formulation, start, fallbacks used), for people.
     pub method: String,
+    /// How the shooting Jacobian of the formulation that answered was obtained.
+    pub jacobian: JacobianKind,
     /// The fallback of [`solve_with`] that answered, if the first attempt did not.
     pub fallback: Option<Fallback>,
     pub stats: SolveStats,

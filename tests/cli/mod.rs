@@ -138,6 +138,12 @@ fn paper_solve_spsd1_json() {
     for key in ["rhs_evals", "iterations", "wall_ms"] {
         assert!(!v["stats"][key].is_null(), "missing stats.{key}");
     }
+    // Which Jacobian answered: the costate shooting's exact (variational) one.
+    assert_eq!(v["jacobian"], "variational", "{}", v["jacobian"]);
+    assert!(v["method"]
+        .as_str()
+        .unwrap()
+        .starts_with("costate shooting"));
     assert_eq!(v["status"], "converged");
     assert!(v["residual_norm"].as_f64().unwrap() <= 1e-10);
     // The maximum-principle probes ran on the answer and found no wrong-sign indicator.

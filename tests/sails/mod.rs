@@ -2,8 +2,9 @@
 
 use smartdust::case::{Case, ThrustKind};
 use smartdust::propagate::Scaled;
+use smartdust::report::solve::SteeredSolveReport;
 use smartdust::shoot::steered::solve_min_ac;
-use smartdust::shoot::{solve, SolveOptions, Status};
+use smartdust::shoot::{solve, JacobianKind, SolveOptions, Status};
 use smartdust::thrust::{PanelSail, ThrustModel};
 
 fn case(name: &str) -> Case {
@@ -84,6 +85,22 @@ fn regress_steered_sail_needs_less_than_sun_pointing() {
         );
     }
     assert_eq!(s.jacobian_rank, 5);
+    // `solve --json` says which Jacobian was used and how the answer was obtained, as the
+    // SPSD problems' JSON does: the default forward differences, then the exact one.
+    let opts = SolveOptions::from_settings(&c.solver);
+    let v = serde_json::to_value(SteeredSolveReport::new(&c, &opts, &s)).unwrap();
+    assert_eq!(v["jacobian"], "forward", "{v}");
+    let method = v["method"].as_str().unwrap();
+    assert!(method.contains("forward-difference Jacobian"), "{method}");
+    let exact_opts = SolveOptions {
+        steered_jacobian: JacobianKind::Variational,
+        ..opts
+    };
+    let exact = solve_min_ac(&Scaled::from_case(&c), &exact_opts, 37).unwrap();
+    let v = serde_json::to_value(SteeredSolveReport::new(&c, &exact_opts, &exact)).unwrap();
+    assert_eq!(v["jacobian"], "variational", "{v}");
+    assert!(v["method"].as_str().unwrap().contains("exact"), "{v}");
+    assert!((exact.a_c_mm_s2 - s.a_c_mm_s2).abs() < 1e-9);
 }
 
 #[test]

@@ -172,6 +172,7 @@ fn print_steered_table(case: &Case, opts: &SolveOptions, s: &SteeredSolution) {
         opts.ode.atol,
         opts.tol_residual
     );
+    println!("  method       : {}", s.method);
     println!(
         "  a_c          : {:.9} mm/s² (Sun-pointing sail: {:.9} mm/s², ratio {:.6})",
         s.a_c_mm_s2,

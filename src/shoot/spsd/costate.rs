@@ -644,6 +644,7 @@ fn costate_attempt(
         admissible_mm_s2: Some(interval),
         a_star: a_star_v,
         fallback: None,
+        jacobian: opts.jacobian,
         method: format!(
             "costate shooting from the {} start{cold_note}",
             if opts.warm_start.is_some() {

@@ -770,6 +770,7 @@ fn near_end(
         admissible_mm_s2: failed.admissible_mm_s2,
         a_star: failed.a_star,
         fallback: Some(super::Fallback::SwitchTime),
+        jacobian: opts.switch_time_jacobian,
         method: format!(
             "switch-time shooting with the S_W = 1 conditions ({} Jacobian), continued in {steps} solves ({births} arc births) from {d_anchor} to {d_target:.3e} of the interval from {} (the costate shooting failed: {})",
             match opts.switch_time_jacobian {
