@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
+import sys
+import time
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import pytest
 
@@ -25,6 +28,40 @@ def run_cli(*args: str, cwd: Optional[Path] = None) -> Tuple[int, Dict[str, Any]
     )
     out = json.loads(p.stdout) if p.stdout.strip().startswith("{") else {}
     return p.returncode, out, p.stderr
+
+
+def interrupted_run(
+    call: str, args: List[str], wait: Callable[[subprocess.Popen], None], timeout: float
+) -> Tuple[int, str, str, float]:
+    """Runs ``call`` (Python source using ``case``, the case loaded from ``args[0]``, and
+    ``sys.argv``) in a child interpreter, waits for it to print ``started``, calls
+    ``wait(child)``, sends SIGINT and collects it. The child exits 130 and prints
+    ``interrupted`` when the call raises ``KeyboardInterrupt``, 0 and ``finished`` when it
+    returns. Returns (exit code, stdout after ``started``, stderr, seconds from the signal
+    to the child's exit)."""
+    script = (
+        "import sys, time, smartdust\n"
+        "case = smartdust.load_case(sys.argv[1])\n"
+        "print('started', flush=True)\n"
+        "t = time.perf_counter()\n"
+        "try:\n"
+        f"    {call}\n"
+        "except KeyboardInterrupt:\n"
+        "    print(f'interrupted after {time.perf_counter() - t:.3f} s', flush=True)\n"
+        "    sys.exit(130)\n"
+        "print('finished', flush=True)\n"
+    )
+    p = subprocess.Popen(
+        [sys.executable, "-c", script, *args],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "started"
+    wait(p)
+    t = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=timeout)
+    return p.returncode, out, err, time.perf_counter() - t
 
 
 def cli_error_line(stderr: str) -> str:

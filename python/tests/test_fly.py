@@ -6,16 +6,21 @@ import csv
 import math
 import os
 import re
-import signal
-import subprocess
-import sys
 import time
 
 import numpy as np
 import pytest
 
 import smartdust
-from conftest import CASES, assert_same_report, case_kind, cli_error_line, run_cli, shipped_cases
+from conftest import (
+    CASES,
+    assert_same_report,
+    case_kind,
+    cli_error_line,
+    interrupted_run,
+    run_cli,
+    shipped_cases,
+)
 
 #: Short flights keep the suite fast (a full shipped case flies 10 to 365 days).
 DAYS = "2"
@@ -241,35 +246,13 @@ def test_regress_fly_bad_case_value_names_the_field(tmp_path):
     assert_same_report(smartdust.fly(d, days=1.0).to_dict(), cli)
 
 
-CTRL_C_SCRIPT = r"""
-import sys, time
-import smartdust
-case = smartdust.load_case(sys.argv[1])
-print("started", flush=True)
-t = time.perf_counter()
-try:
-    smartdust.fly(case, days=200.0)
-except KeyboardInterrupt:
-    print(f"interrupted after {time.perf_counter() - t:.3f} s", flush=True)
-    sys.exit(130)
-print("finished", flush=True)
-"""
-
-
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery")
 def test_regress_ctrl_c_stops_a_flight():
     # 200 days of ACS3 in LEO take ~35 s; Ctrl-C after 1 s stops it at the next step.
-    p = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_SCRIPT, str(ACS3)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    code, out, err, latency = interrupted_run(
+        "smartdust.fly(case, days=200.0)", [str(ACS3)], lambda _: time.sleep(1.0), 60
     )
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(1.0)
-    t = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    latency = time.perf_counter() - t
-    assert p.returncode == 130, (out, err)
+    assert code == 130, (out, err)
     assert "interrupted" in out
     # One engine step (≪ 1 ms) plus the 50 ms signal poll; generous for a loaded machine.
     assert latency < 2.0, latency

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import os
 import re
-import signal
-import subprocess
-import sys
 import time
 from typing import Any
 
@@ -14,7 +11,7 @@ import numpy as np
 import pytest
 
 import smartdust
-from conftest import CASES, assert_same_report, cli_error_line, run_cli
+from conftest import CASES, assert_same_report, cli_error_line, interrupted_run, run_cli
 
 REAL_SKY = CASES / "spsd1_real_sky.toml"
 #: Wall times of the run and of each revolution's re-solve and flight.
@@ -138,36 +135,15 @@ def test_regress_mission_bad_case_value_is_the_cli_error(tmp_path):
     assert str(e.value) == cli["error"] and e.value.field == "thrust.n"
 
 
-CTRL_C_SCRIPT = r"""
-import sys, time, smartdust
-case = smartdust.load_case(sys.argv[1])
-print("started", flush=True)
-t = time.perf_counter()
-try:
-    smartdust.mission(case, days=365.0)
-except KeyboardInterrupt:
-    print(f"interrupted after {time.perf_counter() - t:.3f} s", flush=True)
-    sys.exit(130)
-print("finished", flush=True)
-"""
-
-
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery")
 def test_regress_ctrl_c_stops_a_mission_after_the_revolution_in_flight():
     # A year is ~90 revolutions of 0.1 to 0.5 s each (re-solve and flight, measured at a
     # load average of 11 on 2 cores): ~25 s. Ctrl-C after 2 s stops it once the
     # revolution in flight has been flown, well before the year is done.
-    p = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_SCRIPT, str(REAL_SKY)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    code, out, err, latency = interrupted_run(
+        "smartdust.mission(case, days=365.0)", [str(REAL_SKY)], lambda _: time.sleep(2.0), 120
     )
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(2.0)
-    t = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=120)
-    latency = time.perf_counter() - t
-    assert p.returncode == 130, (out, err)
+    assert code == 130, (out, err)
     assert "interrupted" in out
     # One revolution plus the 50 ms poll; generous for a loaded machine.
     assert latency < 5.0, latency

@@ -4,8 +4,6 @@ shards, resumable CSVs, the GIL released and Ctrl-C honoured during a sweep."""
 from __future__ import annotations
 
 import os
-import signal
-import subprocess
 import sys
 import threading
 import time
@@ -14,7 +12,7 @@ import numpy as np
 import pytest
 
 import smartdust
-from conftest import CASES, ROOT, assert_same_report, cli_error_line, run_cli
+from conftest import CASES, ROOT, assert_same_report, cli_error_line, interrupted_run, run_cli
 
 SPSD1 = CASES / "spsd1.toml"
 
@@ -154,42 +152,29 @@ def test_regress_gil_is_released_during_a_sweep(case):
     assert out["r"].on_time_map["converged"].all()
 
 
-CTRL_C_SCRIPT = r"""
-import sys, time, smartdust
-case = smartdust.load_case(sys.argv[1])
-print("started", flush=True)
-t = time.perf_counter()
-try:
-    smartdust.region(case, on_time_map=True, map_points=21, map_csv=sys.argv[2], threads=1)
-except KeyboardInterrupt:
-    print(f"interrupted after {time.perf_counter() - t:.3f} s", flush=True)
-    sys.exit(130)
-print("finished", flush=True)
-"""
-
-
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery")
 def test_regress_ctrl_c_stops_a_sweep_and_the_journal_resumes(case, tmp_path):
     map_csv = tmp_path / "map.csv"
-    p = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_SCRIPT, str(SPSD1), str(map_csv)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    assert p.stdout.readline().strip() == "started"
-    # Interrupt once the map is under way: its first cell is in the journal. (A fixed
-    # 1.5 s sleep raced with the sweep on an idle machine, where one thread now maps all
-    # 441 cells in about that time.)
     journal = tmp_path / "map.csv.journal"
-    deadline = time.perf_counter() + 30
-    while time.perf_counter() < deadline and p.poll() is None:
-        if journal.exists() and len(journal.read_text().splitlines()) >= 2:
-            break
-        time.sleep(0.002)
-    t = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    latency = time.perf_counter() - t
-    assert p.returncode == 130, (out, err)
+
+    def until_first_cell(p):
+        # Interrupt once the map is under way: its first cell is in the journal. (A fixed
+        # 1.5 s sleep raced with the sweep on an idle machine, where one thread now maps
+        # all 441 cells in about that time.)
+        deadline = time.perf_counter() + 30
+        while time.perf_counter() < deadline and p.poll() is None:
+            if journal.exists() and len(journal.read_text().splitlines()) >= 2:
+                break
+            time.sleep(0.002)
+
+    code, out, err, latency = interrupted_run(
+        "smartdust.region(case, on_time_map=True, map_points=21, map_csv=sys.argv[2],"
+        " threads=1)",
+        [str(SPSD1), str(map_csv)],
+        until_first_cell,
+        60,
+    )
+    assert code == 130, (out, err)
     assert "interrupted" in out
     assert latency < 2.0, latency  # within one point (≈ 10–50 ms) plus the 50 ms poll
     assert not map_csv.exists() and journal.exists()
