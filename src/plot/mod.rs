@@ -17,6 +17,9 @@
 //! - [`Figure`]: panels on a grid with optional row weights, rendered by
 //!   [`Figure::render_png`].
 //!
+//! [`transfer::transfer_figures`] draws seed 001's Figs 6–8 from a minimum-time
+//! transfer's control history.
+//!
 //! [`analytic_figures`] draws Figs 10–13 of seed 002 from an
 //! [`AnalyticReport`](crate::analytic::AnalyticReport); [`region_figures`] (Figs 5–6
 //! and the on-time map over S) and [`trajectory_figures`] (Figs 7–9) draw from plain
@@ -69,6 +72,7 @@ pub mod parametric;
 mod region;
 mod render;
 mod trajectory;
+pub mod transfer;
 
 pub use analytic::{analytic_figure, analytic_figures, AnalyticFigure};
 pub use chart::*;

@@ -4,6 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
+mod transfer;
+
 use smartdust::plot::{
     region_figures, trajectory_figures, OnTimeCell, RegionCurves, TrajectoryPlot, TrajectorySample,
     ELEMENTS_SIZE_PX, FIGURE_SIZE_PX, REGION_FILES, TRAJECTORY_FILES,

@@ -14,6 +14,7 @@ mod mintime;
 mod mission;
 mod parametric;
 mod plot;
+mod plot_transfer;
 mod propagate;
 mod region;
 mod solve;

@@ -1,4 +1,5 @@
-//! `smartdust plot`: solve the case and draw Figs 7-9 (or the steered sail's α(ν)).
+//! `smartdust plot`: solve the case and draw Figs 7-9 (or the steered sail's α(ν)); for a
+//! minimum-time GEO case, draw seed 001's Figs 6–8 from its control history (`--history`).
 
 use std::path::PathBuf;
 
@@ -20,6 +21,10 @@ pub struct Args {
     case: PathBuf,
     #[arg(long)]
     out: PathBuf,
+    /// A minimum-time GEO case: the control history `smartdust solve CASE --csv FILE`
+    /// wrote, drawn as seed 001's Figs 6–8 (no solve).
+    #[arg(long)]
+    history: Option<PathBuf>,
     /// Samples over one revolution (2 to 100001).
     #[arg(long, default_value_t = 1441)]
     samples: usize,
@@ -29,8 +34,34 @@ pub fn run(a: Args) -> Result<(), Failure> {
     let Args {
         case: path,
         out,
+        history,
         samples,
     } = a;
+    match (crate::mintime::is_min_time(&path), history) {
+        (true, Some(h)) => return crate::plot_transfer::run(&path, &h, &out),
+        (true, None) => {
+            return Err(CaseError::Invalid {
+                field: "--history".into(),
+                what: format!(
+                    "{} is a minimum-time case: give the control history its solve wrote \
+                     (`smartdust solve {0} --csv FILE`, then `--history FILE`)",
+                    path.display()
+                ),
+            }
+            .into())
+        }
+        (false, Some(_)) => {
+            return Err(CaseError::Invalid {
+                field: "--history".into(),
+                what: format!(
+                    "only for a minimum-time case ([problem] kind = \"min_time_…\"); {} is not one",
+                    path.display()
+                ),
+            }
+            .into())
+        }
+        (false, None) => {}
+    }
     let case = Case::from_path(&path)?;
     if !(2..=MAX_SAMPLES).contains(&samples) {
         return Err(CaseError::bounds(
