@@ -12,7 +12,9 @@ use crate::ode::{OdeSystem, Stats, Stepper, Stop};
 
 /// 000 §2.2.2.1: the density held constant over each of `segments_per_orbit` segments
 /// of the osculating period, the mean of `nodes_per_segment` evaluations along the
-/// osculating orbit over the segment.
+/// osculating orbit over the segment; the local density instead once the osculating
+/// perigee is below the re-entry altitude or the orbit is not elliptic
+/// ([`segment_density`] states the rule).
 #[derive(Debug, Clone)]
 pub struct Averaging {
     pub drag: Drag,
@@ -142,6 +144,45 @@ fn averaged_density(av: &Averaging, mu: f64, t_s: f64, r: &V3, v: &V3, dt_s: f64
     sum / nodes as f64
 }
 
+/// The density held over the averaging segment that starts at `t_s` in `(r, v)`, and the
+/// segment's length (s): `(Some(mean), period / segments_per_orbit)` by 000 §2.2.2.1, or
+/// `None` for the local density at every right-hand side.
+///
+/// **Rule (ours; 000 states none):** the mean along the osculating Kepler orbit is used
+/// only while that orbit is an ellipse (`0 ≤ e < 1`, `a > 0`, finite) whose perigee
+/// altitude `a(1 − e) − R⊕` is at or above `floor_altitude_km` (the run's re-entry
+/// altitude; the surface when the run has none). Otherwise the orbit has collapsed: the
+/// osculating arc ahead dives below the re-entry altitude (or is no orbit at all), its
+/// density samples are those of the lower atmosphere, and holding their mean stops the
+/// sail in seconds and leaves the integrator crawling (000 §5 sweep at a_c = 0.1 mm/s²,
+/// 350 km, LTAN 06:00, solar minimum: 6.4e-4 kg/m³ held at 107.7 km). There the segment
+/// falls back to the local density, so the descent is flown with the atmosphere the
+/// spacecraft is in until the re-entry event stops it, within one revolution. The test is
+/// repeated at every segment start (one `period / segments_per_orbit` later); a
+/// non-elliptic state keeps the local density for the rest of the run.
+pub fn segment_density(
+    av: &Averaging,
+    mu: f64,
+    r_earth_km: f64,
+    floor_altitude_km: f64,
+    t_s: f64,
+    r: &V3,
+    v: &V3,
+) -> (Option<f64>, f64) {
+    let k = kepler::from_cartesian(r, v, mu);
+    let elliptic =
+        k.a_km.is_finite() && k.a_km > 0.0 && k.e.is_finite() && (0.0..1.0).contains(&k.e);
+    if !elliptic {
+        return (None, f64::INFINITY);
+    }
+    let period = std::f64::consts::TAU / kepler::mean_motion(k.a_km, mu);
+    let dt = period / av.segments_per_orbit.max(1) as f64;
+    if k.a_km * (1.0 - k.e) - r_earth_km < floor_altitude_km {
+        return (None, dt);
+    }
+    (Some(averaged_density(av, mu, t_s, r, v, dt)), dt)
+}
+
 /// The first sample of the last step `[a, b]`, taken every `max_check` on the dense
 /// output, at which a shadow function is on the other side from its latched flag: returns
 /// the sample before it and that sample. The driver then re-flies the step from `a` with
@@ -230,17 +271,17 @@ pub fn run_until<S: Stepper>(
     let start_segment = |sys: &mut EngineSystem, t: f64, y: &[f64]| -> f64 {
         if let Some(av) = &settings.averaging {
             let s = sys.snapshot(t, y);
-            let k = kepler::from_cartesian(&s.r_km, &s.v_km_s, sys.mu_km3_s2);
-            let period = std::f64::consts::TAU / kepler::mean_motion(k.a_km, sys.mu_km3_s2);
-            let dt = period / av.segments_per_orbit.max(1) as f64;
-            sys.density_override_kg_m3 = Some(averaged_density(
+            let floor = sys.terminal.reentry_altitude_km.unwrap_or(0.0);
+            let (rho, dt) = segment_density(
                 av,
                 sys.mu_km3_s2,
+                sys.r_earth_km,
+                floor,
                 s.t_s,
                 &s.r_km,
                 &s.v_km_s,
-                dt,
-            ));
+            );
+            sys.density_override_kg_m3 = rho;
             t + dt
         } else {
             f64::INFINITY

@@ -111,3 +111,83 @@ fn regress_acs3_with_each_atmosphere_one_day() {
         }
     }
 }
+
+/// The orbit-averaged density's collapse rule (`engine::run::segment_density`): 000's mean
+/// along the osculating orbit while the perigee is above the re-entry altitude, the local
+/// density (`None`) once it is below or the orbit is not elliptic. The collapsed state is
+/// the end of a re-entry (120 km altitude, flight-path angle −3°): its osculating arc
+/// ahead dives far below 100 km, so the mean of 000's rule would be orders of magnitude
+/// above the density where the sail is.
+#[test]
+fn analytic_averaging_falls_back_to_local_density_once_the_orbit_has_collapsed() {
+    use smartdust::engine::run::{segment_density, Averaging};
+    use smartdust::force::drag::{
+        exponential_density_kg_m3, Atmosphere, Drag, EarthRotation, PlateAero,
+    };
+    use smartdust::model::kepler::{self, Keplerian};
+    const MU: f64 = 398600.4415;
+    const RE: f64 = 6378.1363;
+    let av = Averaging {
+        drag: Drag::new(
+            PlateAero {
+                sigma_n: 0.8,
+                sigma_t: 0.8,
+                v_r: 0.05,
+            },
+            11.0,
+            Atmosphere::Exponential,
+            EarthRotation {
+                r_eq_km: RE,
+                theta0_rad: 0.0,
+                omega_earth_rad_s: 7.292115e-5,
+            },
+            true,
+        ),
+        segments_per_orbit: 25,
+        nodes_per_segment: 4,
+    };
+    // Equatorial, so the geodetic altitude is the radius less R⊕ (WGS84's flattening does
+    // not enter).
+    let circ = Keplerian {
+        a_km: RE + 400.0,
+        e: 0.0,
+        i_rad: 0.0,
+        raan_rad: 0.0,
+        argp_rad: 0.0,
+        nu_rad: 0.0,
+    };
+    let (r, v) = kepler::to_cartesian(&circ, MU);
+    let (rho, dt) = segment_density(&av, MU, RE, 100.0, 0.0, &r, &v);
+    let period = std::f64::consts::TAU * ((RE + 400.0).powi(3) / MU).sqrt();
+    assert!((dt - period / 25.0).abs() < 1e-9 * period, "{dt}");
+    let local = exponential_density_kg_m3(400.0);
+    let rho = rho.expect("a 400 km circle is averaged");
+    assert!((rho / local - 1.0).abs() < 1e-6, "{rho} vs {local}");
+
+    // 120 km, 7.8 km/s, 3° below the horizon: perigee far below 100 km.
+    let rc = [RE + 120.0, 0.0, 0.0];
+    let gamma = -3f64.to_radians();
+    let vc = [7.8 * gamma.sin(), 7.8 * gamma.cos(), 0.0];
+    let k = kepler::from_cartesian(&rc, &vc, MU);
+    let perigee_alt = k.a_km * (1.0 - k.e) - RE;
+    assert!(k.e < 1.0 && perigee_alt < 0.0, "{k:?}");
+    let (rho_c, dt_c) = segment_density(&av, MU, RE, 100.0, 0.0, &rc, &vc);
+    assert_eq!(rho_c, None, "collapsed orbit must use the local density");
+    assert!(
+        dt_c.is_finite() && dt_c > 0.0,
+        "the rule is tested again a segment later"
+    );
+    // The same state with the re-entry altitude below its perigee is averaged, and that
+    // mean is what the rule avoids: far denser than the air at 120 km.
+    let (rho_old, _) = segment_density(&av, MU, RE, perigee_alt - 1.0, 0.0, &rc, &vc);
+    let rho_old = rho_old.expect("perigee above the floor is averaged");
+    assert!(
+        rho_old > 100.0 * exponential_density_kg_m3(120.0),
+        "{rho_old}"
+    );
+
+    // Not an ellipse: escape speed at 400 km; local density for the rest of the run.
+    let ve = (2.0 * MU / (RE + 400.0)).sqrt() * 1.01;
+    let (rho_h, dt_h) = segment_density(&av, MU, RE, 100.0, 0.0, &r, &[0.0, ve, 0.0]);
+    assert_eq!((rho_h, dt_h), (None, f64::INFINITY));
+}

@@ -167,3 +167,38 @@ fn regress_small_sweep_through_the_cli() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A point of 000 §5's inclination sweep that failed before the averaging's collapse rule
+/// (a_c = 0.1 mm/s², 350 km, LTAN 06:00, solar minimum): in the last minutes of the
+/// re-entry the mean density along the osculating arc (which dives below 50 km) was held
+/// at ≈ 108 km, the sail stopped and the run ended with "non-finite derivative" (exit 4).
+/// With the local density once the osculating perigee is below 100 km it re-enters in a
+/// quarter of a day on ≈ 11 000 right-hand sides.
+#[test]
+fn regress_inclination_point_reenters_once_the_averaging_stops_at_collapse() {
+    let (code, out, err) = smartdust(&[
+        "parametric",
+        "cases/acs3_incl_nrlmsise00.toml",
+        "--h-km",
+        "350",
+        "--a-c-mm-s2",
+        "0.1",
+        "--ltan-h",
+        "6",
+        "--activity",
+        "min",
+        "--threads",
+        "1",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let row = &v["rows"][0];
+    assert_eq!(row["status"], "ok", "{row}");
+    assert_eq!(row["terminal_reason"], "reentry", "{row}");
+    let days = row["days_flown"].as_f64().unwrap();
+    assert!(days > 0.1 && days < 0.5, "{days}");
+    let rhs = row["rhs_evals"].as_u64().unwrap();
+    assert!(rhs < 100_000, "{rhs} right-hand sides");
+}
