@@ -173,13 +173,16 @@ impl DeorbitSolution {
     }
 }
 
-pub(super) struct Here {
-    pub(super) u: Unknowns,
-    pub(super) flown: DeorbitFlown,
-    pub(super) residual: DVector<f64>,
-    pub(super) norm: f64,
-    pub(super) status: Status,
-    pub(super) condition: f64,
+/// One converged (or best) extremal of a continuation step.
+#[derive(Debug, Clone)]
+pub struct Here {
+    pub u: Unknowns,
+    pub flown: DeorbitFlown,
+    pub residual: DVector<f64>,
+    pub norm: f64,
+    pub status: Status,
+    /// Condition number of the last shooting Jacobian.
+    pub condition: f64,
 }
 
 #[allow(clippy::too_many_arguments)]

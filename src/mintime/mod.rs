@@ -13,6 +13,8 @@
 //! - [`refly`]: the independent Cartesian re-flight of an extremal's control history.
 
 pub mod arc;
+pub mod average;
+pub mod averaged_cold;
 pub mod case;
 pub mod cold;
 pub mod deorbit;

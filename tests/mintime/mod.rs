@@ -8,6 +8,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
+mod average;
 mod cli;
 mod refly;
 

@@ -1,0 +1,443 @@
+//! Cold start through the averaged dynamics ([`super::average`]): the averaged deorbit is
+//! solved by a continuation with no user guess (the raise `δ` from 2 km to the target
+//! with `e` free and `κ = 0`, then `e_max` down from the free `e_f`, then `κ → 1`, each
+//! step warm-started, a failed step halved), and its `λ̄(L₀)`, `L̄_f`, `ν̄` are the guess for
+//! the full problem's shooting ([`DeorbitShooting`]). The averaged extremal has no windows
+//! in `L_f`, so the full solve is tried at `L̄_f` and then at `L̄_f` moved by
+//! [`LF_SCAN_REV`] revolutions, nearest first (001's Algorithm 1 keeps the smallest
+//! revolution count that converges; here the first that converges is kept and the others
+//! are not tried).
+
+use std::time::Instant;
+
+use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
+use super::cold::{condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep};
+use super::deorbit::{
+    flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
+};
+use super::forces::seed001;
+use super::ocp::GeoOcp;
+use crate::error::Error;
+use crate::shoot::{solve_problem, ShootError, SolveStats, Status};
+
+/// Offsets of `L_f` from the averaged `L̄_f` tried by the full solve, revolutions.
+pub const LF_SCAN_REV: [f64; 11] = [0.0, 0.1, -0.1, 0.2, -0.2, 0.3, -0.3, 0.4, -0.4, 0.5, -0.5];
+
+/// Settings of the averaged route.
+#[derive(Debug, Clone, Copy)]
+pub struct AveragedRoute {
+    /// Gauss–Legendre nodes per arc of the averages.
+    pub nodes: usize,
+    /// Integration tolerance of the averaged flights.
+    pub rtol: f64,
+    /// Residual tolerance of the averaged solves.
+    pub tol: f64,
+}
+
+impl Default for AveragedRoute {
+    fn default() -> Self {
+        AveragedRoute {
+            nodes: super::average::DEFAULT_NODES,
+            rtol: 1e-10,
+            tol: 1e-8,
+        }
+    }
+}
+
+/// The averaged extremal at the case's targets and the path that reached it.
+pub struct AveragedStart {
+    pub here: Here,
+    pub targets: Targets,
+    pub active: ActiveSet,
+    /// Why the averaged continuation stopped short (`None`: it reached the targets).
+    pub stop: Option<String>,
+}
+
+impl AveragedStart {
+    pub fn unknowns(&self) -> Unknowns {
+        self.here.u
+    }
+}
+
+fn averaged_problem<'a>(
+    ocp: &'a GeoOcp,
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    targets: Targets,
+    active: ActiveSet,
+) -> AveragedShooting<'a> {
+    AveragedShooting {
+        base: DeorbitShooting {
+            ocp,
+            l0: case.l0_rad,
+            y0: case.y0(),
+            targets,
+            active,
+            ode: flight_options(case.rtol),
+        },
+        avg: AveragedDynamics::new(ocp, route.nodes),
+        ode: averaged_options(route.rtol),
+    }
+}
+
+/// One averaged solve from `guess`.
+///
+/// # Errors
+/// [`Error`] when the guess cannot be flown.
+pub fn solve_averaged_at(
+    ocp: &GeoOcp,
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    targets: Targets,
+    active: ActiveSet,
+    guess: &Unknowns,
+    stats: &mut SolveStats,
+) -> Result<Here, Error> {
+    let pb = averaged_problem(ocp, case, route, targets, active);
+    let gn = crate::shoot::GaussNewton {
+        tol: route.tol,
+        ..gauss_newton(case)
+    };
+    let s = solve_problem(&pb, pb.base.scale_unknowns(guess), &gn, stats)?;
+    Ok(Here {
+        u: pb.base.unscale(&s.unknowns),
+        flown: s.shot.flown,
+        residual: s.shot.residual,
+        norm: s.residual_norm,
+        status: s.status,
+        condition: condition(&s.rank.singular_values),
+    })
+}
+
+/// The averaged guess at a small raise: costates of "maximise `p`" scaled so that the
+/// averaged `H` vanishes, `λ_t = −1/T`, `L_f` from the averaged `dp/dL`.
+fn small_raise_guess(
+    ocp: &GeoOcp,
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    delta_km: f64,
+) -> Result<Unknowns, Error> {
+    let avg = AveragedDynamics::new(ocp, route.nodes);
+    let r = avg
+        .rates(case.l0_rad, &case.y0(), &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .map_err(|_| ShootError::Unphysical {
+            what: "averaged sail primer",
+            value: 0.0,
+        })?;
+    if r.f[0].is_nan() || r.f[0] <= 0.0 {
+        return Err(ShootError::Unphysical {
+            what: "averaged dp/dL of the p-raising law, km/rad",
+            value: r.f[0],
+        }
+        .into());
+    }
+    let s = r.f[5] / (COST_SCALE_S * r.f[0]);
+    Ok(Unknowns {
+        lam0: [s, 0.0, 0.0, 0.0, 0.0, -1.0 / COST_SCALE_S],
+        l_f: case.l0_rad + delta_km / r.f[0],
+        nu_e: 0.0,
+        nu_rp: s * RP_SCALE_KM,
+    })
+}
+
+/// Walks one parameter of the averaged problem from `from` to `to` in `steps` equal steps
+/// (halving a failed step up to six times).
+#[allow(clippy::too_many_arguments)]
+fn walk(
+    ocp: &GeoOcp,
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    name: &'static str,
+    (from, to, steps): (f64, f64, usize),
+    mut here: Here,
+    make: &dyn Fn(f64) -> (Targets, ActiveSet),
+    guess: &dyn Fn(&Unknowns, f64, f64) -> Unknowns,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+    deadline: Instant,
+) -> Result<(Here, f64, Option<String>), Error> {
+    let step0 = (to - from) / steps.max(1) as f64;
+    let mut step = step0;
+    let mut at = from;
+    let mut halvings = 0;
+    // The previous converged point (parameter, unknowns) for the secant predictor.
+    let mut prev: Option<(f64, Unknowns)> = None;
+    while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
+        if Instant::now() > deadline {
+            return Ok((
+                here,
+                at,
+                Some(format!(
+                    "wall-time budget spent with averaged {name} at {at}"
+                )),
+            ));
+        }
+        let next = if (to - at).abs() <= step.abs() * 1.0000001 {
+            to
+        } else {
+            at + step
+        };
+        let (t, a) = make(next);
+        let g = match &prev {
+            // Secant: the unknowns extrapolated along the last step.
+            Some((pa, ua)) => {
+                let w = (next - at) / (at - pa);
+                let x = &here.u;
+                Unknowns {
+                    lam0: std::array::from_fn(|j| x.lam0[j] + w * (x.lam0[j] - ua.lam0[j])),
+                    l_f: x.l_f + w * (x.l_f - ua.l_f),
+                    nu_e: x.nu_e + w * (x.nu_e - ua.nu_e),
+                    nu_rp: x.nu_rp + w * (x.nu_rp - ua.nu_rp),
+                }
+            }
+            None => guess(&here.u, at, next),
+        };
+        let it0 = stats.iterations;
+        let trial = solve_averaged_at(ocp, case, route, t, a, &g, stats);
+        match trial {
+            Ok(h) if h.status == Status::Converged => {
+                record(path, name, next, &h, stats.iterations - it0, 0.0, case);
+                prev = Some((at, here.u));
+                here = h;
+                at = next;
+                if halvings == 0 {
+                    step = (step * 1.5).clamp(-step0.abs(), step0.abs());
+                }
+                halvings = 0;
+            }
+            other => {
+                if let Ok(h) = &other {
+                    record(path, name, next, h, stats.iterations - it0, 0.0, case);
+                }
+                halvings += 1;
+                if halvings > 6 {
+                    return Ok((
+                        here,
+                        at,
+                        Some(format!("averaged {name} stalled at {at} (six halvings)")),
+                    ));
+                }
+                step *= 0.5;
+            }
+        }
+    }
+    Ok((here, at, None))
+}
+
+/// The averaged deorbit of `case` from a cold start (module docs), path steps named
+/// `avg_delta_rp_km`, `avg_e_max`, `avg_kappa`.
+///
+/// # Errors
+/// [`Error`] when the first averaged solve cannot be flown.
+pub fn solve_averaged_cold(
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+    deadline: Instant,
+) -> Result<AveragedStart, Error> {
+    let ocp = case.ocp(case.area_to_mass_m2_kg);
+    let r_geo = seed001::r_geo_km();
+    let delta_target = case.targets.rp_min_km - r_geo;
+    let free_e = ActiveSet { e: false, rp: true };
+    let targets_at = |d: f64| Targets {
+        e_max: 1e3,
+        rp_min_km: r_geo + d,
+        kappa: 0.0,
+    };
+    let delta0 = delta_target.min(2.0);
+    let g0 = small_raise_guess(&ocp, case, route, delta0)?;
+    let it0 = stats.iterations;
+    let first = solve_averaged_at(&ocp, case, route, targets_at(delta0), free_e, &g0, stats)?;
+    record(
+        path,
+        "avg_delta_rp_km",
+        delta0,
+        &first,
+        stats.iterations - it0,
+        0.0,
+        case,
+    );
+    if first.status != Status::Converged {
+        return Ok(AveragedStart {
+            here: first,
+            targets: targets_at(delta0),
+            active: free_e,
+            stop: Some("the first averaged solve did not converge".into()),
+        });
+    }
+    let l0 = case.l0_rad;
+    // Stage 1: the raise, geometric steps (L_f ∝ δ).
+    let mut here = first;
+    let mut lo = delta0;
+    while lo < delta_target {
+        let hi = (lo * 2.0).min(delta_target);
+        let scale = move |u: &Unknowns, a: f64, b: f64| Unknowns {
+            l_f: l0 + (u.l_f - l0) * b / a,
+            ..*u
+        };
+        let make = |d: f64| (targets_at(d), free_e);
+        let (h, at, stop) = walk(
+            &ocp,
+            case,
+            route,
+            "avg_delta_rp_km",
+            (lo, hi, 1),
+            here,
+            &make,
+            &scale,
+            path,
+            stats,
+            deadline,
+        )?;
+        here = h;
+        if stop.is_some() {
+            return Ok(AveragedStart {
+                here,
+                targets: targets_at(at),
+                active: free_e,
+                stop,
+            });
+        }
+        lo = hi;
+    }
+    // Stage 2: e_max down from the free e_f.
+    let e_free = here.flown.y_f[1].hypot(here.flown.y_f[2]);
+    let mut targets = Targets {
+        e_max: case.targets.e_max.max(e_free),
+        rp_min_km: case.targets.rp_min_km,
+        kappa: 0.0,
+    };
+    let mut active = free_e;
+    let keep = |u: &Unknowns, _: f64, _: f64| *u;
+    if e_free > case.targets.e_max {
+        active = ActiveSet { e: true, rp: true };
+        let both = active;
+        let make = |em: f64| {
+            (
+                Targets {
+                    e_max: em,
+                    ..targets
+                },
+                both,
+            )
+        };
+        let (h, at, stop) = walk(
+            &ocp,
+            case,
+            route,
+            "avg_e_max",
+            (e_free, case.targets.e_max, 4),
+            here,
+            &make,
+            &keep,
+            path,
+            stats,
+            deadline,
+        )?;
+        here = h;
+        targets.e_max = at;
+        if stop.is_some() {
+            return Ok(AveragedStart {
+                here,
+                targets,
+                active,
+                stop,
+            });
+        }
+    }
+    // Stage 3: κ 0 → the case's.
+    if case.targets.kappa > 0.0 {
+        let (t2, a2) = (targets, active);
+        let make = move |k: f64| (Targets { kappa: k, ..t2 }, a2);
+        let (h, at, stop) = walk(
+            &ocp,
+            case,
+            route,
+            "avg_kappa",
+            (0.0, case.targets.kappa, 2),
+            here,
+            &make,
+            &keep,
+            path,
+            stats,
+            deadline,
+        )?;
+        here = h;
+        targets.kappa = at;
+        if stop.is_some() {
+            return Ok(AveragedStart {
+                here,
+                targets,
+                active,
+                stop,
+            });
+        }
+    }
+    Ok(AveragedStart {
+        here,
+        targets,
+        active,
+        stop: None,
+    })
+}
+
+/// The full problem at `targets` from the averaged extremal `start`: tried at `L̄_f` and at
+/// the [`LF_SCAN_REV`] offsets, nearest first; returns the first that converges, or the
+/// best residual with `None` for the offset.
+///
+/// # Errors
+/// [`Error`] when no guess could be flown at all.
+#[allow(clippy::too_many_arguments)]
+pub fn full_from_averaged(
+    ocp: &GeoOcp,
+    case: &DeorbitCase,
+    targets: Targets,
+    active: ActiveSet,
+    start: &Unknowns,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+    deadline: Instant,
+) -> Result<(Here, Option<f64>), Error> {
+    let mut best: Option<Here> = None;
+    let mut last_err = None;
+    for dn in LF_SCAN_REV {
+        if Instant::now() > deadline {
+            break;
+        }
+        let g = Unknowns {
+            l_f: start.l_f + dn * std::f64::consts::TAU,
+            ..*start
+        };
+        let it0 = stats.iterations;
+        match solve_at(ocp, case, targets, active, &g, stats) {
+            Ok(h) => {
+                record(
+                    path,
+                    "full_from_averaged",
+                    dn,
+                    &h,
+                    stats.iterations - it0,
+                    dn,
+                    case,
+                );
+                if h.status == Status::Converged {
+                    return Ok((h, Some(dn)));
+                }
+                if best.as_ref().is_none_or(|b| h.norm < b.norm) {
+                    best = Some(h);
+                }
+            }
+            Err(e) => last_err = Some(e),
+        }
+    }
+    match (best, last_err) {
+        (Some(b), _) => Ok((b, None)),
+        (None, Some(e)) => Err(e),
+        (None, None) => Err(ShootError::Unphysical {
+            what: "wall-time budget before the first full solve, s",
+            value: case.max_wall_s,
+        }
+        .into()),
+    }
+}

@@ -1,0 +1,196 @@
+//! The averaged dynamics of the minimum-time deorbit ([`smartdust::mintime::average`]):
+//! its quadrature against more nodes, its rates against one revolution of the full
+//! Pontryagin flight (shadow jumps included), and the averaged extremal as the guess that
+//! lands the full shooting.
+
+use smartdust::astro::time::parse_epoch_utc;
+use smartdust::mintime::average::{gauss_legendre, AveragedDynamics};
+use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_cold, AveragedRoute};
+use smartdust::mintime::cold::DeorbitCase;
+use smartdust::mintime::deorbit::{ActiveSet, SIGMA};
+use smartdust::mintime::flight::{fly, options};
+use smartdust::mintime::{GeoOcp, Terms};
+use smartdust::shoot::{SolveStats, Status};
+use std::time::{Duration, Instant};
+
+const TERMS: Terms = Terms {
+    degree2: true,
+    sun: true,
+    moon: true,
+    shadow: true,
+};
+
+fn case(area_to_mass: f64, terms: Terms) -> DeorbitCase {
+    let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
+    let mut c = DeorbitCase::seed001(epoch, area_to_mass, terms, 0.0);
+    c.max_days = 20.0;
+    c
+}
+
+/// Costates of a mid-transfer extremal's size (scaled by `σ` they are O(1)), with a primer
+/// that turns through the anti-sunlight direction once a revolution.
+fn lam() -> [f64; 6] {
+    [
+        0.8 / SIGMA[0],
+        0.6 / SIGMA[1],
+        -0.9 / SIGMA[2],
+        0.05 / SIGMA[3],
+        -0.02 / SIGMA[4],
+        -1.0 / SIGMA[5],
+    ]
+}
+
+#[test]
+fn average_gauss_legendre_is_exact_to_degree_2n_minus_1() {
+    for n in [1, 2, 5, 16, 24] {
+        let (x, w) = gauss_legendre(n);
+        for deg in 0..2 * n {
+            let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(deg as i32)).sum();
+            let exact = if deg % 2 == 0 {
+                2.0 / (deg as f64 + 1.0)
+            } else {
+                0.0
+            };
+            assert!(
+                (q - exact).abs() < 1e-13,
+                "n {n} degree {deg}: {q} vs {exact}"
+            );
+        }
+    }
+}
+
+#[test]
+fn average_quadrature_converges_with_the_shadow_and_flip_cuts() {
+    let c = case(1.0, TERMS);
+    let ocp: GeoOcp = c.ocp(1.0);
+    let mut y = c.y0();
+    y[1] = 0.002;
+    y[2] = -0.001;
+    let lam = lam();
+    let fine = AveragedDynamics::new(&ocp, 64);
+    let flips = fine.sail_flips(1.0, &y, &lam);
+    let r64 = fine.rates(1.0, &y, &lam).unwrap();
+    assert_eq!(r64.boundaries, 2, "an eclipse at the equinox");
+    assert!(
+        !flips.is_empty(),
+        "the primer passes the anti-sunlight direction"
+    );
+    // Measured: 5e-3 (12 nodes), 3e-5 (24), 9e-7 (32) relative on <dp/dL>.
+    for (n, bound) in [(24, 1e-4), (32, 1e-5)] {
+        let r = AveragedDynamics::new(&ocp, n).rates(1.0, &y, &lam).unwrap();
+        // Relative to the size of each group of rates: p, the in-plane elements (f, g),
+        // the out-of-plane ones (h, k, measured against f, g) and t.
+        let eg = r64.f[1].hypot(r64.f[2]);
+        let size = [r64.f[0].abs(), eg, eg, eg, eg, r64.f[5].abs()];
+        let ef = (0..6)
+            .map(|j| (r.f[j] - r64.f[j]).abs() / size[j])
+            .fold(0.0, f64::max);
+        let el = (0..6)
+            .map(|j| (r.lam_dot[j] - r64.lam_dot[j]).abs() * SIGMA[j])
+            .fold(0.0, f64::max);
+        let scale = (0..6)
+            .map(|j| r64.lam_dot[j].abs() * SIGMA[j])
+            .fold(0.0, f64::max);
+        eprintln!(
+            "nodes {n}: rel error of <F> {ef:.2e}, of dλ/dL (scaled) {:.2e}; lit {:.4}, flips {}",
+            el / scale,
+            r64.lit_fraction,
+            flips.len()
+        );
+        assert!(
+            ef < bound && el < bound * scale,
+            "nodes {n}: {ef:.2e} {el:.2e}"
+        );
+    }
+}
+
+#[test]
+fn average_rates_match_one_revolution_of_the_full_flight_jumps_included() {
+    let c = case(1.0, TERMS);
+    let ocp = c.ocp(1.0);
+    let y0 = c.y0();
+    let lam0 = lam();
+    let tau = std::f64::consts::TAU;
+    let fl = fly(
+        &ocp,
+        0.0,
+        &y0,
+        &lam0,
+        tau,
+        &options(1e-11, &SIGMA.map(|s| 1.0 / s)),
+    )
+    .unwrap();
+    assert_eq!(fl.crossings.len(), 2, "one eclipse in the revolution");
+    let z = &fl.trajectory.y_final;
+    let avg = AveragedDynamics::new(&ocp, 24);
+    let mut ybar = y0;
+    ybar[5] = std::f64::consts::PI * avg.clock_rate(&y0);
+    let r = avg.rates(std::f64::consts::PI, &ybar, &lam0).unwrap();
+    // State: the change over the revolution against 2π⟨F⟩.
+    let dp_full = z[0] - y0[0];
+    let dp_avg = tau * r.f[0];
+    let de_full = (z[1] - y0[1]).hypot(z[2] - y0[2]);
+    let de = (z[1] - y0[1] - tau * r.f[1]).hypot(z[2] - y0[2] - tau * r.f[2]);
+    // Costates: the change (scaled by σ) against 2π dλ̄/dL.
+    let dl_err = (0..6)
+        .map(|j| (z[6 + j] - lam0[j] - tau * r.lam_dot[j]).abs() * SIGMA[j])
+        .fold(0.0, f64::max);
+    let dl_size = (0..6)
+        .map(|j| (z[6 + j] - lam0[j]).abs() * SIGMA[j])
+        .fold(0.0, f64::max);
+    eprintln!(
+        "one revolution: dp full {dp_full:.6} km, 2π<dp/dL> {dp_avg:.6} km; |de| full {de_full:.3e}, error {de:.3e}; dt full {:.3} s, avg {:.3} s; scaled dλ full {dl_size:.4e}, error {dl_err:.3e}",
+        z[5] - y0[5],
+        tau * r.f[5]
+    );
+    // Measured: 0.09 % in dp, 0.07 % in e, 0.8 % in the costates.
+    assert!((dp_full - dp_avg).abs() < 0.005 * dp_full.abs());
+    assert!(de < 0.01 * de_full);
+    assert!(dl_err < 0.03 * dl_size);
+}
+
+#[test]
+fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
+    // A/m = 30 m²/kg, p raised 60 km with e free (κ = 0): about 0.2 revolution.
+    let mut c = case(30.0, TERMS);
+    c.targets.rp_min_km = smartdust::mintime::seed001::r_geo_km() + 60.0;
+    c.targets.e_max = 1.0;
+    c.targets.kappa = 0.0;
+    let route = AveragedRoute::default();
+    let mut path = Vec::new();
+    let mut stats = SolveStats::default();
+    let deadline = Instant::now() + Duration::from_secs(600);
+    let st = solve_averaged_cold(&c, &route, &mut path, &mut stats, deadline).unwrap();
+    assert!(st.stop.is_none(), "{:?}", st.stop);
+    assert_eq!(st.here.status, Status::Converged);
+    let ocp = c.ocp(30.0);
+    let mut s2 = SolveStats::default();
+    let (h, dn) = full_from_averaged(
+        &ocp,
+        &c,
+        st.targets,
+        ActiveSet { e: false, rp: true },
+        &st.here.u,
+        &mut path,
+        &mut s2,
+        deadline,
+    )
+    .unwrap();
+    let dlam = (0..6)
+        .map(|j| (h.u.lam0[j] - st.here.u.lam0[j]).abs() * SIGMA[j])
+        .fold(0.0, f64::max);
+    eprintln!(
+        "averaged: t_f {:.5} d, {:.4} rev, {} iterations, {} point evals; full from it: offset {dn:?} rev, |r| {:.2e}, t_f {:.5} d, {:.4} rev, {} iterations; max scaled |Δλ₀| {dlam:.3e}, ΔL_f {:.4} rev",
+        st.here.flown.y_f[5] / 86400.0,
+        st.here.u.l_f / std::f64::consts::TAU,
+        stats.iterations,
+        stats.rhs_evals,
+        h.norm,
+        h.flown.y_f[5] / 86400.0,
+        h.u.l_f / std::f64::consts::TAU,
+        s2.iterations,
+        (h.u.l_f - st.here.u.l_f) / std::f64::consts::TAU,
+    );
+    assert_eq!(h.status, Status::Converged);
+    assert_eq!(dn, Some(0.0));
+}
