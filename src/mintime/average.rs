@@ -374,7 +374,7 @@ impl AveragedDynamics<'_> {
         let z = &tr.y_final;
         let y_f: [f64; 6] = std::array::from_fn(|j| z[j]);
         let lam_f: [f64; 6] = std::array::from_fn(|j| z[6 + j]);
-        if !(y_f[5] <= end) {
+        if y_f[5].is_nan() || y_f[5] > end {
             return Err(FlightError::OutsideSky {
                 t_s: y_f[5],
                 end_s: end,
