@@ -10,6 +10,7 @@ use super::deorbit::{flight_options, rp_and_grad, Targets};
 use super::flight::{fly, Crossing, FlightError};
 use super::meoe::{from_rtn, position_and_rtn};
 use crate::astro::time::format_iso_utc;
+use crate::model::meoe::{to_keplerian, Meoe};
 
 /// Names of the nine scaled shooting residuals ([`super::deorbit`]).
 pub const RESIDUAL_NAMES: [&str; 9] = [
@@ -74,6 +75,11 @@ pub struct HistoryRow {
     /// Sail normal in RTN (`[0, 0, 0]` in the shadow: no thrust).
     pub n_rtn: [f64; 3],
     pub n_eme2000: [f64; 3],
+    /// Osculating inclination, right ascension of the node and argument of perigee in
+    /// EME2000, deg (`model::meoe::to_keplerian`'s conventions where they are undefined).
+    pub i_deg: f64,
+    pub raan_deg: f64,
+    pub argp_deg: f64,
 }
 
 /// The extremal of `s` flown again with samples every `step_rad` of `L` (and at `L_f`).
@@ -111,6 +117,14 @@ pub fn history(
         let n_rtn = ocp.control(l, &y, &lam, lit)?.unwrap_or([0.0; 3]);
         let (_, basis) = position_and_rtn(&y, l);
         let (e, rp, _) = rp_and_grad(&y, 1.0);
+        let kep = to_keplerian(&Meoe {
+            p_km: y[0],
+            f: y[1],
+            g: y[2],
+            h: y[3],
+            k: y[4],
+            l_rad: l,
+        });
         rows.push(HistoryRow {
             epoch: format_iso_utc(case.epoch + Unit::Second * y[5]),
             t_days: y[5] / 86_400.0,
@@ -121,6 +135,9 @@ pub fn history(
             in_shadow: !lit,
             n_rtn,
             n_eme2000: from_rtn(&basis, &n_rtn),
+            i_deg: kep.i_rad.to_degrees(),
+            raan_deg: kep.raan_rad.to_degrees(),
+            argp_deg: kep.argp_rad.to_degrees(),
         });
     }
     Ok(rows)

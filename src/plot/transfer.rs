@@ -282,6 +282,18 @@ pub fn transfer_charts(p: &TransferPlot) -> Vec<Figure> {
     // Fig 8: elements, when the history carries the angles.
     if p.samples.iter().all(|s| s.angles_deg.is_some()) {
         let ang = |k: usize| move |s: &TransferSample| s.angles_deg.map_or(f64::NAN, |a| a[k]);
+        // Ω and ω unwrapped (no 360° jumps where they pass 0).
+        let mut q = p.clone();
+        let mut prev: Option<[f64; 3]> = None;
+        for s in &mut q.samples {
+            if let (Some(a), Some(b)) = (s.angles_deg.as_mut(), prev) {
+                for k in 1..3 {
+                    a[k] += 360.0 * ((b[k] - a[k]) / 360.0).round();
+                }
+            }
+            prev = s.angles_deg;
+        }
+        let p = &q;
         let a = element_panel(
             p,
             &arcs,

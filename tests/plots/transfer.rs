@@ -30,7 +30,8 @@ fn history(angles: bool) -> TransferPlot {
                 rp_km: 42164.0 + 8.0 * t,
                 in_shadow: dark,
                 n_rtn: if dark { [0.0; 3] } else { [n_r, n_t, 0.0] },
-                angles_deg: angles.then_some([0.02, 10.0 + t, 270.0 - t]),
+                // ω passes 0 (wraps to 360) at t = 0.5.
+                angles_deg: angles.then_some([0.02, 10.0 + t, (0.5 - t).rem_euclid(360.0)]),
             }
         })
         .collect();
@@ -91,6 +92,14 @@ fn regress_transfer_figures_are_written() {
             "{name} {hpx}"
         );
     }
+    // ω is drawn unwrapped: no 360° jump where it passes 0.
+    let figs = transfer_charts(&history(true));
+    let omega = &figs[2].panels[3].series[0];
+    assert!(omega
+        .points
+        .windows(2)
+        .all(|w| (w[1].1 - w[0].1).abs() < 1.0));
+    assert!(omega.points.last().unwrap().1 < 0.0);
     let mut bad = history(true);
     bad.samples[7].e = f64::NAN;
     let err = transfer_figures(&bad, &dir).unwrap_err();
@@ -202,5 +211,51 @@ fn regress_plot_history_reads_the_solve_csv_and_rejects_bad_input() {
     let (code, _, e) = smartdust(&["plot", case, "--history", "/dev/zero", "--out", o]);
     assert!(code == 2 && e.contains("not a regular file"), "{code} {e}");
     assert_eq!(e.lines().count(), 1, "{e}");
+    finish(&dir);
+}
+
+#[test]
+fn regress_solve_history_plots_with_its_elements() {
+    // The extremal a 1 s budget reaches (exit 3), its history, and the three figures.
+    let dir = out_dir("solve_history");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("h.csv");
+    let case = "cases/geo_deorbit_vernal_no_eclipse.toml";
+    let (code, _, e) = smartdust(&[
+        "solve",
+        case,
+        "--max-wall-s",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(code == 0 || code == 3, "{code} {e}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for col in [
+        "t_days", "rp_km", "n_r", "n_t", "n_n", "i_deg", "raan_deg", "argp_deg",
+    ] {
+        assert!(header.contains(&col), "{col} missing from {header:?}");
+    }
+    // The in-plane steering from an equatorial orbit keeps i near 0 (Sun and Moon tilt it
+    // by hundredths of a degree within days).
+    let i_col = header.iter().position(|h| *h == "i_deg").unwrap();
+    for line in text.lines().skip(1) {
+        let i: f64 = line.split(',').nth(i_col).unwrap().parse().unwrap();
+        assert!((0.0..0.1).contains(&i), "i = {i}");
+    }
+    let out = dir.join("figs");
+    let (code, stdout, e) = smartdust(&[
+        "plot",
+        case,
+        "--history",
+        csv.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{e}");
+    assert_eq!(stdout.lines().count(), 3, "{stdout}");
+    assert_eq!(png_size(&out.join("elements.png")), (1200, 1200));
     finish(&dir);
 }

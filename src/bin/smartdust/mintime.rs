@@ -126,6 +126,9 @@ pub fn run(
             "n_x_eme2000",
             "n_y_eme2000",
             "n_z_eme2000",
+            "i_deg",
+            "raan_deg",
+            "argp_deg",
         ])
         .map_err(|e| Failure::file("write", p, e))?;
         for r in &rows {
@@ -140,6 +143,7 @@ pub fn run(
             ];
             rec.extend(r.n_rtn.iter().map(|v| format!("{v:.12}")));
             rec.extend(r.n_eme2000.iter().map(|v| format!("{v:.12}")));
+            rec.extend([r.i_deg, r.raan_deg, r.argp_deg].map(|v| format!("{v:.9}")));
             w.write_record(&rec)
                 .map_err(|e| Failure::file("write", p, e))?;
         }
