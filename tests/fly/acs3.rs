@@ -72,8 +72,14 @@ fn regress_drag_free_ten_days_raise_a_and_i() {
     let di = f(&incl, "delta_i_deg");
     assert!((0.05..0.2).contains(&di), "Δi {di}");
     assert!(f(&incl, "delta_a_km") < 0.0 && f(&incl, "delta_a_km") > -10.0);
+    // The i law evaluates both sides within the antinode band.
+    assert_eq!(count(&raise, "srp"), count(&raise, "calls"));
+    assert_eq!(
+        count(&incl, "srp"),
+        count(&incl, "calls") + count(&incl, "band")
+    );
+    assert!(count(&incl, "band") > 0 && count(&incl, "band") < count(&incl, "calls") / 2);
     for v in [&raise, &incl] {
-        assert_eq!(count(v, "srp"), count(v, "calls"));
         assert_eq!(v["eclipses"]["count"], 0);
     }
 }

@@ -198,6 +198,14 @@ impl Rng {
     }
 }
 
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
 fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -266,6 +274,15 @@ fn analytic_law_normal_maximises_the_engines_rate_over_random_normals() {
             let mut env = sys.environment(&s);
             if env.shadow_factor == 0.0 {
                 continue;
+            }
+            if choice.element == smartdust::steering::names::Element::Inclination {
+                // Within the antinode band the law blends its two sides by design.
+                let h = cross(&r, &v);
+                let node = [-h[1], h[0], 0.0];
+                let cos_u = dot(&r, &node) / (dot(&node, &node).sqrt() * rn);
+                if cos_u.abs() < smartdust::fly::control::locally_optimal::INCLINATION_BAND {
+                    continue;
+                }
             }
             let (lambda, _) =
                 primer_with_limits(&choice, &r, &v, case.constants.mu_km3_s2).unwrap();
@@ -441,4 +458,31 @@ fn regress_negative_tolerances_and_unknown_names_exit_2_naming_the_field() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
         assert!(err.contains(field), "{err:?} does not name {field}");
     }
+}
+
+/// The antinode blend of the `i` law: the current side's normal at the band's edges, a
+/// continuous path in between (no step larger than the blend's own slope allows), and a
+/// refusal only for opposite normals.
+#[test]
+fn analytic_antinode_blend_is_continuous_and_matches_the_sides_at_the_edges() {
+    use smartdust::fly::control::locally_optimal::blend_normals;
+    let a = [0.6, 0.8, 0.0];
+    let b = [0.0, 0.6, -0.8];
+    let close = |p: &[f64; 3], q: &[f64; 3]| (0..3).all(|k| (p[k] - q[k]).abs() < 1e-15);
+    assert!(close(&blend_normals(1.0, &a, &b).unwrap(), &a));
+    assert!(close(&blend_normals(3.0, &a, &b).unwrap(), &a));
+    assert!(close(&blend_normals(-1.0, &a, &b).unwrap(), &b));
+    let mut prev = blend_normals(-1.0, &a, &b).unwrap();
+    let n = 2000;
+    for k in 1..=n {
+        let x = -1.0 + 2.0 * k as f64 / n as f64;
+        let m = blend_normals(x, &a, &b).unwrap();
+        assert!((dot(&m, &m) - 1.0).abs() < 1e-14);
+        // |dn/dx| ≤ (3/4)|a − b| / |blend| ≤ 0.75·1.414/0.707 = 1.5.
+        let step =
+            ((m[0] - prev[0]).powi(2) + (m[1] - prev[1]).powi(2) + (m[2] - prev[2]).powi(2)).sqrt();
+        assert!(step <= 1.5 * 2.0 / n as f64 + 1e-12, "x {x}: {step}");
+        prev = m;
+    }
+    assert!(blend_normals(0.0, &a, &[-0.6, -0.8, 0.0]).is_none());
 }

@@ -202,3 +202,33 @@ fn regress_inclination_point_reenters_once_the_averaging_stops_at_collapse() {
     let rhs = row["rhs_evals"].as_u64().unwrap();
     assert!(rhs < 100_000, "{rhs} right-hand sides");
 }
+
+/// The point that still failed with the averaging's collapse rule alone (a_c = 0.1 mm/s²,
+/// 450 km, LTAN 06:00, solar minimum: "step size too small" at 3.367 d, 122 km up, on the
+/// `i` law's sign switch at u = 89.97°): with the antinode blend it re-enters.
+#[test]
+fn regress_inclination_point_crosses_the_antinode_switch_and_reenters() {
+    let (code, out, err) = smartdust(&[
+        "parametric",
+        "cases/acs3_incl_nrlmsise00.toml",
+        "--h-km",
+        "450",
+        "--a-c-mm-s2",
+        "0.1",
+        "--ltan-h",
+        "6",
+        "--activity",
+        "min",
+        "--threads",
+        "1",
+        "--quiet",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let row = &v["rows"][0];
+    assert_eq!(row["status"], "ok", "{row}");
+    assert_eq!(row["terminal_reason"], "reentry", "{row}");
+    let days = row["days_flown"].as_f64().unwrap();
+    assert!(days > 3.0 && days < 3.5, "{days}");
+}

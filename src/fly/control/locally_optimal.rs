@@ -79,6 +79,38 @@ pub const NO_GAIN: f64 = 1e-12;
 /// 000's POINT ratio step (§4.4.1: `ΔR = 1.21`).
 pub const POINT_RATIO_STEP: f64 = 1.21;
 
+/// Half-width in `cos u` of the band about each antinode (`u = ±90°`) where the `i`
+/// law blends its two sides.
+///
+/// The `i` primer `λ = (r cos u / h²) h` changes sign at the antinodes, and 000's law
+/// jumps there between two mirror attitudes (the out-of-plane SRP and lift reverse). The
+/// jump is a discontinuity of the right-hand side twice an orbit; where the lift is large
+/// (the last revolutions of a re-entry) the integrator cannot step across it: with the
+/// orbit-averaging's collapse rule in place (`engine::run::segment_density`), the 000 §5
+/// point a_c = 0.1 mm/s², 450 km, LTAN 06:00, solar minimum still ended with "step size
+/// too small" (h = 2e-10 s) at 3.367 d, 122 km up, at u = 89.97°. Within
+/// `|cos u| < INCLINATION_BAND` the normal is
+/// `unit(w n(λ₊) + (1 − w) n(−λ₊))` with `w = ½ + ¾x − ¼x³`, `x = cos u / band`, `λ₊` the
+/// primer at `cos u = +1`: continuous with a continuous slope at the band's edges, so the
+/// integrator steps across. The gain `di/dt ∝ cos u` is below 2 % of its peak in the
+/// band, so the blend costs at most ~band² of an orbit's Δi (relative 4e-4; the shipped
+/// drag-free case's 10-day Δi is 0.103072° with it, 0.10307° before).
+pub const INCLINATION_BAND: f64 = 0.02;
+
+/// `unit(w a + (1 − w) b)` with `w = ½ + ¾x − ¼x³` (`x` clamped to `[−1, 1]`); `None` when
+/// the blend vanishes (opposite normals).
+pub fn blend_normals(x: f64, a: &V3, b: &V3) -> Option<V3> {
+    let x = x.clamp(-1.0, 1.0);
+    let w = 0.5 + 0.75 * x - 0.25 * x * x * x;
+    let m = [
+        w * a[0] + (1.0 - w) * b[0],
+        w * a[1] + (1.0 - w) * b[1],
+        w * a[2] + (1.0 - w) * b[2],
+    ];
+    let n = norm(&m);
+    (n > 1e-6).then(|| scale(1.0 / n, &m))
+}
+
 /// A value of the primer's element at which the run stops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
@@ -329,6 +361,8 @@ pub struct LawCounters {
     pub no_gain: AtomicU64,
     /// Calls at a primer limit ([`primer_with_limits`]).
     pub primer_limits: AtomicU64,
+    /// `i` law calls within [`INCLINATION_BAND`] of an antinode (two sides evaluated).
+    pub band: AtomicU64,
     /// Calls where no primer or normal could be formed (zero primer: the element's rate
     /// does not depend on the thrust there); the sail is put face-on to the Sun.
     pub undefined: AtomicU64,
@@ -351,6 +385,7 @@ impl LawCounters {
             ("exact_fallbacks", g(&self.exact_fallbacks)),
             ("no_gain", g(&self.no_gain)),
             ("primer_limits", g(&self.primer_limits)),
+            ("band", g(&self.band)),
             ("undefined", g(&self.undefined)),
         ]
     }
@@ -478,6 +513,10 @@ impl LocallyOptimalLaw {
     }
 
     /// The regime the law applies at `(env, r, v)` and the normal (the counters move).
+    ///
+    /// For the `i` primer within the band `|cos u| < INCLINATION_BAND` of an antinode the
+    /// normal is the blend of [`INCLINATION_BAND`]'s docs (both sides are evaluated and
+    /// counted).
     pub fn choose(&self, env: &Environment, s_hat: &V3, r: &V3, v: &V3) -> (Option<Regime>, V3) {
         let c = &self.counters;
         LawCounters::bump(&c.calls);
@@ -486,6 +525,17 @@ impl LocallyOptimalLaw {
                 if limit {
                     LawCounters::bump(&c.primer_limits);
                 }
+                if let (false, Some((cos_u, side))) = (limit, self.antinode_band(r, v)) {
+                    LawCounters::bump(&c.band);
+                    let (reg_p, n_p) = self.steer(env, s_hat, r, v, &side);
+                    let (reg_m, n_m) = self.steer(env, s_hat, r, v, &scale(-1.0, &side));
+                    return match blend_normals(cos_u / INCLINATION_BAND, &n_p, &n_m) {
+                        Some(n) => (reg_p.or(reg_m), n),
+                        // Opposite normals (never met in the runs): the current side's.
+                        None if cos_u >= 0.0 => (reg_p, n_p),
+                        None => (reg_m, n_m),
+                    };
+                }
                 l
             }
             Err(_) => {
@@ -493,6 +543,51 @@ impl LocallyOptimalLaw {
                 return (None, *s_hat);
             }
         };
+        self.steer(env, s_hat, r, v, &lambda)
+    }
+
+    /// For the `i` primer: `(cos u, λ₊)` when `|cos u| < INCLINATION_BAND`, with `λ₊` the
+    /// primer's value at `cos u = +1` for this `r`, `h` (EME2000, sign of the law's
+    /// direction applied); `None` otherwise.
+    fn antinode_band(&self, r: &V3, v: &V3) -> Option<(f64, V3)> {
+        use crate::model::vec3::{cross, dot};
+        if self.control.primer.element != Element::Inclination {
+            return None;
+        }
+        let rf = from_eme2000(self.frame, r);
+        let vf = from_eme2000(self.frame, v);
+        let h = cross(&rf, &vf);
+        let hn = norm(&h);
+        let node = [-h[1], h[0], 0.0];
+        let nn = norm(&node);
+        let rn = norm(&rf);
+        if !(hn > 0.0 && nn >= MIN_NODE * hn && rn > 0.0) {
+            return None;
+        }
+        let cos_u = dot(&rf, &node) / (nn * rn);
+        if cos_u.abs() >= INCLINATION_BAND {
+            return None;
+        }
+        let sign = if self.control.primer.decrease {
+            -1.0
+        } else {
+            1.0
+        };
+        let plus = scale(sign * rn / (hn * hn), &h);
+        Some((cos_u, to_eme2000(self.frame, &plus)))
+    }
+
+    /// The regime and normal for the primer `lambda` (EME2000) at `(env, r, v)`.
+    fn steer(
+        &self,
+        env: &Environment,
+        s_hat: &V3,
+        r: &V3,
+        v: &V3,
+        lambda: &V3,
+    ) -> (Option<Regime>, V3) {
+        let c = &self.counters;
+        let lambda = *lambda;
         let srp_law = |lambda: &V3| match locally_optimal_normal(s_hat, lambda) {
             Ok(n) => {
                 LawCounters::bump(&c.srp);
