@@ -504,8 +504,9 @@ fn draw_escape(png: &Path, rows: &[(usize, EscapeRow)]) -> Result<(), Failure> {
 /// dates, one line per SEP variant.
 fn draw_area(png: &Path, case: &FlyCase, means: &[AreaMean]) -> Result<(), Failure> {
     let mut c = LineChart::new(
+        // The case name would push the title past the figure's edges (it was clipped).
         format!(
-            "Round trip against sail area, mean over start dates (003 Fig. 20 set-up), {}",
+            "Round trip against sail area (003 Fig. 20), {}",
             short(&case.name)
         ),
         "sail area (m²)",
