@@ -11,7 +11,9 @@
 use std::time::Instant;
 
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
-use super::cold::{condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep};
+use super::cold::{
+    condition, gauss_newton, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep,
+};
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
 };
@@ -440,4 +442,80 @@ pub fn full_from_averaged(
         }
         .into()),
     }
+}
+
+/// [`FirstStage::Averaged`]: the averaged continuation to the case's targets
+/// ([`super::averaged_cold::solve_averaged_cold`]), then the full shooting from its
+/// extremal with the `L_f` scan ([`super::averaged_cold::full_from_averaged`]).
+///
+/// # Errors
+/// [`Error`] when the first averaged solve or every full guess cannot be flown.
+pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
+    let t0 = Instant::now();
+    let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
+    let mut stats = SolveStats::default();
+    let mut path = Vec::new();
+    let am = case.area_to_mass_m2_kg;
+    let route = AveragedRoute::default();
+    let st = solve_averaged_cold(case, &route, &mut path, &mut stats, deadline)?;
+    let ocp = case.ocp(am);
+    let (here, stop) = if st.stop.is_some() {
+        // The averaged walk stopped short: the full problem from where it got to, at the
+        // targets it had reached.
+        let (h, _) = full_from_averaged(
+            &ocp,
+            case,
+            st.targets,
+            st.active,
+            &st.unknowns(),
+            &mut path,
+            &mut stats,
+            deadline,
+        )?;
+        (h, st.stop.clone())
+    } else {
+        let (h, dn) = full_from_averaged(
+            &ocp,
+            case,
+            st.targets,
+            st.active,
+            &st.unknowns(),
+            &mut path,
+            &mut stats,
+            deadline,
+        )?;
+        let stop = match dn {
+            Some(_) => None,
+            None => Some(format!(
+                "the full shooting did not converge from the averaged extremal at any L_f offset tried (best |r| = {:.3e})",
+                h.norm
+            )),
+        };
+        (h, stop)
+    };
+    stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let stop = match stop {
+        None if here.status != Status::Converged => Some(format!(
+            "last solve not converged (|r| = {:.3e})",
+            here.norm
+        )),
+        s => s,
+    };
+    let status = match &stop {
+        None => Status::Converged,
+        Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
+    };
+    Ok(DeorbitSolution {
+        unknowns: here.u,
+        flown: here.flown,
+        residual: here.residual,
+        residual_norm: here.norm,
+        status,
+        active: st.active,
+        targets: st.targets,
+        area_to_mass_m2_kg: am,
+        path,
+        stats,
+        stop_reason: stop,
+    })
 }

@@ -11,6 +11,7 @@
 //! steering = "in_plane"            # in_plane (001 eqs 51–52) | unrestricted
 //! start_area_to_mass_m2_kg = 30.0  # the homotopy's first A/m (default: the sail's)
 //! first_stage = "revolutions"      # revolutions (walk L_f) | raise (walk δ, jump folds)
+//!                                  # | averaged (the averaged BVP, then the full one)
 //! max_wall_s = 3600.0              # wall-time budget of the continuation
 //! rtol = 1e-11                     # integration tolerance of every flight
 //! tol_residual = 1e-8              # scaled shooting residual
@@ -219,10 +220,11 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
     case.first_stage = match t.first_stage.as_deref().unwrap_or("revolutions") {
         "revolutions" => FirstStage::Revolutions,
         "raise" => FirstStage::Raise,
+        "averaged" => FirstStage::Averaged,
         s => {
             return Err(CaseError::invalid(
                 "problem.first_stage",
-                format!("{s:?}: must be revolutions or raise"),
+                format!("{s:?}: must be revolutions, raise or averaged"),
             ))
         }
     };

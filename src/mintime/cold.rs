@@ -55,6 +55,9 @@ pub enum FirstStage {
     Raise,
     /// `L_f` walked up with the raise an unknown ([`super::arc`]), no folds to jump.
     Revolutions,
+    /// The whole continuation on the averaged dynamics ([`super::averaged_cold`]) to the
+    /// case's targets, then the full problem from the averaged extremal.
+    Averaged,
 }
 
 /// A deorbit case (001 eq 43).
@@ -508,6 +511,9 @@ fn jump_branch(
 /// [`Error`] when the first small-raise solve cannot even be flown; a walk that stops
 /// returns the last converged extremal with [`Status::NotConverged`].
 pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
+    if case.first_stage == FirstStage::Averaged {
+        return super::averaged_cold::solve_deorbit_averaged(case);
+    }
     let t0 = Instant::now();
     let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
     let mut stats = SolveStats::default();
@@ -585,7 +591,8 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
     };
     let make1 = |d: f64| (case.ocp(am0), targets_at(d), free_e);
     let (here, at, stop) = match case.first_stage {
-        FirstStage::Raise => {
+        // Handled at the top (the averaged route has its own stages).
+        FirstStage::Raise | FirstStage::Averaged => {
             let steps = ((delta_target / delta0).log2().ceil() as usize).max(1) * 2;
             walk(
                 case,

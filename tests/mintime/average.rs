@@ -6,7 +6,7 @@
 use smartdust::astro::time::parse_epoch_utc;
 use smartdust::mintime::average::{gauss_legendre, AveragedDynamics};
 use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_cold, AveragedRoute};
-use smartdust::mintime::cold::DeorbitCase;
+use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage};
 use smartdust::mintime::deorbit::{ActiveSet, SIGMA};
 use smartdust::mintime::flight::{fly, options};
 use smartdust::mintime::{GeoOcp, Terms};
@@ -193,4 +193,11 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     );
     assert_eq!(h.status, Status::Converged);
     assert_eq!(dn, Some(0.0));
+    // The same route as the cold start's `first_stage = "averaged"`.
+    c.first_stage = FirstStage::Averaged;
+    let s = solve_deorbit_cold(&c).unwrap();
+    assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
+    assert!(s.path.iter().any(|p| p.parameter == "avg_delta_rp_km"));
+    assert_eq!(s.path.last().unwrap().parameter, "full_from_averaged");
+    assert!((s.t_f_days() - h.flown.y_f[5] / 86400.0).abs() < 1e-9);
 }
