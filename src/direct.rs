@@ -50,7 +50,7 @@ use crate::analytic::g_exact;
 use crate::error::{CaseError, Error};
 use crate::model::Dynamics;
 use crate::ocp::steered_generated::{exact, paper};
-use crate::ode::{Adams, OdeSystem, Options, Stepper, Stop};
+use crate::ode::{drive, Action, Adams, OdeSystem, Options, Plan, Termination};
 
 /// Largest number of Chebyshev coefficients (the right-hand side works on the stack).
 pub const MAX_BASIS: usize = 48;
@@ -324,7 +324,7 @@ impl Transcription {
 
     fn fly(&mut self, z: &[f64], sensitivities: bool) -> Result<Flown, Error> {
         let n = self.n_basis;
-        let sys = SailSystem {
+        let mut sys = SailSystem {
             rhs: self.rhs,
             jac: self.jac,
             dac: self.dac,
@@ -338,17 +338,21 @@ impl Transcription {
         let mut y0 = vec![0.0; sys.dim()];
         y0[..4].copy_from_slice(&[1.0, self.e0, 0.0, 0.0]);
         let mut st = Adams::new(self.ode.clone())?;
-        st.restart(&sys, 0.0, &y0)?;
-        let stop = st.advance(&sys, TAU)?;
+        let plan = Plan {
+            breaks: &[],
+            keep_dense: false,
+        };
+        let none = |_: &mut SailSystem, _: usize, _: f64, _: &mut [f64]| Action::Continue;
+        let tr = drive(&mut st, &mut sys, 0.0, &y0, TAU, plan, none, none)?;
         self.integrations += 1;
-        self.rhs_evals += st.stats().rhs_evals;
-        if stop != Stop::Reached {
+        self.rhs_evals += tr.stats.rhs_evals;
+        if tr.termination != Termination::Reached {
             return Err(Error::Other(format!(
-                "direct: integration stopped at ν = {} before 2π ({stop:?})",
-                st.t()
+                "direct: integration stopped at ν = {} before 2π ({:?})",
+                tr.t_final, tr.termination
             )));
         }
-        let y = st.y();
+        let y = &tr.y_final;
         let x_f = [y[0], y[1], y[2], y[3]];
         let s_f = sensitivities.then(|| DMatrix::from_fn(4, n + 1, |i, j| y[4 + 4 * j + i]));
         Ok(Flown { x_f, s_f })

@@ -6,10 +6,15 @@
 //! there. `max |ω − δ|` is found from the roots of `d(ω − δ)/dν` located as events on the
 //! dense output, plus the values at the switches and the ends (where `ω − δ` has kinks).
 
+use std::cell::Cell;
+
 use crate::case::{Case, IntegratorKind, SolverSettings};
 use crate::error::{CaseError, Error};
 use crate::model::{cartesian, rates, Dynamics};
-use crate::ode::{Adams, Direction, Dop853, EventSpec, OdeSystem, Options, Stats, Stepper, Stop};
+use crate::ode::{
+    drive, Action, Adams, Direction, Dop853, EventSpec, OdeSystem, Options, Plan, Stats, Stepper,
+    Termination,
+};
 use crate::thrust::Spsd;
 pub use crate::units::Scaled;
 
@@ -172,37 +177,46 @@ fn fly_tracking<S: Stepper>(
         track_extrema,
     };
     let x0 = scaled.x0();
-    stepper.restart(&sys, 0.0, &x0)?;
-    let mut best = (0.0_f64, 0.0_f64); // (|ω − δ|, ν)
-    let mut consider = |nu: f64, y: &[f64]| {
+    // (|ω − δ|, ν) of the largest deviation seen: at the extremum events, the switches and
+    // the end, in the order of integration.
+    let best = Cell::new((0.0_f64, 0.0_f64));
+    let consider = |nu: f64, y: &[f64]| {
         let d = (y[2] - scaled.om * y[3]).abs();
-        if d > best.0 {
-            best = (d, nu);
+        if d > best.get().0 {
+            best.set((d, nu));
         }
     };
-    let mut ends = law.switches_rad.clone();
-    ends.push(std::f64::consts::TAU);
-    for (k, &nu_end) in ends.iter().enumerate() {
-        if k > 0 {
-            sys.amag = spsd.magnitude(law.tau_after(k) as f64);
-            let (t, y) = (stepper.t(), stepper.y().to_vec());
-            stepper.restart(&sys, t, &y)?;
-        }
-        match stepper.advance(&sys, nu_end)? {
-            Stop::Reached => {}
-            other => {
-                return Err(Error::Other(format!(
-                    "unexpected stop {other:?} before ν = {nu_end}"
-                )))
-            }
-        }
-        for hit in stepper.event_log() {
-            consider(hit.t, &hit.y);
-        }
-        stepper.clear_event_log();
-        consider(stepper.t(), stepper.y());
+    // The switches are breakpoints: the stepper lands on each, τ flips, it restarts.
+    let plan = Plan {
+        breaks: &law.switches_rad,
+        keep_dense: false,
+    };
+    let tr = drive(
+        stepper,
+        &mut sys,
+        0.0,
+        &x0,
+        std::f64::consts::TAU,
+        plan,
+        |_, _, nu, y| {
+            consider(nu, y);
+            Action::Continue
+        },
+        |sys, k, nu, y| {
+            consider(nu, y);
+            sys.amag = spsd.magnitude(law.tau_after(k + 1) as f64);
+            Action::Jump
+        },
+    )?;
+    if tr.termination != Termination::Reached {
+        return Err(Error::Other(format!(
+            "unexpected stop {:?} before ν = 2π",
+            tr.termination
+        )));
     }
-    let y = stepper.y();
+    consider(tr.t_final, &tr.y_final);
+    let best = best.get();
+    let y = &tr.y_final;
     let x_f = [y[0], y[1], y[2], y[3]];
     let r = scaled.terminal_residual(&x_f);
     Ok(Flight {
@@ -212,7 +226,7 @@ fn fly_tracking<S: Stepper>(
         max_abs_omega_minus_delta_deg: best.0.to_degrees(),
         max_at_nu_deg: best.1.to_degrees(),
         t_f_days: scaled.units.time_to_days(x_f[3], scaled.day_s),
-        stats: stepper.stats(),
+        stats: tr.stats,
     })
 }
 
@@ -336,27 +350,45 @@ pub fn fly_cartesian<S: Stepper>(
         amag: spsd.magnitude(law.tau_after(0) as f64),
         target: 0.0,
     };
-    stepper.restart(&sys, 0.0, &cartesian::perigee_state(1.0, scaled.e0))?;
-    for &(target, toggles) in &targets {
-        sys.target = target;
-        let (t, y) = (stepper.t(), stepper.y().to_vec());
-        stepper.restart(&sys, t, &y)?;
-        match stepper.advance(&sys, 2.0 * period)? {
-            Stop::Event(_) => {}
-            other => {
-                return Err(Error::Other(format!(
-                    "Cartesian check: osculating ν = {target} not reached ({other:?})"
-                )))
+    // One integration: each osculating-ν target is a terminal root; τ toggles at the
+    // switches, the next target is armed and the stepper restarts there.
+    sys.target = targets[0].0;
+    let mut next = 0;
+    let tr = drive(
+        stepper,
+        &mut sys,
+        0.0,
+        &cartesian::perigee_state(1.0, scaled.e0),
+        2.0 * period,
+        Plan {
+            breaks: &[],
+            keep_dense: false,
+        },
+        |sys, _, _, _| {
+            if targets[next].1 {
+                switches_done += 1;
+                sys.amag = spsd.magnitude(law.tau_after(switches_done) as f64);
             }
-        }
-        if toggles {
-            switches_done += 1;
-            sys.amag = spsd.magnitude(law.tau_after(switches_done) as f64);
-        }
+            next += 1;
+            match targets.get(next) {
+                Some(&(target, _)) => {
+                    sys.target = target;
+                    Action::Jump
+                }
+                None => Action::Stop,
+            }
+        },
+        |_, _, _, _| Action::Continue,
+    )?;
+    if next < targets.len() {
+        return Err(Error::Other(format!(
+            "Cartesian check: osculating ν = {} not reached ({:?})",
+            targets[next].0, tr.termination
+        )));
     }
-    let (a, e, omega, _) = cartesian::elements(stepper.y());
+    let (a, e, omega, _) = cartesian::elements(&tr.y_final);
     Ok(CartesianFlight {
-        x_f: [a, e, omega, stepper.t()],
-        stats: stepper.stats(),
+        x_f: [a, e, omega, tr.t_final],
+        stats: tr.stats,
     })
 }

@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::case::ProblemKind;
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
-use crate::ode::{AnyStepper, Options, Stats, Stepper, Stop};
+use crate::ode::{drive, Action, AnyStepper, Options, Plan, Stats, Stepper};
 use crate::propagate::Scaled;
 use crate::shoot::spsd::costate::PmpFlow;
 use crate::shoot::variational;
@@ -165,32 +165,48 @@ impl Problem<'_> {
         let tau0 = u8::from(sys.switch_indicator(nu0, &y0) > 0.0);
         sys.control = Control::Bang(tau0);
         let mut st = AnyStepper::new(false, self.ode.clone())?;
-        st.restart(&sys, nu0, &y0)?;
+        let plan = Plan {
+            breaks: &[],
+            keep_dense: false,
+        };
+        // Each located root of the switch indicator flips τ and restarts the stepper there.
         let (mut switches, mut switch_t) = (Vec::new(), Vec::new());
-        let mut tau = tau0;
-        let out = loop {
-            match st.step(&sys, std::f64::consts::TAU) {
-                Ok(Stop::Reached) => break Ok(()),
-                Ok(Stop::Step) => {}
-                Ok(Stop::Event(hit)) => {
-                    switches.push(hit.t);
-                    switch_t.push(hit.y[3]);
-                    if switches.len() > MAX_SWITCHES {
-                        break Err(ShootError::Chattering { max: MAX_SWITCHES }.into());
-                    }
-                    tau = 1 - tau;
-                    sys.control = Control::Bang(tau);
-                    if let Err(e) = st.restart(&sys, hit.t, &hit.y) {
-                        break Err(Error::from(e));
-                    }
+        let mut chattering = false;
+        let out = drive(
+            &mut st,
+            &mut sys,
+            nu0,
+            &y0,
+            std::f64::consts::TAU,
+            plan,
+            |sys, _, nu, y| {
+                switches.push(nu);
+                switch_t.push(y[3]);
+                if switches.len() > MAX_SWITCHES {
+                    chattering = true;
+                    return Action::Stop;
                 }
-                Err(e) => break Err(e.into()),
+                let Control::Bang(tau) = sys.control else {
+                    unreachable!("a bang-bang flight keeps a bang-bang control")
+                };
+                sys.control = Control::Bang(1 - tau);
+                Action::Jump
+            },
+            |_, _, _, _| Action::Continue,
+        );
+        let tr = match out {
+            Ok(tr) => tr,
+            Err(e) => {
+                add(stats, st.stats(), false);
+                return Err(e.into());
             }
         };
-        add(stats, st.stats(), false);
-        out?;
+        add(stats, tr.stats, false);
+        if chattering {
+            return Err(ShootError::Chattering { max: MAX_SWITCHES }.into());
+        }
         let mut y_f = [0.0; DIM];
-        y_f.copy_from_slice(st.y());
+        y_f.copy_from_slice(&tr.y_final);
         Ok(Law {
             tau0,
             switches_rad: switches,

@@ -81,4 +81,7 @@ impl Stepper for AnyStepper {
     fn roundoff_limit(&self) -> Option<RoundoffLimit> {
         dispatch!(self, st => st.roundoff_limit())
     }
+    fn start_derivative(&self) -> Option<&[f64]> {
+        dispatch!(self, st => st.start_derivative())
+    }
 }

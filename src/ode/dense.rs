@@ -174,6 +174,14 @@ impl DenseOutput {
         })
     }
 
+    /// Order of the last piece's polynomial (as [`DenseOutput::piece_orders`]), 0 if none.
+    pub(crate) fn last_order(&self) -> usize {
+        self.pieces.last().map_or(0, |p| match p.kind {
+            Kind::Adams { ki, .. } => ki,
+            Kind::Hermite { .. } => 3,
+        })
+    }
+
     /// Appends an Adams piece valid on `[lo, hi]` (see [`adams_intrp`]).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn push_adams(
@@ -220,6 +228,13 @@ impl DenseOutput {
             off,
             start: self.pending_start.take(),
         });
+    }
+
+    /// Drops every piece and start state (the driver's keep-only-the-last-step mode).
+    pub(crate) fn clear(&mut self) {
+        self.pieces.clear();
+        self.data.clear();
+        self.pending_start = None;
     }
 
     /// Ends the last piece at `t` (an event inside that step stopped or restarted the

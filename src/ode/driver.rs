@@ -78,6 +78,34 @@ pub enum Termination {
     /// Event function `index` returned [`Action::Stop`] at `t` (the last record of
     /// [`Trajectory::events`]).
     Event { index: usize, t: f64 },
+    /// The break handler of [`drive`] returned [`Action::Stop`] at breakpoint `index`
+    /// (at `t`).
+    Break { index: usize, t: f64 },
+}
+
+/// How [`drive`] runs an integration beyond [`solve_dense_with`]: prescribed breakpoints
+/// and whether the whole dense output is kept.
+#[derive(Debug, Clone, Copy)]
+pub struct Plan<'a> {
+    /// Prescribed breakpoints, in the order of integration, inside `[t0, t_end]`: the
+    /// stepper lands on each exactly (the step is cut there, as a switch of a
+    /// piecewise-defined system needs), and the break handler may change the system and the
+    /// state, after which the stepper restarts there with its history cleared. A
+    /// breakpoint equal to `t0`, or repeated, is handled without a step.
+    pub breaks: &'a [f64],
+    /// Keep the dense output of every step (`false`: only the last step is kept, which is
+    /// all event location needs, and [`Trajectory::eval`] then answers only on that step;
+    /// a flight whose interior nobody reads saves the copies).
+    pub keep_dense: bool,
+}
+
+impl Default for Plan<'_> {
+    fn default() -> Self {
+        Self {
+            breaks: &[],
+            keep_dense: true,
+        }
+    }
 }
 
 /// The result of [`solve_dense`]: dense output over the whole span, event records, work
@@ -268,6 +296,58 @@ where
     S: OdeSystem,
     H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
 {
+    drive(
+        stepper,
+        sys,
+        t0,
+        y0,
+        t_end,
+        Plan::default(),
+        handler,
+        |_, _, _, _| Action::Continue,
+    )
+}
+
+/// [`solve_dense_with`] along a [`Plan`]: at every breakpoint `k` (at `t_k`, reached
+/// exactly) `on_break(sys, k, t_k, y)` is called with the state there; it may change `y`
+/// and `sys` (a prescribed switch of the control, a saltation of sensitivities) and
+/// returns [`Action::Jump`] to restart there from its `y` (the stepper's history cleared),
+/// [`Action::Continue`] to go on without a restart (changes discarded), or
+/// [`Action::Stop`] to end the integration there ([`Termination::Break`]). Breakpoints
+/// are not event records.
+///
+/// # Errors
+/// As [`solve_dense_with`]; [`OdeError::BadOption`] (field `breaks`) for a breakpoint
+/// outside `[t0, t_end]`, out of order, or not finite.
+#[allow(clippy::too_many_arguments)] // the integration, its plan and its two handlers
+pub fn drive<St, S, H, B>(
+    stepper: &mut St,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    plan: Plan<'_>,
+    handler: H,
+    on_break: B,
+) -> Result<Trajectory, OdeError>
+where
+    St: Stepper,
+    S: OdeSystem,
+    H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+    B: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+{
+    let dir = if t_end >= t0 { 1.0 } else { -1.0 };
+    let mut prev = t0;
+    for &b in plan.breaks {
+        if !(b.is_finite() && dir * (b - prev) >= 0.0 && dir * (t_end - b) >= 0.0) {
+            return Err(OdeError::BadOption {
+                field: "breaks",
+                bound: "finite, inside [t0, t_end] and in the order of integration",
+                value: b,
+            });
+        }
+        prev = b;
+    }
     let n_ev = sys.n_events();
     for i in 0..n_ev {
         let d = sys.event_max_check(i);
@@ -282,7 +362,7 @@ where
     if n_ev > 0 {
         stepper.limit_lookahead(Some(LOOKAHEAD_STEPS));
     }
-    let r = Driver::new(stepper, sys, n_ev).run(t0, y0, t_end, handler);
+    let r = Driver::new(stepper, sys, n_ev).run(t0, y0, t_end, plan, handler, on_break);
     if n_ev > 0 {
         stepper.limit_lookahead(None);
     }
@@ -354,8 +434,15 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
         for i in 0..self.n_ev {
             self.gr_prev[i] = f64::NAN;
             if !have_rates && self.sys.event_rate(i, t, y, &self.f).is_some() {
-                self.sys.rhs(t, y, &mut self.f);
-                self.extra_evals += 1;
+                // The stepper's own f(t, y) of this start when it keeps it (Adams), else
+                // one evaluation.
+                match self.st.start_derivative() {
+                    Some(f) if f.len() == self.dim => self.f.copy_from_slice(f),
+                    _ => {
+                        self.sys.rhs(t, y, &mut self.f);
+                        self.extra_evals += 1;
+                    }
+                }
                 have_rates = true;
             }
             if have_rates {
@@ -366,15 +453,18 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
         Ok(())
     }
 
-    fn run<H>(
+    fn run<H, B>(
         mut self,
         t0: f64,
         y0: &[f64],
         t_end: f64,
+        plan: Plan<'_>,
         mut handler: H,
+        mut on_break: B,
     ) -> Result<Trajectory, OdeError>
     where
         H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
+        B: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
     {
         if !t_end.is_finite() {
             return Err(OdeError::Backend {
@@ -390,9 +480,40 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
         dense.mark_start(y0);
         let (mut t_final, mut y_final) = (t0, y0.to_vec());
         let mut termination = Termination::Reached;
-        while t_final != t_end {
-            let stop = self.st.step(&Hidden(&*self.sys), t_end)?;
+        let mut next_break = 0;
+        let mut max_piece_order = 0;
+        'run: loop {
+            // Breakpoints at the current point (reached exactly).
+            while plan.breaks.get(next_break) == Some(&t_final) {
+                let k = next_break;
+                next_break += 1;
+                let mut y = y_final.clone();
+                match on_break(self.sys, k, t_final, &mut y) {
+                    Action::Continue => {}
+                    Action::Stop => {
+                        termination = Termination::Break {
+                            index: k,
+                            t: t_final,
+                        };
+                        break 'run;
+                    }
+                    Action::Jump => {
+                        y_final.copy_from_slice(&y);
+                        self.start(t_final, &y)?;
+                        dense.mark_start(&y);
+                    }
+                }
+            }
+            if t_final == t_end {
+                break;
+            }
+            let target = plan.breaks.get(next_break).copied().unwrap_or(t_end);
+            let stop = self.st.step(&Hidden(&*self.sys), target)?;
+            if !plan.keep_dense {
+                dense.clear();
+            }
             self.st.push_dense(&mut dense);
+            max_piece_order = max_piece_order.max(dense.last_order());
             let handled = if self.n_ev > 0 {
                 self.scan(&dense, &mut handler)?
             } else {
@@ -403,7 +524,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                     t_final = self.st.t();
                     y_final.copy_from_slice(self.st.y());
                     if stop == Stop::Reached {
-                        t_final = t_end;
+                        t_final = target;
                     }
                 }
                 Some(h) => {
@@ -415,7 +536,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                             index: h.index,
                             t: h.t,
                         };
-                        break;
+                        break 'run;
                     }
                     self.start(h.t, &h.y)?;
                     dense.mark_start(&h.y);
@@ -423,13 +544,11 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
             }
         }
         let after = self.st.stats();
-        let max_order = dense.piece_orders().max().map_or(0, |ki| {
-            if ki == 3 && after.max_order_used > 3 {
-                after.max_order_used // Hermite pieces of DOP853 (order 8)
-            } else {
-                ki - 1
-            }
-        });
+        let max_order = match max_piece_order {
+            0 => 0,
+            3 if after.max_order_used > 3 => after.max_order_used, // DOP853's Hermite pieces
+            ki => ki - 1,
+        };
         let stats = Stats {
             rhs_evals: after.rhs_evals - before.rhs_evals + self.extra_evals,
             accepted_steps: after.accepted_steps - before.accepted_steps,

@@ -25,7 +25,10 @@
 //!   least every [`OdeSystem::event_max_check`]; a handler decides per root whether to
 //!   continue, stop, or apply a jump map to the state (or switch the system's mode) and
 //!   restart ([`Action`]). Output at requested times is read back by interpolation, so
-//!   output points cost no steps.
+//!   output points cost no steps. [`drive`] adds a [`Plan`]: prescribed breakpoints the
+//!   stepper lands on exactly (a switch of a piecewise-defined system, with a handler that
+//!   may change the system and the state) and a mode that keeps only the last step's dense
+//!   output. Every flight of the crate runs on it except the Earth-orbit engine's loop.
 //! - **The stepping loop**: call [`Stepper::advance`] (or [`Stepper::step`]) and decide
 //!   what to do with the returned [`Stop`]: on a terminal event change the right-hand side
 //!   (a bang-bang switch) and call [`Stepper::restart`], which clears the multistep
@@ -69,7 +72,9 @@ pub use adams::Adams;
 pub use any::AnyStepper;
 pub use dense::DenseOutput;
 pub use dop853::Dop853;
-pub use driver::{solve_dense, solve_dense_with, Action, EventRecord, Termination, Trajectory};
+pub use driver::{
+    drive, solve_dense, solve_dense_with, Action, EventRecord, Plan, Termination, Trajectory,
+};
 
 use thiserror::Error;
 
@@ -466,6 +471,14 @@ pub trait Stepper {
 
     /// Whether (and how far) the requested tolerance was found below round-off.
     fn roundoff_limit(&self) -> Option<RoundoffLimit> {
+        None
+    }
+
+    /// `f(t, y)` at the point of the last [`Stepper::restart`], if the stepper evaluated
+    /// and kept it ([`Adams`] does; read it before the next step). The
+    /// [driver](solve_dense) uses it for the event rates at a (re)start instead of
+    /// evaluating `f` again.
+    fn start_derivative(&self) -> Option<&[f64]> {
         None
     }
 }

@@ -24,7 +24,7 @@ use crate::error::Error;
 use crate::model::Dynamics;
 use crate::ocp::pmp::{costate_rhs, df_damag, state_rhs};
 use crate::ocp::ProblemKind;
-use crate::ode::{OdeSystem, Stats, Stepper, Stop};
+use crate::ode::{drive, Action, OdeSystem, Plan, Stats, Stepper, Termination};
 
 /// State plus three adjoint vectors along a constant-thrust reference.
 struct AdjointSweep {
@@ -106,21 +106,21 @@ pub fn sensitivity<S: Stepper>(
     n_grid: usize,
 ) -> Result<Sensitivity, Error> {
     use std::f64::consts::TAU;
-    let sys = AdjointSweep {
+    let mut sys = AdjointSweep {
         dynamics,
         om,
         amag: a_ref,
     };
     let y0 = [1.0, e0, 0.0, 0.0];
-    let reference = Reference(&sys);
-    stepper.restart(&reference, 0.0, &y0)?;
-    expect_reached(stepper.advance(&reference, TAU)?)?;
-    let xf = [
-        stepper.y()[0],
-        stepper.y()[1],
-        stepper.y()[2],
-        stepper.y()[3],
-    ];
+    let mut reference = Reference(&sys);
+    let none = |_: &mut Reference, _: usize, _: f64, _: &mut [f64]| Action::Continue;
+    let fwd = Plan {
+        breaks: &[],
+        keep_dense: false,
+    };
+    let tr = drive(stepper, &mut reference, 0.0, &y0, TAU, fwd, none, none)?;
+    expect_reached(tr.termination)?;
+    let xf = [tr.y_final[0], tr.y_final[1], tr.y_final[2], tr.y_final[3]];
     let psi_ref = [xf[0] - 1.0, xf[1] - e0, xf[2] - om * xf[3]];
     // Backward: p_i(2π) = ∇ψ_i.
     let mut yf = [0.0; 16];
@@ -129,7 +129,18 @@ pub fn sensitivity<S: Stepper>(
     yf[9] = 1.0; // ψ2 = e − e0
     yf[14] = 1.0; // ψ3 = ω − Ω⊕ t
     yf[15] = -om;
-    stepper.restart(&sys, TAU, &yf)?;
+    let none = |_: &mut AdjointSweep, _: usize, _: f64, _: &mut [f64]| Action::Continue;
+    let back = drive(
+        stepper,
+        &mut sys,
+        TAU,
+        &yf,
+        0.0,
+        Plan::default(),
+        none,
+        none,
+    )?;
+    expect_reached(back.termination)?;
     let nu: Vec<f64> = (0..n_grid)
         .map(|j| TAU * j as f64 / (n_grid - 1) as f64)
         .collect();
@@ -137,46 +148,23 @@ pub fn sensitivity<S: Stepper>(
     let mut xs = vec![[0.0; 4]; n_grid];
     let mut ps = vec![[[0.0; 4]; 3]; n_grid];
     let mut buf = [0.0; 16];
-    let mut sample = |j: usize, y: &[f64]| {
-        let x = [y[0], y[1], y[2], y[3]];
-        let d = df_damag(dynamics, nu[j], &x, a_ref, om);
+    // Read back from the dense output of the backward sweep (2π itself is its start).
+    for (j, &t) in nu.iter().enumerate() {
+        if j + 1 == n_grid {
+            buf = yf;
+        } else {
+            back.eval(t.clamp(0.0, TAU), &mut buf)?;
+        }
+        let x = [buf[0], buf[1], buf[2], buf[3]];
+        let d = df_damag(dynamics, t, &x, a_ref, om);
         xs[j] = x;
         for i in 0..3 {
             let o = 4 + 4 * i;
-            v[j][i] = (0..4).map(|k| y[o + k] * d[k]).sum();
-            ps[j][i] = [y[o], y[o + 1], y[o + 2], y[o + 3]];
-        }
-    };
-    sample(n_grid - 1, &yf);
-    let mut next = n_grid as isize - 2; // next grid index to fill, going down
-    loop {
-        let stop = stepper.step(&sys, 0.0)?;
-        let (lo, hi) = (stepper.t(), stepper.t_prev());
-        while next >= 0 && nu[next as usize] >= lo - 1e-15 && nu[next as usize] <= hi {
-            stepper.interpolate(nu[next as usize], &mut buf);
-            sample(next as usize, &buf);
-            next -= 1;
-        }
-        match stop {
-            Stop::Step => continue,
-            Stop::Reached => break,
-            Stop::Event(_) => {
-                return Err(ShootError::UnexpectedStop {
-                    nu_deg: stepper.t().to_degrees(),
-                    what: "event in the adjoint sweep",
-                }
-                .into())
-            }
+            v[j][i] = (0..4).map(|k| buf[o + k] * d[k]).sum();
+            ps[j][i] = [buf[o], buf[o + 1], buf[o + 2], buf[o + 3]];
         }
     }
-    let y = stepper.y();
-    if next >= 0 {
-        let yl = y.to_vec();
-        while next >= 0 {
-            sample(next as usize, &yl);
-            next -= 1;
-        }
-    }
+    let y = &back.y_final;
     let mut p0 = [[0.0; 4]; 3];
     for (i, p) in p0.iter_mut().enumerate() {
         p.copy_from_slice(&y[4 + 4 * i..8 + 4 * i]);
@@ -193,9 +181,9 @@ pub fn sensitivity<S: Stepper>(
     })
 }
 
-fn expect_reached(s: Stop) -> Result<(), Error> {
-    match s {
-        Stop::Reached => Ok(()),
+fn expect_reached(t: Termination) -> Result<(), Error> {
+    match t {
+        Termination::Reached => Ok(()),
         _ => Err(ShootError::UnexpectedStop {
             nu_deg: f64::NAN,
             what: "the reference flight did not reach 2π",

@@ -26,7 +26,7 @@ use super::{linear, ShootError, SolveOptions, SolveStats, Status};
 use crate::error::Error;
 use crate::model::Dynamics;
 use crate::ocp::steered_generated::{exact, paper};
-use crate::ode::{AnyStepper, OdeSystem, Stepper, Stop};
+use crate::ode::{drive, Action, AnyStepper, OdeSystem, Plan, Stepper};
 use crate::propagate::Scaled;
 use crate::thrust::steered::{
     locally_optimal_cone_angle, optimal_alpha, optimal_alpha_counted, primer_angle_from_sun_line,
@@ -229,7 +229,7 @@ impl SteeredProblem<'_> {
         lam0: [f64; 4],
         ac: f64,
         stats: &mut SolveStats,
-        mut grid: Option<(&[f64], &mut Samples)>,
+        grid: Option<(&[f64], &mut Samples)>,
     ) -> Result<[f64; 9], Error> {
         if ac.is_nan() || ac <= 0.0 {
             return Err(ShootError::Unphysical {
@@ -245,7 +245,7 @@ impl SteeredProblem<'_> {
             }
             .into());
         }
-        let sys = SteeredSystem {
+        let mut sys = SteeredSystem {
             dynamics: self.scaled.dynamics,
             om: self.scaled.om,
             ac,
@@ -255,43 +255,40 @@ impl SteeredProblem<'_> {
         y0[4..8].copy_from_slice(&lam0);
         y0[8] = 1.0;
         let mut st: AnyStepper = self.opts.stepper()?;
-        st.restart(&sys, 0.0, &y0)?;
-        let mut next = 0;
-        let mut buf = [0.0; 9];
-        let result: Result<(), Error> = loop {
-            match st.step(&sys, std::f64::consts::TAU) {
-                Ok(stop) => {
-                    if let Some((g, out)) = grid.as_mut() {
-                        let upto = if stop == Stop::Reached {
-                            f64::INFINITY
-                        } else {
-                            st.t()
-                        };
-                        while next < g.len() && g[next] <= upto {
-                            st.interpolate(g[next], &mut buf);
-                            out.push((g[next], buf, sys.alpha(g[next], &buf)));
-                            next += 1;
-                        }
-                    }
-                    match stop {
-                        Stop::Reached => break Ok(()),
-                        Stop::Step => continue,
-                        Stop::Event(_) => {
-                            break Err(ShootError::UnexpectedStop {
-                                nu_deg: st.t().to_degrees(),
-                                what: "event in the steered-sail flight",
-                            }
-                            .into())
-                        }
-                    }
-                }
-                Err(e) => break Err(e.into()),
+        // No events: the dense output is kept only when the flight is sampled.
+        let plan = Plan {
+            breaks: &[],
+            keep_dense: grid.is_some(),
+        };
+        let none = |_: &mut SteeredSystem, _: usize, _: f64, _: &mut [f64]| Action::Continue;
+        let out = drive(
+            &mut st,
+            &mut sys,
+            0.0,
+            &y0,
+            std::f64::consts::TAU,
+            plan,
+            none,
+            none,
+        );
+        let tr = match out {
+            Ok(tr) => tr,
+            Err(e) => {
+                stats.add(st.stats());
+                return Err(e.into());
             }
         };
-        stats.add(st.stats());
-        result?;
+        stats.add(tr.stats);
+        if let Some((g, out)) = grid {
+            let mut buf = [0.0; 9];
+            for &nu in g {
+                // A grid end that rounds past 2π reads the final state.
+                tr.eval(nu.min(tr.t_final), &mut buf)?;
+                out.push((nu, buf, sys.alpha(nu, &buf)));
+            }
+        }
         let mut y = [0.0; 9];
-        y.copy_from_slice(st.y());
+        y.copy_from_slice(&tr.y_final);
         Ok(y)
     }
 

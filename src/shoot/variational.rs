@@ -12,14 +12,15 @@
 //! crossing. When the switch times are themselves unknowns (switch-time shooting),
 //! `∂t_k/∂z` is given ([`Flow::switch_time_derivative`]) instead of following from `g_k`,
 //! and the total derivative of the state at each switch, `dy(t_k⁻)/dz = Φ⁻ + F⁻ ∂t_k/∂z`,
-//! is returned for residuals evaluated there. The switch times are those of the flight being differentiated; the augmented
-//! system is integrated to each of them exactly, so no event is located twice.
+//! is returned for residuals evaluated there. The switch times are those of the flight
+//! being differentiated; the augmented system is integrated to each of them exactly (the
+//! breakpoints of an [`ode::drive`](crate::ode::drive) plan), so no event is located twice.
 
 use std::cell::RefCell;
 
 use super::ShootError;
 use crate::error::Error;
-use crate::ode::{AnyStepper, OdeSystem, Stats, Stepper, Stop};
+use crate::ode::{drive, Action, AnyStepper, OdeSystem, Plan, Stats};
 
 /// Piecewise-smooth dynamics with the derivatives the variational equations need.
 pub trait Flow {
@@ -50,7 +51,7 @@ pub trait Flow {
 
 /// The flow's state and sensitivities `[y, Φ]` (`Φ` row-major, `dim × m`) as one system.
 struct Augmented<'f, F: Flow> {
-    flow: &'f F,
+    flow: &'f mut F,
     m: usize,
     /// `P = ∂p/∂z`, row-major `n_params × m`.
     dp: &'f [f64],
@@ -138,108 +139,137 @@ pub fn integrate<F: Flow>(
     let mut w = Vec::with_capacity(d * (1 + m));
     w.extend_from_slice(y0);
     w.extend_from_slice(phi0);
-    let mut t = t0;
     let (mut f_minus, mut f_plus) = (vec![0.0; d], vec![0.0; d]);
     let (mut jy, mut jp) = (vec![0.0; d * d], vec![0.0; d * np]);
-    let before = stepper.stats();
     let mut at_switches = Vec::with_capacity(switches.len());
-    for (k, &target) in switches.iter().chain([t_end].iter()).enumerate() {
-        flow.set_segment(k);
-        {
-            let sys = Augmented {
-                flow: &*flow,
-                m,
-                dp,
-                scratch: RefCell::new((vec![0.0; d * d], vec![0.0; d * np])),
-            };
-            stepper.restart(&sys, t, &w)?;
-            match stepper.advance(&sys, target)? {
-                Stop::Reached => {}
-                _ => {
-                    return Err(ShootError::UnexpectedStop {
-                        nu_deg: stepper.t().to_degrees(),
-                        what: "variational flight stopped before its switch",
-                    }
-                    .into())
-                }
-            }
-        }
-        t = target;
-        w.copy_from_slice(stepper.y());
-        if k == switches.len() {
-            break;
-        }
-        // Saltation at switch k.
-        let (ys, phi) = w.split_at_mut(d);
-        flow.rhs_jacobian(t, ys, &mut f_minus, &mut jy, &mut jp);
-        let dtdz: Vec<f64> = match flow.switch_time_derivative(k, m) {
-            Some(v) if v.len() == m => v,
-            Some(v) => {
-                return Err(ShootError::Shape {
-                    what: "switch-time derivative",
-                    expected: m,
-                    found: v.len(),
-                }
-                .into())
-            }
-            None => {
-                let (gy, gp, gt) = flow.switch_gradient(k, t, ys);
-                let rate = gt + gy.iter().zip(&f_minus).map(|(a, b)| a * b).sum::<f64>();
-                if !(rate.is_finite() && rate != 0.0) {
-                    return Err(ShootError::Singular {
-                        what: "saltation at a tangential switch",
-                    }
-                    .into());
-                }
-                // ∂t_k/∂z = −(g_y Φ⁻ + g_p P) / rate.
-                (0..m)
-                    .map(|j| {
-                        let a: f64 = (0..d).map(|i| gy[i] * phi[i * m + j]).sum();
-                        let b: f64 = (0..np).map(|q| gp[q] * dp[q * m + j]).sum();
-                        -(a + b) / rate
-                    })
-                    .collect()
-            }
-        };
-        // Φ⁻ + F⁻ ∂t/∂z: the total derivative of y(t_k⁻).
-        for i in 0..d {
-            for j in 0..m {
-                phi[i * m + j] += f_minus[i] * dtdz[j];
-            }
-        }
-        at_switches.push((ys.to_vec(), phi.to_vec()));
-        flow.set_segment(k + 1);
-        let h = flow.jump(k, t, ys);
-        flow.rhs_jacobian(t, ys, &mut f_plus, &mut jy, &mut jp);
-        // Φ⁺ = H (Φ⁻ + F⁻ ∂t/∂z) − F⁺ ∂t/∂z.
-        if let Some(h) = h {
-            let old = phi.to_vec();
-            for i in 0..d {
-                for j in 0..m {
-                    phi[i * m + j] = (0..d).map(|k| h[i * d + k] * old[k * m + j]).sum();
-                }
-            }
-        }
-        for i in 0..d {
-            for j in 0..m {
-                phi[i * m + j] -= f_plus[i] * dtdz[j];
-            }
-        }
-    }
-    let phi = w.split_off(d);
-    let after = stepper.stats();
-    let stats = Stats {
-        rhs_evals: after.rhs_evals - before.rhs_evals,
-        accepted_steps: after.accepted_steps - before.accepted_steps,
-        rejected_steps: after.rejected_steps - before.rejected_steps,
-        events_located: after.events_located - before.events_located,
-        restarts: after.restarts - before.restarts,
-        max_order_used: after.max_order_used,
+    let mut failure: Option<Error> = None;
+    flow.set_segment(0);
+    let mut sys = Augmented {
+        flow,
+        m,
+        dp,
+        scratch: RefCell::new((vec![0.0; d * d], vec![0.0; d * np])),
     };
+    // The augmented system lands on each switch exactly (a breakpoint of the plan), where
+    // the saltation is applied and the next segment starts.
+    let plan = Plan {
+        breaks: switches,
+        keep_dense: false,
+    };
+    let out = drive(
+        stepper,
+        &mut sys,
+        t0,
+        &w,
+        t_end,
+        plan,
+        |_, _, _, _| Action::Continue,
+        |sys, k, t, w| match saltation(
+            &mut *sys.flow,
+            k,
+            t,
+            w,
+            (m, dp),
+            (&mut f_minus, &mut f_plus),
+            (&mut jy, &mut jp),
+        ) {
+            Ok(at) => {
+                at_switches.push(at);
+                Action::Jump
+            }
+            Err(e) => {
+                failure = Some(e);
+                Action::Stop
+            }
+        },
+    );
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let tr = out?;
+    let mut w = tr.y_final;
+    let phi = w.split_off(d);
+    let stats = tr.stats;
     Ok(Sensitivities {
         y: w,
         phi,
         at_switches,
         stats,
     })
+}
+
+/// The saltation at switch `k` (at `t`) of the augmented state `w = [y, Φ]`: returns
+/// `(y(t_k⁻), dy(t_k⁻)/dz)` and leaves `w` at `[h(y), Φ⁺]`, with the flow on segment
+/// `k + 1`.
+#[allow(clippy::type_complexity)] // scratch pairs, kept by the caller across switches
+fn saltation<F: Flow>(
+    flow: &mut F,
+    k: usize,
+    t: f64,
+    w: &mut [f64],
+    (m, dp): (usize, &[f64]),
+    (f_minus, f_plus): (&mut [f64], &mut [f64]),
+    (jy, jp): (&mut [f64], &mut [f64]),
+) -> Result<(Vec<f64>, Vec<f64>), Error> {
+    let (d, np) = (flow.dim(), flow.n_params());
+    let (ys, phi) = w.split_at_mut(d);
+    flow.rhs_jacobian(t, ys, f_minus, jy, jp);
+    let dtdz: Vec<f64> = match flow.switch_time_derivative(k, m) {
+        Some(v) if v.len() == m => v,
+        Some(v) => {
+            return Err(ShootError::Shape {
+                what: "switch-time derivative",
+                expected: m,
+                found: v.len(),
+            }
+            .into())
+        }
+        None => {
+            let (gy, gp, gt) = flow.switch_gradient(k, t, ys);
+            let rate = gt
+                + gy.iter()
+                    .zip(f_minus.iter())
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
+            if !(rate.is_finite() && rate != 0.0) {
+                return Err(ShootError::Singular {
+                    what: "saltation at a tangential switch",
+                }
+                .into());
+            }
+            // ∂t_k/∂z = −(g_y Φ⁻ + g_p P) / rate.
+            (0..m)
+                .map(|j| {
+                    let a: f64 = (0..d).map(|i| gy[i] * phi[i * m + j]).sum();
+                    let b: f64 = (0..np).map(|q| gp[q] * dp[q * m + j]).sum();
+                    -(a + b) / rate
+                })
+                .collect()
+        }
+    };
+    // Φ⁻ + F⁻ ∂t/∂z: the total derivative of y(t_k⁻).
+    for i in 0..d {
+        for j in 0..m {
+            phi[i * m + j] += f_minus[i] * dtdz[j];
+        }
+    }
+    let at = (ys.to_vec(), phi.to_vec());
+    flow.set_segment(k + 1);
+    let h = flow.jump(k, t, ys);
+    flow.rhs_jacobian(t, ys, f_plus, jy, jp);
+    // Φ⁺ = H (Φ⁻ + F⁻ ∂t/∂z) − F⁺ ∂t/∂z.
+    if let Some(h) = h {
+        let old = phi.to_vec();
+        for i in 0..d {
+            for j in 0..m {
+                phi[i * m + j] = (0..d).map(|k| h[i * d + k] * old[k * m + j]).sum();
+            }
+        }
+    }
+    for i in 0..d {
+        for j in 0..m {
+            phi[i * m + j] -= f_plus[i] * dtdz[j];
+        }
+    }
+    Ok(at)
 }

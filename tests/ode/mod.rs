@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 mod detest;
 mod detest_problems;
 mod driver;
+mod plan;
 mod restart;
 
 /// `y' = y cos t`, `y(0) = 1`: `y = exp(sin t)`.

@@ -495,4 +495,10 @@ impl Stepper for Adams {
     fn roundoff_limit(&self) -> Option<RoundoffLimit> {
         self.roundoff
     }
+
+    /// `f(t, y)` of the last (re)start (kept in `yp` until the first step).
+    fn start_derivative(&self) -> Option<&[f64]> {
+        (self.started && self.t_prev == self.t_base && self.t_cur == self.t_base)
+            .then_some(&self.yp[..])
+    }
 }

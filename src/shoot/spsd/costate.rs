@@ -15,7 +15,7 @@ use super::{a_star, pmp_check, terminal_conditions};
 use crate::case::{Case, ProblemKind};
 use crate::error::{CaseError, Error};
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
-use crate::ode::{AnyStepper, Stats, Stepper, Stop};
+use crate::ode::{drive, Action, Plan, Stats, Stepper};
 use crate::propagate::{Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
 
@@ -51,7 +51,7 @@ pub(crate) fn fly_bang(
     scaled: &Scaled,
     opts: &SolveOptions,
     lam0: [f64; 4],
-    mut samples: Option<(&[f64], &mut Vec<Sample>)>,
+    samples: Option<(&[f64], &mut Vec<Sample>)>,
 ) -> (Result<BangFlight, Error>, Option<Stats>) {
     if sys.a_pmin.is_nan() || sys.a_pmin <= 0.0 || !lam0.iter().all(|l| l.is_finite()) {
         let e = if sys.a_pmin.is_nan() || sys.a_pmin <= 0.0 {
@@ -77,78 +77,88 @@ pub(crate) fn fly_bang(
         Ok(s) => s,
         Err(e) => return (Err(e), None),
     };
-    if let Err(e) = st.restart(&sys, 0.0, &y0) {
-        return (Err(e.into()), None);
-    }
+    let plan = Plan {
+        breaks: &[],
+        keep_dense: samples.is_some(),
+    };
+    // Each located root of the switch indicator flips τ and restarts the stepper there.
     let mut switches = Vec::new();
-    let mut tau = tau0;
-    let mut next_sample = 0;
-    let mut buf = [0.0; DIM];
-    let threshold = if sys.problem == ProblemKind::MinOnTime {
-        1.0
-    } else {
-        0.0
-    };
-    let mut take_samples = |st: &AnyStepper, sys: &PmpSystem, upto: f64| {
-        if let Some((grid, out)) = samples.as_mut() {
-            while next_sample < grid.len() && grid[next_sample] <= upto {
-                let nu = grid[next_sample];
-                st.interpolate(nu, &mut buf);
-                let delta = scaled.om * buf[3];
-                out.push(Sample {
-                    nu_deg: nu.to_degrees(),
-                    tau: sys.tau(nu, &buf),
-                    a_over_a0: buf[0],
-                    e_over_e0: buf[1] / scaled.e0,
-                    omega_deg: buf[2].to_degrees(),
-                    delta_deg: delta.to_degrees(),
-                    omega_minus_delta_deg: (buf[2] - delta).to_degrees(),
-                    s_w: sys.switching_function(nu, &buf),
-                    threshold,
-                });
-                next_sample += 1;
+    let mut chattering = false;
+    let out = drive(
+        &mut st,
+        &mut sys,
+        0.0,
+        &y0,
+        std::f64::consts::TAU,
+        plan,
+        |sys, _, nu, _| {
+            switches.push(nu);
+            if switches.len() > opts.max_switches {
+                chattering = true;
+                return Action::Stop;
             }
+            let Control::Bang(tau) = sys.control else {
+                unreachable!("a bang-bang flight keeps a bang-bang control")
+            };
+            sys.control = Control::Bang(1 - tau);
+            Action::Jump
+        },
+        |_, _, _, _| Action::Continue,
+    );
+    let (tr, stats) = match out {
+        Ok(tr) => {
+            let stats = tr.stats;
+            (tr, stats)
+        }
+        Err(e) => {
+            let stats = st.stats();
+            return (Err(e.into()), Some(stats));
         }
     };
-    let result = loop {
-        match st.step(&sys, std::f64::consts::TAU) {
-            Ok(Stop::Reached) => {
-                take_samples(&st, &sys, f64::INFINITY);
-                break Ok(());
+    if chattering {
+        let e = ShootError::Chattering {
+            max: opts.max_switches,
+        };
+        return (Err(e.into()), Some(stats));
+    }
+    if let Some((grid, out)) = samples {
+        // Read back from the dense output; on a switch the segment before it (τ flips
+        // after the root).
+        let threshold = if sys.problem == ProblemKind::MinOnTime {
+            1.0
+        } else {
+            0.0
+        };
+        let mut buf = [0.0; DIM];
+        for &nu in grid {
+            // A grid end that rounds past 2π reads the final state.
+            if let Err(e) = tr.eval(nu.min(tr.t_final), &mut buf) {
+                return (Err(e.into()), Some(stats));
             }
-            Ok(Stop::Event(hit)) => {
-                take_samples(&st, &sys, hit.t);
-                switches.push(hit.t);
-                if switches.len() > opts.max_switches {
-                    break Err(ShootError::Chattering {
-                        max: opts.max_switches,
-                    }
-                    .into());
-                }
-                tau = 1 - tau;
-                sys.control = Control::Bang(tau);
-                if let Err(e) = st.restart(&sys, hit.t, &hit.y) {
-                    break Err(e.into());
-                }
-            }
-            Ok(Stop::Step) => {
-                let t = st.t();
-                take_samples(&st, &sys, t);
-            }
-            Err(e) => break Err(e.into()),
+            let flips = switches.iter().filter(|&&s| s < nu).count();
+            sys.control = Control::Bang(if flips % 2 == 0 { tau0 } else { 1 - tau0 });
+            let delta = scaled.om * buf[3];
+            out.push(Sample {
+                nu_deg: nu.to_degrees(),
+                tau: sys.tau(nu, &buf),
+                a_over_a0: buf[0],
+                e_over_e0: buf[1] / scaled.e0,
+                omega_deg: buf[2].to_degrees(),
+                delta_deg: delta.to_degrees(),
+                omega_minus_delta_deg: (buf[2] - delta).to_degrees(),
+                s_w: sys.switching_function(nu, &buf),
+                threshold,
+            });
         }
+    }
+    let mut y_f = [0.0; DIM];
+    y_f.copy_from_slice(&tr.y_final);
+    let flight = BangFlight {
+        y_f,
+        tau0,
+        switches,
     };
-    let stats = st.stats();
-    let out = result.map(|()| {
-        let mut y_f = [0.0; DIM];
-        y_f.copy_from_slice(st.y());
-        BangFlight {
-            y_f,
-            tau0,
-            switches,
-        }
-    });
-    (out, Some(stats))
+    (Ok(flight), Some(stats))
 }
 
 /// Samples a solved law on `n_points` values of `ν` over `[0, 2π]`, including the

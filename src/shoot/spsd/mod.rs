@@ -350,7 +350,8 @@ pub(crate) fn reflight(
 ) -> Result<Flight, Error> {
     let mut st = opts.stepper()?;
     let f = propagate::fly(&mut st, scaled, spsd, law);
-    // The stepper's own counts (equal to `f.stats` when the flight succeeds).
-    stats.add(st.stats());
+    // The flight's counts (the driver's event roots included), or the stepper's own
+    // counts of a flight that failed.
+    stats.add(f.as_ref().map_or_else(|_| st.stats(), |f| f.stats));
     f
 }

@@ -27,7 +27,7 @@ use super::costate::PmpFlow;
 use crate::case::{Case, ProblemKind};
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
-use crate::ode::{AnyStepper, Stepper, Stop};
+use crate::ode::{drive, Action, AnyStepper, Plan, Stepper};
 use crate::propagate::{Scaled, SwitchingLaw};
 use crate::thrust::Spsd;
 
@@ -267,51 +267,52 @@ impl Problem<'_> {
         st: &mut AnyStepper,
         lam0: &[f64; 4],
         switches: &[f64],
-        mut probe: Option<(usize, &mut Probe)>,
+        probe: Option<(usize, &mut Probe)>,
     ) -> Result<Prescribed, Error> {
         let tau_end = std::f64::consts::TAU;
         let mut sys = self.sys;
-        let mut tau = self.tau0;
-        sys.control = Control::Fixed(f64::from(tau));
-        st.restart(&sys, 0.0, &self.y0(lam0))?;
+        sys.control = Control::Fixed(f64::from(self.tau0));
+        let plan = Plan {
+            breaks: switches,
+            keep_dense: probe.is_some(),
+        };
+        // At each prescribed switch: the indicator there, then τ flips and the stepper
+        // restarts.
         let mut indicator = Vec::with_capacity(switches.len());
-        let mut start = 0.0;
-        let mut buf = [0.0; DIM];
-        for (i, &target) in switches.iter().chain([tau_end].iter()).enumerate() {
-            let m = probe.as_ref().map_or(0, |(m, _)| *m);
-            let mut marks = (1..=m).map(|j| start + (target - start) * j as f64 / (m + 1) as f64);
-            let mut next = marks.next();
-            loop {
-                match st.step(&sys, target)? {
-                    Stop::Reached => break,
-                    Stop::Step => {}
-                    Stop::Event(_) => {
-                        return Err(ShootError::UnexpectedStop {
-                            nu_deg: st.t().to_degrees(),
-                            what: "event in a flight with prescribed switches",
-                        }
-                        .into())
-                    }
+        let tr = drive(
+            st,
+            &mut sys,
+            0.0,
+            &self.y0(lam0),
+            tau_end,
+            plan,
+            |_, _, _, _| Action::Continue,
+            |sys, _, nu, y| {
+                indicator.push(sys.switch_indicator(nu, y));
+                let Control::Fixed(tau) = sys.control else {
+                    unreachable!("a prescribed-switch flight keeps a fixed control")
+                };
+                sys.control = Control::Fixed(1.0 - tau);
+                Action::Jump
+            },
+        )?;
+        if let Some((m, out)) = probe {
+            // `m` interior points of every segment, read back from the dense output.
+            let mut buf = [0.0; DIM];
+            let mut tau = self.tau0;
+            let mut start = 0.0;
+            for &target in switches.iter().chain([tau_end].iter()) {
+                for j in 1..=m {
+                    let nu = start + (target - start) * j as f64 / (m + 1) as f64;
+                    tr.eval(nu, &mut buf)?;
+                    out.push((nu, tau, sys.switch_indicator(nu, &buf)));
                 }
-                while let Some(nu) = next.filter(|&nu| nu <= st.t()) {
-                    st.interpolate(nu, &mut buf);
-                    if let Some((_, out)) = probe.as_mut() {
-                        out.push((nu, tau, sys.switch_indicator(nu, &buf)));
-                    }
-                    next = marks.next();
-                }
-            }
-            if i < switches.len() {
-                let y = st.y().to_vec();
-                indicator.push(sys.switch_indicator(target, &y));
                 tau = 1 - tau;
-                sys.control = Control::Fixed(f64::from(tau));
-                st.restart(&sys, target, &y)?;
                 start = target;
             }
         }
         let mut y_f = [0.0; DIM];
-        y_f.copy_from_slice(st.y());
+        y_f.copy_from_slice(&tr.y_final);
         Ok(Prescribed { y_f, indicator })
     }
 
