@@ -457,16 +457,20 @@ fn draw_seasonal(png: &Path, case: &FlyCase, rows: &[(usize, SeasonalRow)]) -> R
         (265.5, "Sep equinox"),
         (355.5, "Dec solstice"),
     ] {
-        // The December label goes left of its line: right of it is the plot's edge.
+        // Labels at the top, in the head room above the round trips (at the bottom the
+        // outward leg's markers ran through them); the December one left of its line:
+        // right of it is the plot's edge.
         let place = if day > 300.0 {
-            LabelPlace::BottomLeft
+            LabelPlace::TopLeft
         } else {
-            LabelPlace::BottomRight
+            LabelPlace::TopRight
         };
         c.ref_lines
             .push(RefLine::vertical(day, label, palette::GREY).place(place));
     }
-    c.legend = LegendPos::UpperRight;
+    // Upper left, in the head room above the round trips, clear of the first label (the
+    // March equinox, day 79.5).
+    c.legend = LegendPos::UpperLeft;
     let lo = pick(&|r| r.outward_days)
         .iter()
         .map(|p| p.1)
