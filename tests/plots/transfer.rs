@@ -1,6 +1,7 @@
 //! Seed 001's Figs 6–8 (`smartdust::plot::transfer`) from a synthetic control history, and
 //! `smartdust plot CASE --history FILE` reading a history CSV.
 
+use std::path::Path;
 use std::process::Command;
 
 use smartdust::plot::transfer::{
@@ -124,6 +125,18 @@ fn smartdust(args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// `smartdust plot CASE --history HISTORY --out OUT`.
+fn plot_history(case: &str, history: &Path, out: &Path) -> (i32, String, String) {
+    smartdust(&[
+        "plot",
+        case,
+        "--history",
+        history.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 #[test]
 fn regress_plot_history_reads_the_solve_csv_and_rejects_bad_input() {
     let dir = out_dir("history_cli");
@@ -146,14 +159,7 @@ fn regress_plot_history_reads_the_solve_csv_and_rejects_bad_input() {
     std::fs::write(&csv, &text).unwrap();
     let out = dir.join("figs");
     let case = "cases/geo_deorbit_vernal.toml";
-    let (code, stdout, stderr) = smartdust(&[
-        "plot",
-        case,
-        "--history",
-        csv.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, stderr) = plot_history(case, &csv, &out);
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(
         stdout.lines().filter(|l| l.starts_with("wrote ")).count(),
@@ -170,28 +176,14 @@ fn regress_plot_history_reads_the_solve_csv_and_rejects_bad_input() {
         code == 2 && e.contains("--history") && e.contains("--csv"),
         "{code} {e}"
     );
-    let (code, _, e) = smartdust(&[
-        "plot",
-        "cases/spsd1.toml",
-        "--history",
-        csv.to_str().unwrap(),
-        "--out",
-        o,
-    ]);
+    let (code, _, e) = plot_history("cases/spsd1.toml", &csv, &out);
     assert!(
         code == 2 && e.contains("--history") && e.contains("not one"),
         "{code} {e}"
     );
     let no_col = dir.join("no_col.csv");
     std::fs::write(&no_col, text.replace(",n_n\n", "\n")).unwrap();
-    let (code, _, e) = smartdust(&[
-        "plot",
-        case,
-        "--history",
-        no_col.to_str().unwrap(),
-        "--out",
-        o,
-    ]);
+    let (code, _, e) = plot_history(case, &no_col, &out);
     assert!(code == 2 && e.contains("no column \"n_n\""), "{code} {e}");
     let bad_num = dir.join("bad.csv");
     std::fs::write(
@@ -199,16 +191,9 @@ fn regress_plot_history_reads_the_solve_csv_and_rejects_bad_input() {
         text.replacen("Z,0,0,42164,0,42164,", "Z,0,0,42164,x,42164,", 1),
     )
     .unwrap();
-    let (code, _, e) = smartdust(&[
-        "plot",
-        case,
-        "--history",
-        bad_num.to_str().unwrap(),
-        "--out",
-        o,
-    ]);
+    let (code, _, e) = plot_history(case, &bad_num, &out);
     assert!(code == 2 && e.contains("row 1: e = \"x\""), "{code} {e}");
-    let (code, _, e) = smartdust(&["plot", case, "--history", "/dev/zero", "--out", o]);
+    let (code, _, e) = plot_history(case, Path::new("/dev/zero"), &out);
     assert!(code == 2 && e.contains("not a regular file"), "{code} {e}");
     assert_eq!(e.lines().count(), 1, "{e}");
     finish(&dir);
@@ -246,14 +231,7 @@ fn regress_solve_history_plots_with_its_elements() {
         assert!((0.0..0.1).contains(&i), "i = {i}");
     }
     let out = dir.join("figs");
-    let (code, stdout, e) = smartdust(&[
-        "plot",
-        case,
-        "--history",
-        csv.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, stdout, e) = plot_history(case, &csv, &out);
     assert_eq!(code, 0, "{e}");
     assert_eq!(stdout.lines().count(), 3, "{stdout}");
     assert_eq!(png_size(&out.join("elements.png")), (1200, 1200));
