@@ -33,15 +33,24 @@ pub struct ParametricPlot {
     pub overlay: ParametricPanel,
     /// Colour-scale range of the curves' `shade` and its label (`a_c (mm/s²)`).
     pub shade_range: (f64, f64),
-    /// Legend position (Δa rises to the right: upper left is free; Δi is flat: middle).
+    /// The grid's altitude range (km), the x axis of every panel; `None`: the data's.
+    pub h0_range_km: Option<(f64, f64)>,
+    /// Legend position, above the curves (the y axis gets head room for it). A panel
+    /// of more than four curves has a colour bar of `a_c` instead.
     pub legend: LegendPos,
 }
+
+/// Curves per panel up to which a legend names them; with more, a colour bar does.
+const MAX_LEGEND_CURVES: usize = 4;
+/// Share of the data's y span added above it so the legend sits clear of the curves.
+const LEGEND_HEADROOM: f64 = 0.4;
 
 fn panel(
     p: &ParametricPanel,
     y_label: &str,
     legend: LegendPos,
     color: &dyn Fn(usize, f64) -> super::chart::Rgb,
+    bar: Option<&ColorBar>,
 ) -> LineChart {
     let mut c = LineChart::new(p.title.clone(), "initial altitude h0 (km)", y_label);
     for (k, curve) in p.curves.iter().enumerate() {
@@ -57,8 +66,43 @@ fn panel(
     }
     c.ref_lines
         .push(RefLine::horizontal(0.0, "", palette::GREY));
-    c.legend = legend;
+    match bar {
+        Some(b) if p.curves.len() > MAX_LEGEND_CURVES => {
+            c.legend = LegendPos::None;
+            c.color_bar = Some(b.clone());
+        }
+        _ => {
+            c.legend = legend;
+            c.y_range = headroom(p);
+        }
+    }
     c
+}
+
+/// The y range of a panel's points (and 0) with [`LEGEND_HEADROOM`] above and 6 % below;
+/// `None` (the renderer's own) when there is nothing finite to span.
+fn headroom(p: &ParametricPanel) -> Option<(f64, f64)> {
+    let ys = p
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|&(_, y)| y))
+        .filter(|y| y.is_finite());
+    let (lo, hi) = ys.fold((0.0_f64, 0.0_f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
+    let span = hi - lo;
+    (span > 0.0).then(|| (lo - 0.06 * span, hi + LEGEND_HEADROOM * span))
+}
+
+/// Viridis stopped at 85 % of its scale (its top is pale yellow and would not show on
+/// white), stretched over the `a_c` range: the curves' colours and their colour bar.
+fn shade_bar(lo: f64, hi: f64) -> ColorBar {
+    let full = ColorBar::viridis("", 0.0, 1.0);
+    let stops = (0..9)
+        .map(|k| full.color_at(0.85 * f64::from(k) / 8.0))
+        .collect();
+    ColorBar {
+        stops,
+        ..ColorBar::viridis("a_c (mm/s²)", lo, hi)
+    }
 }
 
 /// Draws `<stem>.png` (the grid of panels) and `<stem>_overlay.png` into `out_dir`.
@@ -66,19 +110,26 @@ fn panel(
 /// # Errors
 /// [`PlotError`] when a file cannot be drawn or written.
 pub fn parametric_figures(p: &ParametricPlot, out_dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    let scale = ColorBar::viridis("", p.shade_range.0, p.shade_range.1);
-    // Viridis' top is pale yellow: stop at 85 % of the scale so every curve shows on white.
     let (lo, hi) = p.shade_range;
-    let by_shade = |_: usize, s: f64| {
-        let u = if hi > lo { (s - lo) / (hi - lo) } else { 0.0 };
-        scale.color_at(lo + 0.85 * u * (hi - lo))
+    let bar = shade_bar(lo, hi);
+    let by_shade = |_: usize, s: f64| bar.color_at(s);
+    // A colour bar needs a range; one `a_c` has a legend instead.
+    let grid_bar = (hi > lo).then_some(&bar);
+    // One altitude axis for every panel (the grid's), so a panel whose low points
+    // re-entered still lines up with its neighbours and shows where they are missing.
+    let x_range = p
+        .h0_range_km
+        .filter(|(a, b)| a.is_finite() && b.is_finite() && a < b);
+    let with_x = |mut c: LineChart| {
+        c.x_range = x_range;
+        c
     };
     let grid = Figure {
         title: Some(p.title.clone()),
         panels: p
             .panels
             .iter()
-            .map(|q| panel(q, &p.y_label, p.legend, &by_shade))
+            .map(|q| with_x(panel(q, &p.y_label, p.legend, &by_shade, grid_bar)))
             .collect(),
         columns: 2,
         row_weights: Vec::new(),
@@ -95,7 +146,9 @@ pub fn parametric_figures(p: &ParametricPlot, out_dir: &Path) -> Result<Vec<Path
         palette::BROWN,
     ];
     let by_index = |k: usize, _: f64| fixed[k % fixed.len()];
-    let mut over = Figure::single(panel(&p.overlay, &p.y_label, p.legend, &by_index));
+    let mut over = Figure::single(with_x(panel(
+        &p.overlay, &p.y_label, p.legend, &by_index, None,
+    )));
     over.title = Some(p.title.clone());
     let second = out_dir.join(format!("{}_overlay.png", p.stem));
     over.render_png(&second, 1100, 760)?;

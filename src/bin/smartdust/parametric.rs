@@ -216,10 +216,10 @@ fn print_summary(
     );
     println!("  law        : {law}");
     println!(
-        "  grid       : h0 {:?} km × a_c {:?} mm/s² × LTAN {:?} h × activity {:?}",
-        sweep.grid.h0_km,
-        sweep.grid.a_c_mm_s2,
-        sweep.grid.ltan_h,
+        "  grid       : h0 [{}] km × a_c [{}] mm/s² × LTAN [{}] h × activity {:?}",
+        grid_list(&sweep.grid.h0_km),
+        grid_list(&sweep.grid.a_c_mm_s2),
+        grid_list(&sweep.grid.ltan_h),
         sweep
             .grid
             .activities
@@ -254,12 +254,29 @@ fn print_summary(
             "  {:>8} {:>6} {:>12} {:>12} {:>12} {:>12}",
             r.activity,
             r.ltan_h,
-            r.a_c_mm_s2,
+            grid_value(r.a_c_mm_s2),
             show(r.below_km),
             show(r.above_km),
             show(r.estimate_km)
         );
     }
+}
+
+/// A grid value as text, rounded to 12 significant digits: `0.01:0.1:0.01` makes
+/// `0.060000000000000005`, which is 0.06 to every digit a reader wants.
+fn grid_value(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let scale = 10f64.powi(11 - x.abs().log10().floor() as i32);
+    ((x * scale).round() / scale).to_string()
+}
+
+fn grid_list(xs: &[f64]) -> String {
+    xs.iter()
+        .map(|&x| grid_value(x))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn figure(
@@ -307,7 +324,7 @@ fn figure(
                     .a_c_mm_s2
                     .iter()
                     .map(|&a_c| ParametricCurve {
-                        label: format!("a_c {a_c} mm/s²"),
+                        label: format!("a_c {} mm/s²", grid_value(a_c)),
                         shade: a_c,
                         points: curve(&act.name, ltan, a_c),
                     })
@@ -347,12 +364,18 @@ fn figure(
         stem: stem.into(),
         panels,
         overlay: ParametricPanel {
-            title: format!("a_c = {pick} mm/s²"),
+            title: format!("a_c = {} mm/s²", grid_value(pick)),
             curves: overlay,
         },
         shade_range: (lo, hi),
+        h0_range_km: g
+            .h0_km
+            .iter()
+            .copied()
+            .reduce(f64::min)
+            .zip(g.h0_km.iter().copied().reduce(f64::max)),
         legend: if inclination {
-            smartdust::plot::LegendPos::MiddleRight
+            smartdust::plot::LegendPos::UpperRight
         } else {
             smartdust::plot::LegendPos::UpperLeft
         },
