@@ -89,7 +89,7 @@ fn headroom(p: &ParametricPanel) -> Option<(f64, f64)> {
         .filter(|y| y.is_finite());
     let (lo, hi) = ys.fold((0.0_f64, 0.0_f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
     let span = hi - lo;
-    (span > 0.0).then(|| (lo - 0.06 * span, hi + LEGEND_HEADROOM * span))
+    (span > 0.0).then_some((lo - 0.06 * span, hi + LEGEND_HEADROOM * span))
 }
 
 /// Viridis stopped at 85 % of its scale (its top is pale yellow and would not show on
