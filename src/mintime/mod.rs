@@ -25,6 +25,8 @@ pub mod forces;
 pub mod generated;
 pub mod meoe;
 pub mod ocp;
+pub mod phasing;
+pub mod phasing_cold;
 pub mod refly;
 pub mod sky;
 pub mod summary;

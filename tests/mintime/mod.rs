@@ -10,6 +10,7 @@
 
 mod average;
 mod cli;
+mod phasing;
 mod refly;
 
 use num_dual::{Dual64, DualNum};
