@@ -33,6 +33,9 @@ struct Recorder {
     f_out: Vec<f64>,
     /// Event values at the last accepted point (main runs only).
     g_last: Vec<f64>,
+    /// Watched-function values ([`OdeSystem::n_watched`]) at the last accepted point (main
+    /// runs only).
+    w_last: Vec<f64>,
     /// Accepted steps of this run, and the cap after which `solout` ends it early.
     accepted: usize,
     lookahead: Option<usize>,
@@ -111,6 +114,15 @@ impl<S: OdeSystem> System<f64, DVector<f64>> for Autonomised<'_, S> {
             }
             r.g_last[i] = g;
         }
+        // A watched function changed sign: the driver will handle a root in this step;
+        // steps beyond it would be computed in vain.
+        for i in 0..r.w_last.len() {
+            let g = self.sys.watched(i, x, &y);
+            if crossing(self.sys.watched_direction(i), r.w_last[i], g) {
+                stop = true;
+            }
+            r.w_last[i] = g;
+        }
         r.y_tmp = y;
         r.accepted += 1;
         if r.lookahead.is_some_and(|m| r.accepted >= m) {
@@ -124,8 +136,8 @@ impl<S: OdeSystem> System<f64, DVector<f64>> for Autonomised<'_, S> {
 /// with events, restart and work counts.
 ///
 /// - A call that needs new steps runs `ode_solvers` from the current point toward `t_end`
-///   (stopping early at the first sign change of a terminal event function between
-///   accepted points) and buffers its accepted points; [`Stepper::step`] then hands them
+///   (stopping early at the first sign change of a terminal event function or of a
+///   watched function ([`OdeSystem::n_watched`]) between accepted points) and buffers its accepted points; [`Stepper::step`] then hands them
 ///   out one at a time. `Options::max_steps` caps the steps of one such run. Calling with a
 ///   different `t_end` discards the buffered steps and runs again from the current point.
 /// - Events are sampled at the step ends and, on a cubic Hermite interpolant, at interior
@@ -302,6 +314,13 @@ impl Dop853 {
             f_out: Vec::new(),
             g_last: if main_run {
                 self.g_prev.clone()
+            } else {
+                Vec::new()
+            },
+            w_last: if main_run {
+                (0..sys.n_watched())
+                    .map(|i| sys.watched(i, t0, y0))
+                    .collect()
             } else {
                 Vec::new()
             },

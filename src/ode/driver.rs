@@ -30,7 +30,9 @@ use super::events::{crossing, extremum_candidates, locate_root, mask_width, orde
 use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
 
 /// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
-/// beyond an event before the driver sees it.
+/// beyond an event before the driver sees it, when no sign change at the step ends shows
+/// the event (two roots inside one step; a sign change ends the run ahead at once, see
+/// [`Hidden`]).
 const LOOKAHEAD_STEPS: usize = 32;
 /// Cap on the events of one solve (a jump map that re-triggers forever is an error).
 const MAX_EVENTS: usize = 10_000_000;
@@ -185,7 +187,12 @@ impl Trajectory {
     }
 }
 
-/// The system with its event functions hidden from the stepper.
+/// The system with its event functions hidden from the stepper (it never cuts a step or
+/// locates a root for them), and shown to it as *watched* functions
+/// ([`OdeSystem::n_watched`]): a stepper that integrates ahead ends its run at their first
+/// sign change, so at most one step lies past the root the driver is about to handle
+/// (two roots inside one step, invisible at the step ends, are bounded by
+/// [`LOOKAHEAD_STEPS`]).
 struct Hidden<'a, S>(&'a S);
 
 impl<S: OdeSystem> OdeSystem for Hidden<'_, S> {
@@ -196,6 +203,15 @@ impl<S: OdeSystem> OdeSystem for Hidden<'_, S> {
     #[inline]
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         self.0.rhs(t, y, dy)
+    }
+    fn n_watched(&self) -> usize {
+        self.0.n_events()
+    }
+    fn watched(&self, i: usize, t: f64, y: &[f64]) -> f64 {
+        self.0.event(i, t, y)
+    }
+    fn watched_direction(&self, i: usize) -> super::Direction {
+        self.0.event_spec(i).direction
     }
 }
 

@@ -140,6 +140,23 @@ pub trait OdeSystem {
     fn event_subintervals(&self) -> usize {
         events::EVENT_SUBINTERVALS
     }
+    /// Number of *watched* functions: event functions whose roots another party (the
+    /// [trajectory driver](solve_dense), which hides its events from the stepper) locates,
+    /// but at whose sign change between two accepted points a stepper that integrates ahead
+    /// ([`Dop853`]) ends its run ahead, so it computes no steps past a root that may stop or
+    /// restart the integration. The stepper does not locate their roots. 0 (the default):
+    /// none; [`Adams`], which never integrates ahead, ignores them.
+    fn n_watched(&self) -> usize {
+        0
+    }
+    /// Value of watched function `i` at `(t, y)` (see [`OdeSystem::n_watched`]).
+    fn watched(&self, _i: usize, _t: f64, _y: &[f64]) -> f64 {
+        0.0
+    }
+    /// Which sign changes of watched function `i` end a run ahead.
+    fn watched_direction(&self, _i: usize) -> Direction {
+        Direction::Either
+    }
     /// Direction and terminal flag of event function `i`.
     fn event_spec(&self, _i: usize) -> EventSpec {
         EventSpec {

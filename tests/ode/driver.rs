@@ -419,6 +419,26 @@ fn regress_driver_work_counts_snapshot() {
     );
 }
 
+#[test]
+fn regress_driver_dop853_computes_no_step_past_a_jump() {
+    // DOP853 integrates ahead of the driver; with the event hidden from it, every step it
+    // computed past a bounce used to be thrown away at the restart (up to the 32-step cap).
+    // It now ends its run at the sign change, so every accepted step is a piece of the
+    // trajectory: accepted steps = dense pieces.
+    let mut st = Dop853::new(Options::with_tol(1e-10)).unwrap();
+    let tr = solve_dense_with(&mut st, &mut Ball, 0.0, &[1.0, 0.0], 12.0, |_, _, _, y| {
+        y[1] *= -0.8;
+        Action::Jump
+    })
+    .unwrap();
+    println!("ball dop853: {:?}, {} pieces", tr.stats, tr.dense.len());
+    assert_eq!((tr.events.len(), tr.stats.restarts), (13, 13));
+    assert_eq!(tr.stats.accepted_steps, tr.dense.len());
+    for (k, (ev, t)) in tr.events.iter().zip(bounce_times(0.8, 13)).enumerate() {
+        assert!((ev.t - t).abs() < 1e-8, "bounce {k}: {} vs {t}", ev.t);
+    }
+}
+
 /// `(rhs_evals, accepted, rejected, events, restarts, max_order)`, measured with this
 /// build and pinned.
 const KEPLER_SNAPSHOT: (usize, usize, usize, usize, usize, usize) = (4636, 2313, 9, 0, 0, 12);

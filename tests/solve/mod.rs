@@ -104,6 +104,33 @@ fn regress_spsd1_solve_work_counts() {
     assert!(w.variational_rhs_evals > 0 && w.variational_rhs_evals < w.rhs_evals);
 }
 
+/// The DOP853 cross-check path's work on the same solve, pinned (it is the path a look-ahead
+/// regression shows on first).
+#[test]
+fn regress_spsd1_dop853_solve_work_counts() {
+    let mut c = case("spsd1");
+    c.solver.integrator = IntegratorKind::Dop853;
+    let s = solve(&c);
+    let w = &s.stats;
+    assert_eq!(
+        (
+            w.integrations,
+            w.rhs_evals,
+            w.accepted_steps,
+            w.rejected_steps,
+            w.restarts
+        ),
+        // Was (14, 14278, 897, 110, 37) after the flight loops moved onto the trajectory
+        // driver: DOP853 integrated up to 32 steps past each switch (the driver hid the
+        // switch functions from it) and those steps were thrown away at the restart. It now
+        // ends its run ahead at their sign change (the driver shows them as watched
+        // functions), as before the move (24a852c: 10 834 evaluations, 604 steps).
+        (14, 10544, 604, 89, 37),
+        "SPSD1 DOP853 work (integrations, rhs_evals, accepted, rejected, restarts) changed: \
+         update this snapshot if intended and record before/after"
+    );
+}
+
 #[test]
 fn paper_spsd1_law_eq27() {
     let s = solve(&case("spsd1"));
