@@ -1,6 +1,7 @@
-//! The propagation driver: steps the integrator, handles shadow events (latch, log,
-//! restart), stops at the duration or a terminal event, samples the dense output for the
-//! time history, and applies 000's orbit-averaged density when asked.
+//! The propagation: one run of the trajectory driver ([`drive_observed`]) with the
+//! engine as its observer — shadow events (latch, log, restart), the duration or a
+//! terminal event, the time history sampled on the dense output, and 000's orbit-averaged
+//! density when asked.
 
 use super::system::{EngineSystem, EventKind, Snapshot, StateForm};
 use crate::error::Error;
@@ -8,7 +9,10 @@ use crate::force::drag::Drag;
 use crate::force::shadow;
 use crate::model::kepler;
 use crate::model::vec3::{dot, norm, V3};
-use crate::ode::{OdeSystem, Stats, Stepper, Stop};
+use crate::ode::{
+    drive_observed, Action, DenseOutput, Observer, OdeSystem, Stats, StepView, Stepper,
+    Termination, Verdict,
+};
 
 /// 000 §2.2.2.1: the density held constant over each of `segments_per_orbit` segments
 /// of the osculating period, the mean of `nodes_per_segment` evaluations along the
@@ -183,13 +187,12 @@ pub fn segment_density(
     (Some(averaged_density(av, mu, t_s, r, v, dt)), dt)
 }
 
-/// The first sample of the last step `[a, b]`, taken every `max_check` on the dense
-/// output, at which a shadow function is on the other side from its latched flag: returns
-/// the sample before it and that sample. The driver then re-flies the step from `a` with
-/// stops at both, so the integrator's own event location (on its dense output, or by
-/// re-integration for DOP853) brackets the root between them.
-fn scan_shadow<S: Stepper>(
-    stepper: &S,
+/// The first sample of the step `[a, b]` held by `dense`, taken every `max_check`, at
+/// which a shadow function is on the other side from its latched flag: returns the sample
+/// before it and that sample. The step is then flown again from `a` landing on both, so
+/// the driver's event location brackets the root between them.
+fn scan_shadow(
+    dense: &DenseOutput,
     sys: &EngineSystem,
     a: f64,
     b: f64,
@@ -208,7 +211,7 @@ fn scan_shadow<S: Stepper>(
         } else {
             a + (b - a) * j as f64 / m as f64
         };
-        stepper.interpolate(x, buf);
+        dense.eval_last(x, buf);
         for k in 0..nf {
             let g = sys.event(k, x, buf);
             if (sys.inside[k] && g > 0.0) || (!sys.inside[k] && g < 0.0) {
@@ -218,6 +221,213 @@ fn scan_shadow<S: Stepper>(
         prev = x;
     }
     None
+}
+
+/// The engine's side of the trajectory driver ([`Observer`]): the averaging segments and
+/// the control hold as run-time breakpoints, the shadow re-flight, the time history,
+/// progress and stop requests, and what each event means.
+struct Flight<'a> {
+    settings: &'a RunSettings,
+    progress: &'a mut dyn FnMut(f64) -> bool,
+    duration: f64,
+    max_check: f64,
+    /// End of the current density-averaging segment (`∞`: no averaging).
+    segment_end: f64,
+    /// The control hold and the end of the current one.
+    hold: Option<f64>,
+    hold_end: f64,
+    samples: Vec<Sample>,
+    next_sample: f64,
+    eclipses: Vec<Eclipse>,
+    propellant_out_s: Option<f64>,
+    reason: Option<TerminalReason>,
+    /// The `x_after` of the last re-flown step (a step is flown again once).
+    last_refly: Option<f64>,
+    reflown: usize,
+    /// Roots located by the driver's event scan (not those the shadow check supplied).
+    located: usize,
+    injected: bool,
+    buf: Vec<f64>,
+}
+
+impl Flight<'_> {
+    /// Starts an averaging segment at `(t, y)`: sets its density, returns its end.
+    fn start_segment(&self, sys: &mut EngineSystem, t: f64, y: &[f64]) -> f64 {
+        let Some(av) = &self.settings.averaging else {
+            return f64::INFINITY;
+        };
+        let s = sys.snapshot(t, y);
+        let floor = sys.terminal.reentry_altitude_km.unwrap_or(0.0);
+        let (rho, dt) = segment_density(
+            av,
+            sys.mu_km3_s2,
+            sys.r_earth_km,
+            floor,
+            s.t_s,
+            &s.r_km,
+            &s.v_km_s,
+        );
+        sys.density_override_kg_m3 = rho;
+        t + dt
+    }
+
+    /// A crossing the step's own event scan did not report, between the two samples the
+    /// shadow check found (a root the scan masks at a restart point): located on the step's
+    /// dense output by bisection, as (shadow function, point past the crossing).
+    fn bisect(
+        &mut self,
+        sys: &EngineSystem,
+        dense: &DenseOutput,
+        x_before: f64,
+        x_after: f64,
+    ) -> Option<(usize, f64)> {
+        let buf = &mut self.buf;
+        let mut wrong = |k: usize, x: f64| {
+            dense.eval_last(x, buf);
+            let g = sys.event(k, x, buf);
+            (sys.inside[k] && g > 0.0) || (!sys.inside[k] && g < 0.0)
+        };
+        let k = (0..sys.shadow.n_functions()).find(|&k| wrong(k, x_after))?;
+        let (mut lo, mut hi) = (x_before, x_after);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if wrong(k, mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some((k, hi))
+    }
+}
+
+impl Observer<EngineSystem> for Flight<'_> {
+    /// None: DOP853 runs the engine with its step capped at the shadow-check interval
+    /// ([`RunSettings::shadow_max_check_s`]), so every root shows as a sign change at the
+    /// step ends, where the stepper ends its run ahead anyway; a cap would only split its
+    /// runs (and change its step sequence from the one before the driver).
+    fn lookahead(&self) -> Option<usize> {
+        None
+    }
+
+    fn next_break(&mut self, _sys: &EngineSystem, _t: f64) -> Option<f64> {
+        let b = self.segment_end.min(self.hold_end);
+        b.is_finite().then_some(b)
+    }
+
+    /// The end of an averaging segment (a new density) and/or of a control hold (the law
+    /// decides again): a restart, so the right-hand side is smooth inside each step.
+    fn on_break(&mut self, sys: &mut EngineSystem, t: f64, y: &mut [f64]) -> Action {
+        if t >= self.segment_end {
+            self.segment_end = self.start_segment(sys, t, y);
+        }
+        if let (Some(h), true) = (self.hold, t >= self.hold_end) {
+            sys.refresh_hold(t, y);
+            self.hold_end = t + h;
+        }
+        Action::Jump
+    }
+
+    fn check(&mut self, sys: &EngineSystem, step: &StepView<'_>) -> Verdict {
+        let shadow_stop = step
+            .root
+            .is_some_and(|i| matches!(sys.event_kind(i), EventKind::Shadow(_)));
+        let mut root = None;
+        if let Some((x_before, x_after)) = scan_shadow(
+            step.dense,
+            sys,
+            step.ta,
+            step.upto,
+            self.max_check,
+            &mut self.buf,
+        ) {
+            if !(shadow_stop && x_after == step.upto) {
+                if self.last_refly != Some(x_after) {
+                    // A crossing the event scan did not report (a whole eclipse inside
+                    // one step, or one behind another terminal root): fly the step again
+                    // from its start, landing on the two samples that bracket it.
+                    self.last_refly = Some(x_after);
+                    self.reflown += 1;
+                    let mut points = Vec::with_capacity(2);
+                    if x_before > step.ta {
+                        points.push(x_before);
+                    }
+                    points.push(x_after);
+                    return Verdict::Refly(points);
+                }
+                // Flown again and still not reported: locate it here.
+                root = self.bisect(sys, step.dense, x_before, x_after);
+            }
+        }
+        let x_now = root.map_or(step.upto, |(_, t)| t);
+        while self.next_sample <= x_now {
+            step.dense.eval_last(self.next_sample, &mut self.buf);
+            self.samples.push(sample(sys, self.next_sample, &self.buf));
+            self.next_sample += self.settings.sample_every;
+        }
+        let t_now = sys.snapshot(x_now, step.y_upto).t_s;
+        let go_on = (self.progress)((t_now / self.duration).clamp(0.0, 1.0));
+        match root {
+            Some((index, t)) => {
+                self.injected = true;
+                Verdict::Root { index, t }
+            }
+            None if !go_on => Verdict::StopAfter,
+            None => Verdict::Accept,
+        }
+    }
+
+    fn on_event(&mut self, sys: &mut EngineSystem, index: usize, t: f64, y: &mut [f64]) -> Action {
+        if !std::mem::take(&mut self.injected) {
+            self.located += 1;
+        }
+        let stop = |reason: TerminalReason, me: &mut Self| {
+            me.reason = Some(reason);
+            Action::Stop
+        };
+        match sys.event_kind(index) {
+            EventKind::Shadow(k) => {
+                let g = sys.event(index, t, y);
+                if (sys.inside[k] && g < 0.0) || (!sys.inside[k] && g > 0.0) {
+                    // A touch, not a crossing: nothing changes (the stepper restarts).
+                    return Action::Jump;
+                }
+                let was = shadow::eclipsed(sys.shadow, &sys.inside);
+                sys.inside[k] = !sys.inside[k];
+                let now = shadow::eclipsed(sys.shadow, &sys.inside);
+                let t_hit = sys.snapshot(t, y).t_s;
+                if !was && now {
+                    self.eclipses.push(Eclipse {
+                        entry_s: t_hit,
+                        exit_s: None,
+                        started_inside: false,
+                    });
+                } else if was && !now {
+                    if let Some(e) = self.eclipses.last_mut() {
+                        e.exit_s = Some(t_hit);
+                    }
+                }
+                Action::Jump
+            }
+            EventKind::Propellant => {
+                // The propellant is gone: the thrust stays off (a discontinuity in the
+                // right-hand side, so the multistep history restarts).
+                sys.thrust_on = false;
+                self.propellant_out_s = Some(sys.snapshot(t, y).t_s);
+                Action::Jump
+            }
+            EventKind::Reentry => stop(TerminalReason::Reentry, self),
+            EventKind::Escape => stop(TerminalReason::Escape, self),
+            EventKind::TargetA => stop(TerminalReason::TargetA, self),
+            EventKind::TargetE => stop(TerminalReason::TargetE, self),
+            EventKind::TargetRp => stop(TerminalReason::TargetRp, self),
+            EventKind::Arrival => stop(TerminalReason::Arrived, self),
+            EventKind::Duration => stop(TerminalReason::Duration, self),
+        }
+    }
 }
 
 /// Propagates `sys` from `(r0, v0)` at `t = 0` with `stepper`. `progress` is called after
@@ -238,6 +448,14 @@ pub fn run<S: Stepper>(
 
 /// [`run`] that the caller can stop: `progress` returns `false` to end the run after the
 /// current step, with [`TerminalReason::Interrupted`] and everything flown so far.
+///
+/// The flight is one [`drive_observed`] integration: the averaging segments and the
+/// control hold are its run-time breakpoints (a restart at each), the events are located
+/// by the driver and handled by the engine (a shadow crossing toggles the latched flag and
+/// restarts, the propellant running out switches the thrust off and restarts, a terminal
+/// condition stops), and every step is checked on its dense output for a shadow crossing
+/// the event scan missed (flown again once from its start with two forced points, then
+/// located by bisection).
 pub fn run_until<S: Stepper>(
     stepper: &mut S,
     sys: &mut EngineSystem,
@@ -267,44 +485,6 @@ pub fn run_until<S: Stepper>(
     let longitude = sys.form == StateForm::MeoeLongitude;
     // In the L form time is a state and the duration an event: the L bound is only a cap.
     let x_cap = if longitude { x0 + 1e12 } else { duration };
-    let mut segment_end = f64::INFINITY;
-    let start_segment = |sys: &mut EngineSystem, t: f64, y: &[f64]| -> f64 {
-        if let Some(av) = &settings.averaging {
-            let s = sys.snapshot(t, y);
-            let floor = sys.terminal.reentry_altitude_km.unwrap_or(0.0);
-            let (rho, dt) = segment_density(
-                av,
-                sys.mu_km3_s2,
-                sys.r_earth_km,
-                floor,
-                s.t_s,
-                &s.r_km,
-                &s.v_km_s,
-            );
-            sys.density_override_kg_m3 = rho;
-            t + dt
-        } else {
-            f64::INFINITY
-        }
-    };
-    if settings.averaging.is_some() {
-        segment_end = start_segment(sys, x0, &y0);
-    }
-    // Zero-order hold of the attitude law (time forms only): refreshed at the start and
-    // every `control_hold_s`, with a restart, so the right-hand side is smooth in between.
-    let hold = sys
-        .control_hold_s
-        .filter(|h| h.is_finite() && *h > 0.0 && !longitude);
-    let mut hold_end = f64::INFINITY;
-    if let Some(h) = hold {
-        sys.refresh_hold(x0, &y0);
-        hold_end = x0 + h;
-    }
-    stepper.restart(&*sys, x0, &y0)?;
-    let initial = sys.snapshot(x0, &y0);
-    let mut samples = vec![sample(sys, x0, &y0)];
-    let mut next_sample = x0 + settings.sample_every;
-    let mut buf = vec![0.0; sys.dim()];
     let max_check = if longitude {
         let k = kepler::from_cartesian(r0, v0, sys.mu_km3_s2);
         // The fastest rate of L on the orbit (at perigee), so no gap in time exceeds the
@@ -316,192 +496,68 @@ pub fn run_until<S: Stepper>(
     } else {
         settings.shadow_max_check_s
     };
-    let reason;
-    let mut propellant_out_s = None;
+    let mut flight = Flight {
+        settings,
+        progress,
+        duration,
+        max_check,
+        segment_end: f64::INFINITY,
+        // Zero-order hold of the attitude law (time forms only): refreshed at the start
+        // and every `control_hold_s`.
+        hold: sys
+            .control_hold_s
+            .filter(|h| h.is_finite() && *h > 0.0 && !longitude),
+        hold_end: f64::INFINITY,
+        samples: Vec::new(),
+        next_sample: x0 + settings.sample_every,
+        eclipses,
+        propellant_out_s: None,
+        reason: None,
+        last_refly: None,
+        reflown: 0,
+        located: 0,
+        injected: false,
+        buf: vec![0.0; sys.dim()],
+    };
+    if settings.averaging.is_some() {
+        flight.segment_end = flight.start_segment(sys, x0, &y0);
+    }
+    if let Some(h) = flight.hold {
+        sys.refresh_hold(x0, &y0);
+        flight.hold_end = x0 + h;
+    }
+    let initial = sys.snapshot(x0, &y0);
+    flight.samples.push(sample(sys, x0, &y0));
     sys.thrust_on = true;
-    let mut y_prev: Vec<f64> = Vec::with_capacity(sys.dim());
-    // Stops imposed by the shadow scan (re-flown steps), in order.
-    let mut forced: Vec<f64> = Vec::new();
-    let mut last_refly: Option<f64> = None;
-    let mut reflown = 0usize;
-    loop {
-        let natural = x_cap.min(segment_end).min(hold_end);
-        let x_prev = stepper.t();
-        // Stops of a re-flown step already passed (an event restarted beyond them).
-        forced.retain(|&x| x > x_prev);
-        y_prev.clear();
-        y_prev.extend_from_slice(stepper.y());
-        let target = forced.first().copied().unwrap_or(natural).min(natural);
-        let mut stop = stepper.step(&*sys, target)?;
-        let shadow_stop = matches!(&stop, Stop::Event(h) if matches!(sys.event_kind(h.index), EventKind::Shadow(_)));
-        if let Some((x_before, x_after)) =
-            scan_shadow(&*stepper, sys, x_prev, stepper.t(), max_check, &mut buf)
-        {
-            if !(shadow_stop && x_after == stepper.t()) && last_refly != Some(x_after) {
-                last_refly = Some(x_after);
-                reflown += 1;
-                // A crossing the step's own event search did not report (a whole eclipse
-                // inside one step, or one behind another terminal root): fly the step
-                // again from its start, stopping at the two samples that bracket it.
-                stepper.restart(&*sys, x_prev, &y_prev)?;
-                forced.clear();
-                if x_before > x_prev {
-                    forced.push(x_before);
-                }
-                forced.push(x_after);
-                continue;
-            }
-            if !(shadow_stop && x_after == stepper.t()) {
-                // Flown again and still not reported (a root the event search masks, at a
-                // restart point): locate it on this step's dense output by bisection.
-                let wrong = |k: usize, x: f64, buf: &mut [f64]| {
-                    stepper.interpolate(x, buf);
-                    let g = sys.event(k, x, buf);
-                    (sys.inside[k] && g > 0.0) || (!sys.inside[k] && g < 0.0)
-                };
-                if let Some(k) =
-                    (0..sys.shadow.n_functions()).find(|&k| wrong(k, x_after, &mut buf))
-                {
-                    let (mut lo, mut hi) = (x_before, x_after);
-                    for _ in 0..200 {
-                        let mid = 0.5 * (lo + hi);
-                        if mid <= lo || mid >= hi {
-                            break;
-                        }
-                        if wrong(k, mid, &mut buf) {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    let mut y = vec![0.0; sys.dim()];
-                    stepper.interpolate(hi, &mut y);
-                    forced.clear();
-                    stop = Stop::Event(crate::ode::EventHit { index: k, t: hi, y });
-                }
-            }
-        }
-        let x_now = match &stop {
-            Stop::Event(hit) => hit.t,
-            _ => stepper.t(),
-        };
-        while next_sample <= x_now {
-            stepper.interpolate(next_sample, &mut buf);
-            samples.push(sample(sys, next_sample, &buf));
-            next_sample += settings.sample_every;
-        }
-        let t_now = sys.snapshot(x_now, stepper.y()).t_s;
-        let go_on = progress((t_now / duration).clamp(0.0, 1.0));
-        if !go_on && !matches!(stop, Stop::Event(_)) {
-            reason = TerminalReason::Interrupted;
-            break;
-        }
-        match stop {
-            Stop::Step => {}
-            Stop::Reached => {
-                if forced.first() == Some(&x_now) {
-                    forced.remove(0);
-                }
-                if x_now < natural {
-                    // A stop of a re-flown step.
-                    continue;
-                }
-                if x_now >= x_cap {
-                    reason = TerminalReason::Duration;
-                    break;
-                }
-                let y = stepper.y().to_vec();
-                if x_now >= segment_end {
-                    // End of a density-averaging segment.
-                    segment_end = start_segment(sys, x_now, &y);
-                }
-                if let (Some(h), true) = (hold, x_now >= hold_end) {
-                    // End of a control hold: the law decides again.
-                    sys.refresh_hold(x_now, &y);
-                    hold_end = x_now + h;
-                }
-                stepper.restart(&*sys, x_now, &y)?;
-            }
-            Stop::Event(hit) => match sys.event_kind(hit.index) {
-                EventKind::Shadow(k) => {
-                    let g = sys.event(hit.index, hit.t, &hit.y);
-                    if (sys.inside[k] && g < 0.0) || (!sys.inside[k] && g > 0.0) {
-                        // A touch, not a crossing: nothing changes.
-                        stepper.restart(&*sys, hit.t, &hit.y)?;
-                        continue;
-                    }
-                    let was = shadow::eclipsed(sys.shadow, &sys.inside);
-                    sys.inside[k] = !sys.inside[k];
-                    let now = shadow::eclipsed(sys.shadow, &sys.inside);
-                    let t_hit = sys.snapshot(hit.t, &hit.y).t_s;
-                    if !was && now {
-                        eclipses.push(Eclipse {
-                            entry_s: t_hit,
-                            exit_s: None,
-                            started_inside: false,
-                        });
-                    } else if was && !now {
-                        if let Some(e) = eclipses.last_mut() {
-                            e.exit_s = Some(t_hit);
-                        }
-                    }
-                    stepper.restart(&*sys, hit.t, &hit.y)?;
-                }
-                EventKind::Reentry => {
-                    reason = TerminalReason::Reentry;
-                    break;
-                }
-                EventKind::Escape => {
-                    reason = TerminalReason::Escape;
-                    break;
-                }
-                EventKind::TargetA => {
-                    reason = TerminalReason::TargetA;
-                    break;
-                }
-                EventKind::TargetE => {
-                    reason = TerminalReason::TargetE;
-                    break;
-                }
-                EventKind::TargetRp => {
-                    reason = TerminalReason::TargetRp;
-                    break;
-                }
-                EventKind::Arrival => {
-                    reason = TerminalReason::Arrived;
-                    break;
-                }
-                EventKind::Propellant => {
-                    // The propellant is gone: the thrust stays off (a discontinuity in
-                    // the right-hand side, so the multistep history restarts).
-                    sys.thrust_on = false;
-                    propellant_out_s = Some(sys.snapshot(hit.t, &hit.y).t_s);
-                    stepper.restart(&*sys, hit.t, &hit.y)?;
-                }
-                EventKind::Duration => {
-                    reason = TerminalReason::Duration;
-                    break;
-                }
-            },
-        }
-    }
-    let x_end = stepper.t();
-    let y_end = stepper.y().to_vec();
-    let last = sys.snapshot(x_end, &y_end);
+    let before = stepper.stats();
+    let tr = drive_observed(stepper, sys, x0, &y0, x_cap, false, &mut flight)?;
+    let reason = match (flight.reason, tr.termination) {
+        (Some(r), _) => r,
+        (None, Termination::Observer { .. }) => TerminalReason::Interrupted,
+        (None, _) => TerminalReason::Duration,
+    };
+    let (x_end, y_end) = (tr.t_final, &tr.y_final);
+    let last = sys.snapshot(x_end, y_end);
+    let mut samples = flight.samples;
     if samples.last().map(|s| s.t_s) != Some(last.t_s) {
-        samples.push(sample(sys, x_end, &y_end));
+        samples.push(sample(sys, x_end, y_end));
     }
-    let stats = stepper.stats();
+    // The stepper's counts since its construction, as before the driver; the events are
+    // the driver's (the stepper no longer sees them), its evaluations include the
+    // driver's own (none with a stepper that hands over f at a restart).
+    let mut stats = stepper.stats();
+    stats.rhs_evals = before.rhs_evals + tr.stats.rhs_evals;
+    stats.events_located = before.events_located + flight.located;
     Ok(RunResult {
         reason,
         initial,
         last,
-        eclipses,
+        eclipses: flight.eclipses,
         samples,
         stats,
         steps: stats.accepted_steps,
-        reflown_steps: reflown,
-        propellant_out_s,
+        reflown_steps: flight.reflown,
+        propellant_out_s: flight.propellant_out_s,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
     })
 }

@@ -237,6 +237,15 @@ impl DenseOutput {
         self.pending_start = None;
     }
 
+    /// Drops the last piece and the start state it began with (a step the driver's
+    /// observer has flown again from its start).
+    pub(crate) fn pop_last(&mut self) {
+        if let Some(p) = self.pieces.pop() {
+            self.data.truncate(p.start.unwrap_or(p.off).min(p.off));
+            self.pending_start = None;
+        }
+    }
+
     /// Ends the last piece at `t` (an event inside that step stopped or restarted the
     /// integration there).
     pub(crate) fn truncate_last(&mut self, t: f64) {
@@ -279,7 +288,7 @@ impl DenseOutput {
     }
 
     /// Evaluates the last piece at `t` (inside or, as an extrapolation, outside it).
-    pub(crate) fn eval_last(&self, t: f64, out: &mut [f64]) {
+    pub fn eval_last(&self, t: f64, out: &mut [f64]) {
         if let Some(p) = self.pieces.last() {
             self.eval_piece(p, t, out);
         }

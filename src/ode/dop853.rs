@@ -806,6 +806,13 @@ impl Stepper for Dop853 {
         self.reintegrate(sys, t, out)
     }
 
+    /// `f(t, y)` of the last (re)start (evaluated there for the interpolant; kept until the
+    /// first step).
+    fn start_derivative(&self) -> Option<&[f64]> {
+        (self.started && self.t_prev == self.t_base && self.t_cur == self.t_base)
+            .then_some(&self.f_base[..])
+    }
+
     /// Caps the accepted steps of one `ode_solvers` run: the run ends early at an accepted
     /// point (no step is cut) and the next [`Stepper::step`] continues from there with the
     /// last step size.

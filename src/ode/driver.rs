@@ -25,9 +25,15 @@
 //! ([`Trajectory::at`]) instead of cutting a step at each (integrate past, interpolate
 //! back, as DE and `ode113` do).
 
+mod observe;
+mod trajectory;
+
+pub use observe::{drive_observed, Observer, StepView, Verdict};
+pub use trajectory::{Action, EventRecord, Plan, Termination, Trajectory};
+
 use super::dense::DenseOutput;
 use super::events::{crossing, extremum_candidates, locate_root, mask_width, order_samples};
-use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop};
+use super::{EventSpec, OdeError, OdeSystem, Stats, Stepper, Stop};
 
 /// Accepted steps a stepper that integrates ahead ([`Dop853`](super::Dop853)) may compute
 /// beyond an event before the driver sees it, when no sign change at the step ends shows
@@ -36,156 +42,6 @@ use super::{EventSpec, OdeError, OdeSystem, RoundoffLimit, Stats, Stepper, Stop}
 const LOOKAHEAD_STEPS: usize = 32;
 /// Cap on the events of one solve (a jump map that re-triggers forever is an error).
 const MAX_EVENTS: usize = 10_000_000;
-
-/// What the driver does after an event root.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum Action {
-    /// Record the root and go on (the state and the system are unchanged).
-    Continue,
-    /// Record the root and end the integration there.
-    Stop,
-    /// The handler changed the state in place (a jump map, e.g. costate jumps) and/or the
-    /// system (e.g. a control mode): truncate the step at the root and restart the stepper
-    /// there from the handler's state, with its history cleared.
-    Jump,
-}
-
-/// One located event root and what was done with it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct EventRecord {
-    /// Index of the event function.
-    pub index: usize,
-    /// Location of the root (the bracket end past the crossing).
-    pub t: f64,
-    /// State at the root, before any jump.
-    pub y: Vec<f64>,
-    /// State after the jump (`Some` only for [`Action::Jump`]).
-    pub y_after: Option<Vec<f64>>,
-    /// The handler's decision.
-    pub action: Action,
-}
-
-impl EventRecord {
-    /// Whether a jump (state change and restart) was applied at this root.
-    pub fn jumped(&self) -> bool {
-        self.action == Action::Jump
-    }
-}
-
-/// Why a [`Trajectory`] ends where it does.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub enum Termination {
-    /// `t_end` was reached.
-    Reached,
-    /// Event function `index` returned [`Action::Stop`] at `t` (the last record of
-    /// [`Trajectory::events`]).
-    Event { index: usize, t: f64 },
-    /// The break handler of [`drive`] returned [`Action::Stop`] at breakpoint `index`
-    /// (at `t`).
-    Break { index: usize, t: f64 },
-}
-
-/// How [`drive`] runs an integration beyond [`solve_dense_with`]: prescribed breakpoints
-/// and whether the whole dense output is kept.
-#[derive(Debug, Clone, Copy)]
-pub struct Plan<'a> {
-    /// Prescribed breakpoints, in the order of integration, inside `[t0, t_end]`: the
-    /// stepper lands on each exactly (the step is cut there, as a switch of a
-    /// piecewise-defined system needs), and the break handler may change the system and the
-    /// state, after which the stepper restarts there with its history cleared. A
-    /// breakpoint equal to `t0`, or repeated, is handled without a step.
-    pub breaks: &'a [f64],
-    /// Keep the dense output of every step (`false`: only the last step is kept, which is
-    /// all event location needs, and [`Trajectory::eval`] then answers only on that step;
-    /// a flight whose interior nobody reads saves the copies).
-    pub keep_dense: bool,
-}
-
-impl Default for Plan<'_> {
-    fn default() -> Self {
-        Self {
-            breaks: &[],
-            keep_dense: true,
-        }
-    }
-}
-
-/// The result of [`solve_dense`]: dense output over the whole span, event records, work
-/// counts and the reason it ended.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trajectory {
-    /// Initial time.
-    pub t0: f64,
-    /// Initial state.
-    pub y0: Vec<f64>,
-    /// Final time: `t_end`, or the root of a stopping event.
-    pub t_final: f64,
-    /// Final state (the state the stepper accepted at `t_end`, or the state at the root).
-    pub y_final: Vec<f64>,
-    /// One polynomial piece per accepted step (see [`DenseOutput`]).
-    pub dense: DenseOutput,
-    /// Every located root, in the order of integration.
-    pub events: Vec<EventRecord>,
-    /// Work of this solve alone: the stepper's counts over the solve (evaluations of any
-    /// look-ahead included), `events_located` = roots located, `restarts` = restarts after
-    /// jumps, `max_order_used` = highest order of an accepted step of this solve; plus the
-    /// driver's own evaluations (one `f` per (re)start when an event supplies rates).
-    pub stats: Stats,
-    /// Why it ended.
-    pub termination: Termination,
-    /// The stepper's round-off report (see [`Roundoff`](super::Roundoff)), if it fired.
-    pub roundoff: Option<RoundoffLimit>,
-}
-
-impl Trajectory {
-    /// State dimension.
-    pub fn dim(&self) -> usize {
-        self.y0.len()
-    }
-
-    /// Writes the state at `t` into `out`: the stepper's dense output of the step holding
-    /// `t` (at a jump, the state after it), `y0` and `y_final` exactly at the ends.
-    ///
-    /// # Errors
-    /// [`OdeError::OutsideSpan`] when `t` is not in `[t0, t_final]` (either order).
-    pub fn eval(&self, t: f64, out: &mut [f64]) -> Result<(), OdeError> {
-        if t == self.t_final {
-            out.copy_from_slice(&self.y_final);
-            return Ok(());
-        }
-        if t == self.t0 && self.dense.is_empty() {
-            out.copy_from_slice(&self.y0);
-            return Ok(());
-        }
-        let (lo, hi) = if self.t0 <= self.t_final {
-            (self.t0, self.t_final)
-        } else {
-            (self.t_final, self.t0)
-        };
-        if (lo..=hi).contains(&t) && self.dense.eval(t, out) {
-            Ok(())
-        } else {
-            Err(OdeError::OutsideSpan {
-                t,
-                t0: self.t0,
-                t1: self.t_final,
-            })
-        }
-    }
-
-    /// The states at the times `ts` (any order), one `Vec` each.
-    ///
-    /// # Errors
-    /// [`OdeError::OutsideSpan`] at the first time outside the span.
-    pub fn at(&self, ts: &[f64]) -> Result<Vec<Vec<f64>>, OdeError> {
-        ts.iter()
-            .map(|&t| {
-                let mut y = vec![0.0; self.dim()];
-                self.eval(t, &mut y).map(|()| y)
-            })
-            .collect()
-    }
-}
 
 /// The system with its event functions hidden from the stepper (it never cuts a step or
 /// locates a root for them), and shown to it as *watched* functions
@@ -364,6 +220,19 @@ where
         }
         prev = b;
     }
+    let n_ev = check_events(sys)?;
+    if n_ev > 0 {
+        stepper.limit_lookahead(Some(LOOKAHEAD_STEPS));
+    }
+    let r = Driver::new(stepper, sys, n_ev).run(t0, y0, t_end, plan, handler, on_break);
+    if n_ev > 0 {
+        stepper.limit_lookahead(None);
+    }
+    r
+}
+
+/// The number of event functions, after checking their [`OdeSystem::event_max_check`].
+fn check_events<S: OdeSystem>(sys: &S) -> Result<usize, OdeError> {
     let n_ev = sys.n_events();
     for i in 0..n_ev {
         let d = sys.event_max_check(i);
@@ -375,14 +244,27 @@ where
             });
         }
     }
-    if n_ev > 0 {
-        stepper.limit_lookahead(Some(LOOKAHEAD_STEPS));
+    Ok(n_ev)
+}
+
+/// The event handler of [`drive`] as an [`Observer`] that accepts every step.
+struct OnEvent<H>(H);
+
+impl<S, H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action> Observer<S> for OnEvent<H> {
+    fn on_event(&mut self, sys: &mut S, index: usize, t: f64, y: &mut [f64]) -> Action {
+        (self.0)(sys, index, t, y)
     }
-    let r = Driver::new(stepper, sys, n_ev).run(t0, y0, t_end, plan, handler, on_break);
-    if n_ev > 0 {
-        stepper.limit_lookahead(None);
-    }
-    r
+}
+
+/// What the event scan of one step found.
+enum Scanned {
+    /// No root stopped or restarted the integration; `stop_after`: the observer asked to
+    /// end it at the end of the step.
+    Clear { stop_after: bool },
+    /// The first root the handler did not continue through.
+    Handled(Handled),
+    /// The observer asked to fly the step again with these forced points.
+    Refly(Vec<f64>),
 }
 
 /// Running state of one solve.
@@ -531,7 +413,10 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
             self.st.push_dense(&mut dense);
             max_piece_order = max_piece_order.max(dense.last_order());
             let handled = if self.n_ev > 0 {
-                self.scan(&dense, &mut handler)?
+                match self.scan(&dense, &mut OnEvent(&mut handler))? {
+                    Scanned::Handled(h) => Some(h),
+                    Scanned::Clear { .. } | Scanned::Refly(_) => None,
+                }
             } else {
                 None
             };
@@ -559,6 +444,30 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                 }
             }
         }
+        Ok(self.finish(
+            t0,
+            y0,
+            before,
+            (t_final, y_final),
+            dense,
+            termination,
+            max_piece_order,
+        ))
+    }
+
+    /// The [`Trajectory`] of a finished solve; `before`: the stepper's counts before it
+    /// (restarts: after its first start).
+    #[allow(clippy::too_many_arguments)] // the parts of a trajectory
+    fn finish(
+        self,
+        t0: f64,
+        y0: &[f64],
+        before: Stats,
+        (t_final, y_final): (f64, Vec<f64>),
+        dense: DenseOutput,
+        termination: Termination,
+        max_piece_order: usize,
+    ) -> Trajectory {
         let after = self.st.stats();
         let max_order = match max_piece_order {
             0 => 0,
@@ -573,7 +482,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
             restarts: after.restarts - before.restarts,
             max_order_used: max_order,
         };
-        Ok(Trajectory {
+        Trajectory {
             t0,
             y0: y0.to_vec(),
             t_final,
@@ -583,7 +492,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
             stats,
             termination,
             roundoff: self.st.roundoff_limit(),
-        })
+        }
     }
 
     /// Sample times of the last step `[ta, tb]` (see the module docs), in the order of
@@ -635,21 +544,32 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
         order_samples(&mut self.sample_t, h >= 0.0);
     }
 
-    /// Event detection on the last accepted step; returns the first root the handler did
-    /// not continue through (the step must then be truncated there).
-    fn scan<H>(&mut self, dense: &DenseOutput, handler: &mut H) -> Result<Option<Handled>, OdeError>
-    where
-        H: FnMut(&mut S, usize, f64, &mut [f64]) -> Action,
-    {
+    /// Event detection on the last accepted step; returns the first root the handler
+    /// (`obs.on_event`) did not continue through (the step must then be truncated there),
+    /// or what `obs.check` decided, which it is asked before the first root is handled (or
+    /// after the scan when there is none).
+    fn scan<O: Observer<S>>(
+        &mut self,
+        dense: &DenseOutput,
+        obs: &mut O,
+    ) -> Result<Scanned, OdeError> {
         let (ta0, tb0) = (self.st.t_prev(), self.st.t());
         let hstep = tb0 - ta0;
         let y_b = self.st.y().to_vec();
-        self.sample_times(dense, ta0, tb0, &y_b);
+        if self.n_ev > 0 {
+            self.sample_times(dense, ta0, tb0, &y_b);
+        } else {
+            // Nothing to locate: only the observer's check.
+            self.sample_t.clear();
+        }
         let mask = self.mask_t.take().map(|tm| (tm, mask_width(tm, hstep)));
         let forward = hstep >= 0.0;
         let mut ta = ta0;
         let sample_t = std::mem::take(&mut self.sample_t);
         let mut result = None;
+        let mut checked = false;
+        let mut stop_after = false;
+        let mut overruled = None;
         'sub: for &tb in &sample_t {
             if tb == tb0 {
                 self.y_s.copy_from_slice(&y_b);
@@ -699,6 +619,24 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                     self.st
                         .state_in_step(&Hidden(&*self.sys), tr, &mut self.y_root)?;
                 }
+                if !checked {
+                    checked = true;
+                    let view = StepView {
+                        ta: ta0,
+                        upto: tr,
+                        y_upto: &self.y_root,
+                        root: Some(i),
+                        dense,
+                    };
+                    match obs.check(&*self.sys, &view) {
+                        Verdict::Accept => {}
+                        Verdict::StopAfter => stop_after = true,
+                        verdict => {
+                            overruled = Some(verdict);
+                            break 'sub;
+                        }
+                    }
+                }
                 if self.events.len() >= MAX_EVENTS {
                     return Err(OdeError::Backend {
                         t: tr,
@@ -706,7 +644,7 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
                     });
                 }
                 let mut y_new = self.y_root.clone();
-                let action = handler(self.sys, i, tr, &mut y_new);
+                let action = obs.on_event(self.sys, i, tr, &mut y_new);
                 self.events.push(EventRecord {
                     index: i,
                     t: tr,
@@ -740,6 +678,80 @@ impl<'a, St: Stepper, S: OdeSystem> Driver<'a, St, S> {
             ta = tb;
         }
         self.sample_t = sample_t;
-        Ok(result)
+        if let Some(verdict) = overruled {
+            return self.overrule(verdict, tb0, &y_b, obs);
+        }
+        if let Some(h) = result {
+            return Ok(Scanned::Handled(h));
+        }
+        if !checked {
+            let view = StepView {
+                ta: ta0,
+                upto: tb0,
+                y_upto: &y_b,
+                root: None,
+                dense,
+            };
+            match obs.check(&*self.sys, &view) {
+                Verdict::Accept => {}
+                Verdict::StopAfter => stop_after = true,
+                verdict => return self.overrule(verdict, tb0, &y_b, obs),
+            }
+        }
+        Ok(Scanned::Clear { stop_after })
+    }
+
+    /// A [`Verdict::Refly`] or [`Verdict::Root`] of the observer on the last step (ending
+    /// at `tb` in `y_b`): the root is handed to the handler as a located one.
+    fn overrule<O: Observer<S>>(
+        &mut self,
+        verdict: Verdict,
+        tb: f64,
+        y_b: &[f64],
+        obs: &mut O,
+    ) -> Result<Scanned, OdeError> {
+        let (index, t) = match verdict {
+            Verdict::Refly(points) => return Ok(Scanned::Refly(points)),
+            Verdict::Root { index, t } => (index, t),
+            Verdict::Accept | Verdict::StopAfter => {
+                return Ok(Scanned::Clear { stop_after: false })
+            }
+        };
+        if t == tb {
+            self.y_root.copy_from_slice(y_b);
+        } else {
+            self.st
+                .state_in_step(&Hidden(&*self.sys), t, &mut self.y_root)?;
+        }
+        if self.events.len() >= MAX_EVENTS {
+            return Err(OdeError::Backend {
+                t,
+                what: format!("more than {MAX_EVENTS} events in one solve"),
+            });
+        }
+        let mut y_new = self.y_root.clone();
+        let action = obs.on_event(self.sys, index, t, &mut y_new);
+        self.events.push(EventRecord {
+            index,
+            t,
+            y: self.y_root.clone(),
+            y_after: (action == Action::Jump).then(|| y_new.clone()),
+            action,
+        });
+        Ok(match action {
+            Action::Continue => Scanned::Clear { stop_after: false },
+            Action::Stop => Scanned::Handled(Handled {
+                t,
+                action,
+                index,
+                y: self.y_root.clone(),
+            }),
+            Action::Jump => Scanned::Handled(Handled {
+                t,
+                action,
+                index,
+                y: y_new,
+            }),
+        })
     }
 }

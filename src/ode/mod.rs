@@ -28,7 +28,11 @@
 //!   output points cost no steps. [`drive`] adds a [`Plan`]: prescribed breakpoints the
 //!   stepper lands on exactly (a switch of a piecewise-defined system, with a handler that
 //!   may change the system and the state) and a mode that keeps only the last step's dense
-//!   output. Every flight of the crate runs on it except the Earth-orbit engine's loop.
+//!   output. [`drive_observed`] replaces the fixed plan by an [`Observer`]: breakpoints
+//!   decided at run time, a check of every accepted step (sampled output, progress, a stop
+//!   request, a step flown again or a root the observer located itself) and the event
+//!   handler. Every flight of the crate runs on it (the Earth-orbit engine through
+//!   [`drive_observed`]).
 //! - **The stepping loop**: call [`Stepper::advance`] (or [`Stepper::step`]) and decide
 //!   what to do with the returned [`Stop`]: on a terminal event change the right-hand side
 //!   (a bang-bang switch) and call [`Stepper::restart`], which clears the multistep
@@ -73,7 +77,8 @@ pub use any::AnyStepper;
 pub use dense::DenseOutput;
 pub use dop853::Dop853;
 pub use driver::{
-    drive, solve_dense, solve_dense_with, Action, EventRecord, Plan, Termination, Trajectory,
+    drive, drive_observed, solve_dense, solve_dense_with, Action, EventRecord, Observer, Plan,
+    StepView, Termination, Trajectory, Verdict,
 };
 
 use thiserror::Error;

@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 mod detest;
 mod detest_problems;
 mod driver;
+mod observe;
 mod plan;
 mod restart;
 

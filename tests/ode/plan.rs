@@ -205,8 +205,9 @@ impl OdeSystem for Saw {
 
 #[test]
 fn regress_event_rates_at_a_restart_cost_no_extra_evaluation() {
-    // Adams keeps f(t, y) of each (re)start, which the driver uses for the event rates:
-    // the trajectory's count is the stepper's own. DOP853 does not: one more per start.
+    // Both steppers keep f(t, y) of each (re)start, which the driver uses for the event
+    // rates: the trajectory's count is the stepper's own. (DOP853 did not hand it over
+    // before the engine moved onto the driver: one more evaluation per start.)
     for dop in [false, true] {
         let mut st = AnyStepper::new(dop, Options::with_tol(1e-10)).unwrap();
         let before = st.stats().rhs_evals;
@@ -232,7 +233,6 @@ fn regress_event_rates_at_a_restart_cost_no_extra_evaluation() {
             assert!((ev.t - exact).abs() < 1e-12, "{} vs {exact}", ev.t);
         }
         let own = st.stats().rhs_evals - before;
-        let extra = if dop { 1 + tr.stats.restarts } else { 0 };
-        assert_eq!(tr.stats.rhs_evals, own + extra, "dop853 {dop}");
+        assert_eq!(tr.stats.rhs_evals, own, "dop853 {dop}");
     }
 }

@@ -125,7 +125,9 @@ fn regress_spsd1_dop853_solve_work_counts() {
         // switch functions from it) and those steps were thrown away at the restart. It now
         // ends its run ahead at their sign change (the driver shows them as watched
         // functions), as before the move (24a852c: 10 834 evaluations, 604 steps).
-        (14, 10544, 604, 89, 37),
+        // Was (14, 10544, 604, 89, 37): DOP853 now hands the driver f(t, y) of each
+        // restart (`Stepper::start_derivative`) for the event rates, as Adams does.
+        (14, 10524, 604, 89, 37),
         "SPSD1 DOP853 work (integrations, rhs_evals, accepted, rejected, restarts) changed: \
          update this snapshot if intended and record before/after"
     );
