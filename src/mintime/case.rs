@@ -258,3 +258,146 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
     )?;
     Ok(case)
 }
+
+/// `[problem]` of a minimum-time rendezvous case (001 eq 59):
+///
+/// ```toml
+/// [problem]
+/// kind = "min_time_phasing"
+/// phi0_deg = 90.0        # initial phase φ₀ (sail minus slot, Earth-fixed longitude)
+/// e_max_km = 200.0       # e_f ≤ e_max_km / r_GEO
+/// i_max_deg = 15.0       # i_f ≤ i_max_deg
+/// phi_tol_deg = 1.0      # |φ_f| ≤ phi_tol_deg
+/// steering = "in_plane"
+/// max_wall_s = 3600.0
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PhasingTable {
+    kind: String,
+    phi0_deg: f64,
+    e_max_km: Option<f64>,
+    i_max_deg: Option<f64>,
+    phi_tol_deg: Option<f64>,
+    steering: Option<String>,
+    max_wall_s: Option<f64>,
+    rtol: Option<f64>,
+    tol_residual: Option<f64>,
+    max_days: Option<f64>,
+}
+
+/// The rendezvous problem of a fly case whose `[problem] kind = "min_time_phasing"`: from
+/// the circular equatorial `[orbit]` (`a_km` is `r₀`, within [r_GEO + 10, r_GEO + 2000]
+/// km; its true longitude is `L₀`) to `a_f = r_GEO` with the slot at `φ(t₀) = φ₀`.
+///
+/// # Errors
+/// [`CaseError`] naming the field and the bound.
+pub fn phasing_case(fc: &FlyCase) -> Result<super::phasing_cold::PhasingCase, CaseError> {
+    let raw = fc
+        .problem
+        .clone()
+        .ok_or_else(|| CaseError::invalid("problem", "missing"))?;
+    let t: PhasingTable = raw.try_into().map_err(|e: toml::de::Error| {
+        CaseError::invalid("problem", e.message().replace('\n', " "))
+    })?;
+    if t.kind != "min_time_phasing" {
+        return Err(CaseError::invalid(
+            "problem.kind",
+            format!("{:?}: expected \"min_time_phasing\"", t.kind),
+        ));
+    }
+    let terms = terms_of(fc)?;
+    let am = fc
+        .area_to_mass_m2_kg
+        .ok_or_else(|| CaseError::invalid("sail.area_to_mass_m2_kg", "missing"))?;
+    let am = in_range("sail.area_to_mass_m2_kg", am, 0.05, 200.0, "in [0.05, 200]")?;
+    let r_geo = seed001::r_geo_km();
+    let k = &fc.elements;
+    if k.e > 1e-6 || k.i_rad.abs() > 1e-6 {
+        return Err(CaseError::invalid(
+            "orbit",
+            "the rendezvous starts from a circular equatorial orbit: e = 0, i_deg = 0",
+        ));
+    }
+    let r0 = in_range(
+        "orbit.a_km",
+        k.a_km,
+        r_geo + 10.0,
+        r_geo + 2000.0,
+        &format!(
+            "in [{:.3}, {:.3}] km (r_GEO + 10 … 2000 km)",
+            r_geo + 10.0,
+            r_geo + 2000.0
+        ),
+    )?;
+    let phi0 = in_range("problem.phi0_deg", t.phi0_deg, 0.0, 360.0, "in [0, 360)")?;
+    if phi0 >= 360.0 {
+        return Err(CaseError::bounds("problem.phi0_deg", phi0, "in [0, 360)"));
+    }
+    let mut case =
+        super::phasing_cold::PhasingCase::seed001(fc.epoch, am, terms, phi0.to_radians());
+    case.l0_rad = from_keplerian(k).l_rad;
+    case.r0_km = r0;
+    case.steering = match t.steering.as_deref().unwrap_or("in_plane") {
+        "in_plane" => Steering::InPlane,
+        "unrestricted" => Steering::Unrestricted,
+        s => {
+            return Err(CaseError::invalid(
+                "problem.steering",
+                format!("{s:?}: must be in_plane or unrestricted"),
+            ))
+        }
+    };
+    case.e_max = in_range(
+        "problem.e_max_km",
+        t.e_max_km.unwrap_or(200.0),
+        1.0,
+        2000.0,
+        "in [1, 2000] km",
+    )? / r_geo;
+    case.i_max_rad = in_range(
+        "problem.i_max_deg",
+        t.i_max_deg.unwrap_or(15.0),
+        0.1,
+        90.0,
+        "in [0.1, 90]",
+    )?
+    .to_radians();
+    case.phi_tol_rad = in_range(
+        "problem.phi_tol_deg",
+        t.phi_tol_deg.unwrap_or(1.0),
+        1e-3,
+        90.0,
+        "in [0.001, 90]",
+    )?
+    .to_radians();
+    case.max_wall_s = in_range(
+        "problem.max_wall_s",
+        t.max_wall_s.unwrap_or(3600.0),
+        1.0,
+        1e6,
+        "in [1, 1e6] s",
+    )?;
+    case.rtol = in_range(
+        "problem.rtol",
+        t.rtol.unwrap_or(1e-11),
+        1e-13,
+        1e-6,
+        "in [1e-13, 1e-6]",
+    )?;
+    case.tol = in_range(
+        "problem.tol_residual",
+        t.tol_residual.unwrap_or(1e-8),
+        1e-12,
+        1e-3,
+        "in [1e-12, 1e-3]",
+    )?;
+    case.max_days = in_range(
+        "problem.max_days",
+        t.max_days.unwrap_or(150.0),
+        1.0,
+        400.0,
+        "in [1, 400] days",
+    )?;
+    Ok(case)
+}

@@ -76,3 +76,44 @@ fn regress_lowering_with_a_loose_phase_tolerance_converges_from_a_cold_start() {
     assert!(s.path.iter().any(|p| p.stage == "lowering" && p.converged));
     assert!(s.path.last().unwrap().stage == "free_lf");
 }
+
+/// The four shipped cases load as 001 eq 59 (Table 3's φ₀, r_GEO + 250 km, A/m 12 m²/kg,
+/// 2018-01-01), and a bad `[problem]` field is one line naming it, exit 2.
+#[test]
+fn regress_shipped_phasing_cases_load_and_bad_input_exits_2() {
+    use smartdust::fly::FlyCase;
+    use smartdust::mintime::case::phasing_case;
+    for phi in [0.0, 90.0, 180.0, 270.0] {
+        let file = format!("cases/geo_phasing_{phi}.toml");
+        let fc = FlyCase::from_path(std::path::Path::new(&file)).unwrap();
+        let c = phasing_case(&fc).unwrap();
+        assert!((c.phi0_rad.to_degrees() - phi).abs() < 1e-12);
+        assert!(
+            (c.r0_km - seed001::r_geo_km() - 250.0).abs() < 1e-5,
+            "{}",
+            c.r0_km
+        );
+        assert!((c.e_max * seed001::r_geo_km() - 200.0).abs() < 1e-9);
+        assert!((c.phi_tol_rad.to_degrees() - 1.0).abs() < 1e-12);
+        assert!((c.i_max_rad.to_degrees() - 15.0).abs() < 1e-12);
+        assert_eq!(c.area_to_mass_m2_kg, 12.0);
+        assert_eq!(c.l0_rad, 0.0);
+    }
+    let text = std::fs::read_to_string("cases/geo_phasing_90.toml")
+        .unwrap()
+        .replace("phi0_deg = 90.0", "phi0_deg = 400.0");
+    let dir = std::env::temp_dir().join(format!("smartdust_phasing_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_smartdust"))
+        .args(["solve", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("problem.phi0_deg") && err.trim().lines().count() == 1,
+        "{err}"
+    );
+}

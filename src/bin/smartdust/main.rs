@@ -13,6 +13,7 @@ mod merge;
 mod mintime;
 mod mission;
 mod parametric;
+mod phasing;
 mod plot;
 mod plot_transfer;
 mod propagate;

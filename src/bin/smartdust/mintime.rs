@@ -78,6 +78,9 @@ pub fn run(
 ) -> Result<(), Failure> {
     let fc = FlyCase::from_path(path)?;
     let kind = min_time_kind(&fc).unwrap_or_default();
+    if kind == "min_time_phasing" {
+        return crate::phasing::run(&fc, json, csv, max_wall_s);
+    }
     let mut case = deorbit_case(&fc)?;
     if let Some(w) = max_wall_s {
         if !(w.is_finite() && w >= 1.0) {
