@@ -11,8 +11,10 @@
 use std::time::Instant;
 
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
+use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
 use super::cold::{
     condition, gauss_newton, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep,
+    Stepper,
 };
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
@@ -32,8 +34,13 @@ pub struct AveragedRoute {
     pub nodes: usize,
     /// Integration tolerance of the averaged flights.
     pub rtol: f64,
-    /// Residual tolerance of the averaged solves.
+    /// Residual tolerance of the averaged solves: above the averaged flight's noise floor
+    /// (measured at A/m 10, 3 revolutions, rtol 1e-10: Gauss–Newton stalls at 1.3e-8 to
+    /// 2.1e-8); the averaged extremal is only the full shooting's guess.
     pub tol: f64,
+    /// Relative forward-difference step of the averaged Jacobians (1e-7, the full
+    /// problem's, divides that noise into the Jacobian: 6–15 iterations a step).
+    pub fd_step: f64,
 }
 
 impl Default for AveragedRoute {
@@ -41,7 +48,8 @@ impl Default for AveragedRoute {
         AveragedRoute {
             nodes: super::average::DEFAULT_NODES,
             rtol: 1e-10,
-            tol: 1e-8,
+            tol: 1e-7,
+            fd_step: 1e-5,
         }
     }
 }
@@ -61,7 +69,7 @@ impl AveragedStart {
     }
 }
 
-fn averaged_problem<'a>(
+pub(super) fn averaged_problem<'a>(
     ocp: &'a GeoOcp,
     case: &DeorbitCase,
     route: &AveragedRoute,
@@ -98,6 +106,7 @@ pub fn solve_averaged_at(
     let pb = averaged_problem(ocp, case, route, targets, active);
     let gn = crate::shoot::GaussNewton {
         tol: route.tol,
+        fd_step: route.fd_step,
         ..gauss_newton(case)
     };
     let s = solve_problem(&pb, pb.base.scale_unknowns(guess), &gn, stats)?;
@@ -142,92 +151,94 @@ fn small_raise_guess(
     })
 }
 
-/// Walks one parameter of the averaged problem from `from` to `to` in `steps` equal steps
-/// (halving a failed step up to six times).
-#[allow(clippy::too_many_arguments)]
-fn walk(
-    ocp: &GeoOcp,
-    case: &DeorbitCase,
-    route: &AveragedRoute,
-    name: &'static str,
-    (from, to, steps): (f64, f64, usize),
-    mut here: Here,
-    make: &dyn Fn(f64) -> (Targets, ActiveSet),
-    guess: &dyn Fn(&Unknowns, f64, f64) -> Unknowns,
-    path: &mut Vec<PathStep>,
-    stats: &mut SolveStats,
+/// The averaged continuation's context: what every stage reads and the path and work
+/// counts it adds to.
+struct Walker<'a> {
+    ocp: &'a GeoOcp,
+    case: &'a DeorbitCase,
+    route: &'a AveragedRoute,
+    path: &'a mut Vec<PathStep>,
+    stats: &'a mut SolveStats,
     deadline: Instant,
-) -> Result<(Here, f64, Option<String>), Error> {
-    let step0 = (to - from) / steps.max(1) as f64;
-    let mut step = step0;
-    let mut at = from;
-    let mut halvings = 0;
-    // The previous converged point (parameter, unknowns) for the secant predictor.
-    let mut prev: Option<(f64, Unknowns)> = None;
-    while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
-        if Instant::now() > deadline {
-            return Ok((
-                here,
-                at,
-                Some(format!(
-                    "wall-time budget spent with averaged {name} at {at}"
-                )),
-            ));
-        }
-        let next = if (to - at).abs() <= step.abs() * 1.0000001 {
-            to
-        } else {
-            at + step
-        };
-        let (t, a) = make(next);
-        let g = match &prev {
-            // Secant: the unknowns extrapolated along the last step.
-            Some((pa, ua)) => {
-                let w = (next - at) / (at - pa);
-                let x = &here.u;
-                Unknowns {
-                    lam0: std::array::from_fn(|j| x.lam0[j] + w * (x.lam0[j] - ua.lam0[j])),
-                    l_f: x.l_f + w * (x.l_f - ua.l_f),
-                    nu_e: x.nu_e + w * (x.nu_e - ua.nu_e),
-                    nu_rp: x.nu_rp + w * (x.nu_rp - ua.nu_rp),
-                }
+}
+
+impl Walker<'_> {
+    /// Walks one parameter of the averaged problem from `from` to `to` in `steps` equal
+    /// steps (halving a failed step up to six times, a secant predictor after the first
+    /// step); returns the last extremal, the parameter value it reached and why it
+    /// stopped short (`None`: it reached `to`).
+    fn walk(
+        &mut self,
+        name: &'static str,
+        (from, to, steps): (f64, f64, usize),
+        mut here: Here,
+        make: &dyn Fn(f64) -> (Targets, ActiveSet),
+        guess: &dyn Fn(&Unknowns, f64, f64) -> Unknowns,
+    ) -> Result<(Here, f64, Option<String>), Error> {
+        let mut stepper = Stepper::new((to - from) / steps.max(1) as f64);
+        let mut at = from;
+        // The previous converged point (parameter, unknowns) for the secant predictor.
+        let mut prev: Option<(f64, Unknowns)> = None;
+        while (to - at).abs() > 1e-12 * to.abs().max(1.0) {
+            if Instant::now() > self.deadline {
+                let why = format!("wall-time budget spent with averaged {name} at {at}");
+                return Ok((here, at, Some(why)));
             }
-            None => guess(&here.u, at, next),
-        };
-        let it0 = stats.iterations;
-        let trial = solve_averaged_at(ocp, case, route, t, a, &g, stats);
-        match trial {
-            Ok(h) if h.status == Status::Converged => {
-                record(path, name, next, &h, stats.iterations - it0, 0.0, case);
-                prev = Some((at, here.u));
-                here = h;
-                at = next;
-                if halvings == 0 {
-                    step = (step * 1.5).clamp(-step0.abs(), step0.abs());
+            let next = stepper.next(at, to);
+            let (t, a) = make(next);
+            let g = match &prev {
+                // Secant: the unknowns extrapolated along the last step.
+                Some((pa, ua)) => {
+                    let w = (next - at) / (at - pa);
+                    let x = &here.u;
+                    Unknowns {
+                        lam0: std::array::from_fn(|j| x.lam0[j] + w * (x.lam0[j] - ua.lam0[j])),
+                        l_f: x.l_f + w * (x.l_f - ua.l_f),
+                        nu_e: x.nu_e + w * (x.nu_e - ua.nu_e),
+                        nu_rp: x.nu_rp + w * (x.nu_rp - ua.nu_rp),
+                    }
                 }
-                halvings = 0;
-            }
-            other => {
-                if let Ok(h) = &other {
-                    record(path, name, next, h, stats.iterations - it0, 0.0, case);
+                None => guess(&here.u, at, next),
+            };
+            let it0 = self.stats.iterations;
+            let trial = solve_averaged_at(self.ocp, self.case, self.route, t, a, &g, self.stats);
+            let it = self.stats.iterations - it0;
+            match trial {
+                Ok(h) if h.status == Status::Converged => {
+                    record(self.path, name, next, &h, it, 0.0, self.case);
+                    prev = Some((at, here.u));
+                    here = h;
+                    at = next;
+                    stepper.accept();
                 }
-                halvings += 1;
-                if halvings > 6 {
-                    return Ok((
-                        here,
-                        at,
-                        Some(format!("averaged {name} stalled at {at} (six halvings)")),
-                    ));
+                other => {
+                    if let Ok(h) = &other {
+                        record(self.path, name, next, h, it, 0.0, self.case);
+                    }
+                    if stepper.halve() > 6 {
+                        let why = format!("averaged {name} stalled at {at} (six halvings)");
+                        return Ok((here, at, Some(why)));
+                    }
                 }
-                step *= 0.5;
             }
         }
+        Ok((here, at, None))
     }
-    Ok((here, at, None))
+}
+
+/// The extremal a stage ended at, as the continuation's result.
+fn ended(here: Here, targets: Targets, active: ActiveSet, stop: Option<String>) -> AveragedStart {
+    AveragedStart {
+        here,
+        targets,
+        active,
+        stop,
+    }
 }
 
 /// The averaged deorbit of `case` from a cold start (module docs), path steps named
-/// `avg_delta_rp_km`, `avg_e_max`, `avg_kappa`.
+/// `avg_delta_rp_km`, `avg_lf_e_max` and `avg_e_max` ([`walk_e_max_in_revolutions`]),
+/// `avg_kappa`.
 ///
 /// # Errors
 /// [`Error`] when the first averaged solve cannot be flown.
@@ -251,23 +262,20 @@ pub fn solve_averaged_cold(
     let g0 = small_raise_guess(&ocp, case, route, delta0)?;
     let it0 = stats.iterations;
     let first = solve_averaged_at(&ocp, case, route, targets_at(delta0), free_e, &g0, stats)?;
-    record(
-        path,
-        "avg_delta_rp_km",
-        delta0,
-        &first,
-        stats.iterations - it0,
-        0.0,
-        case,
-    );
+    let it = stats.iterations - it0;
+    record(path, "avg_delta_rp_km", delta0, &first, it, 0.0, case);
     if first.status != Status::Converged {
-        return Ok(AveragedStart {
-            here: first,
-            targets: targets_at(delta0),
-            active: free_e,
-            stop: Some("the first averaged solve did not converge".into()),
-        });
+        let why = Some("the first averaged solve did not converge".into());
+        return Ok(ended(first, targets_at(delta0), free_e, why));
     }
+    let mut w = Walker {
+        ocp: &ocp,
+        case,
+        route,
+        path,
+        stats,
+        deadline,
+    };
     let l0 = case.l0_rad;
     // Stage 1: the raise, geometric steps (L_f ∝ δ).
     let mut here = first;
@@ -279,31 +287,14 @@ pub fn solve_averaged_cold(
             ..*u
         };
         let make = |d: f64| (targets_at(d), free_e);
-        let (h, at, stop) = walk(
-            &ocp,
-            case,
-            route,
-            "avg_delta_rp_km",
-            (lo, hi, 1),
-            here,
-            &make,
-            &scale,
-            path,
-            stats,
-            deadline,
-        )?;
-        here = h;
+        let (h, at, stop) = w.walk("avg_delta_rp_km", (lo, hi, 1), here, &make, &scale)?;
         if stop.is_some() {
-            return Ok(AveragedStart {
-                here,
-                targets: targets_at(at),
-                active: free_e,
-                stop,
-            });
+            return Ok(ended(h, targets_at(at), free_e, stop));
         }
+        here = h;
         lo = hi;
     }
-    // Stage 2: e_max down from the free e_f.
+    // Stage 2: e_max down from the free e_f, walking L_f with e_max an unknown.
     let e_free = here.flown.y_f[1].hypot(here.flown.y_f[2]);
     let mut targets = Targets {
         e_max: case.targets.e_max.max(e_free),
@@ -311,10 +302,10 @@ pub fn solve_averaged_cold(
         kappa: 0.0,
     };
     let mut active = free_e;
-    let keep = |u: &Unknowns, _: f64, _: f64| *u;
     if e_free > case.targets.e_max {
         active = ActiveSet { e: true, rp: true };
         let both = active;
+        let e_start = e_free - START_FRACTION * (e_free - case.targets.e_max);
         let make = |em: f64| {
             (
                 Targets {
@@ -324,64 +315,48 @@ pub fn solve_averaged_cold(
                 both,
             )
         };
-        let (h, at, stop) = walk(
+        let keep = |u: &Unknowns, _: f64, _: f64| *u;
+        let (h, at, stop) = w.walk("avg_e_max", (e_free, e_start, 2), here, &make, &keep)?;
+        targets.e_max = at;
+        if stop.is_some() {
+            return Ok(ended(h, targets, active, stop));
+        }
+        let (h, t, stop) = walk_e_max_in_revolutions(
             &ocp,
             case,
             route,
-            "avg_e_max",
-            (e_free, case.targets.e_max, 4),
-            here,
-            &make,
-            &keep,
-            path,
-            stats,
+            targets,
+            h,
+            case.targets.e_max,
+            w.path,
+            w.stats,
             deadline,
         )?;
-        here = h;
-        targets.e_max = at;
         if stop.is_some() {
-            return Ok(AveragedStart {
-                here,
-                targets,
-                active,
-                stop,
-            });
+            return Ok(ended(h, t, active, stop));
         }
+        here = h;
+        targets = t;
     }
     // Stage 3: κ 0 → the case's.
     if case.targets.kappa > 0.0 {
         let (t2, a2) = (targets, active);
         let make = move |k: f64| (Targets { kappa: k, ..t2 }, a2);
-        let (h, at, stop) = walk(
-            &ocp,
-            case,
-            route,
+        let keep = |u: &Unknowns, _: f64, _: f64| *u;
+        let (h, at, stop) = w.walk(
             "avg_kappa",
             (0.0, case.targets.kappa, 2),
             here,
             &make,
             &keep,
-            path,
-            stats,
-            deadline,
         )?;
         here = h;
         targets.kappa = at;
         if stop.is_some() {
-            return Ok(AveragedStart {
-                here,
-                targets,
-                active,
-                stop,
-            });
+            return Ok(ended(here, targets, active, stop));
         }
     }
-    Ok(AveragedStart {
-        here,
-        targets,
-        active,
-        stop: None,
-    })
+    Ok(ended(here, targets, active, None))
 }
 
 /// The full problem at `targets` from the averaged extremal `start`: tried at `L̄_f` and at

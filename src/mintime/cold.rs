@@ -316,9 +316,7 @@ fn walk(
 ) -> Result<(Here, f64, Option<String>), Error> {
     let mut here = start;
     let mut at = from;
-    let step0 = (to - from) / steps.max(1) as f64;
-    let mut step = step0;
-    let mut halvings = 0;
+    let mut stepper = Stepper::new((to - from) / steps.max(1) as f64);
     let mut failures = 0;
     // The change of the unknowns the last branch jump made: folds recur about once per
     // revolution at the same orbital phase, so the next jump is tried with it first.
@@ -327,11 +325,7 @@ fn walk(
         if Instant::now() > deadline {
             return Ok((here, at, Some(budget_spent(case, name, at))));
         }
-        let next = if (to - at).abs() <= step.abs() * 1.0000001 {
-            to
-        } else {
-            at + step
-        };
+        let next = stepper.next(at, to);
         let (ocp, targets, active) = make(next);
         let g = guess(&here.u, at, next);
         let it0 = stats.iterations;
@@ -341,16 +335,13 @@ fn walk(
                 record(path, name, next, &h, stats.iterations - it0, 0.0, case);
                 here = h;
                 at = next;
-                if halvings == 0 {
-                    step = (step * 1.5).clamp(-step0.abs(), step0.abs());
-                }
-                halvings = 0;
+                stepper.accept();
             }
             other => {
                 if let Ok(h) = &other {
                     record(path, name, next, h, stats.iterations - it0, 0.0, case);
                 }
-                halvings += 1;
+                let halvings = stepper.halve();
                 failures += 1;
                 let fold = here.condition > FOLD_CONDITION;
                 if fold || halvings > MAX_HALVINGS || failures > MAX_FAILURES {
@@ -374,8 +365,7 @@ fn walk(
                             learned = Some(difference(&h.u, &here.u));
                             here = h;
                             at = landed;
-                            step = 0.25 * step0;
-                            halvings = 0;
+                            stepper.restart(0.25);
                             failures = 0;
                             continue;
                         }
@@ -393,11 +383,59 @@ fn walk(
                         }
                     }
                 }
-                step *= 0.5;
             }
         }
     }
     Ok((here, at, None))
+}
+
+/// Step control of the parameter walks: steps of `step0` towards the target, the last one
+/// cut to land on it; a failed step is halved, and a step that succeeded without a halving
+/// grows by 1.5 (up to `step0`).
+pub(super) struct Stepper {
+    step0: f64,
+    step: f64,
+    halvings: usize,
+}
+
+impl Stepper {
+    pub(super) fn new(step0: f64) -> Self {
+        Stepper {
+            step0,
+            step: step0,
+            halvings: 0,
+        }
+    }
+
+    /// The next parameter value from `at` towards `to`.
+    pub(super) fn next(&self, at: f64, to: f64) -> f64 {
+        if (to - at).abs() <= self.step.abs() * 1.0000001 {
+            to
+        } else {
+            at + self.step
+        }
+    }
+
+    /// A step converged.
+    pub(super) fn accept(&mut self) {
+        if self.halvings == 0 {
+            self.step = (self.step * 1.5).clamp(-self.step0.abs(), self.step0.abs());
+        }
+        self.halvings = 0;
+    }
+
+    /// A step failed: halves it; returns the halvings since the last success.
+    pub(super) fn halve(&mut self) -> usize {
+        self.halvings += 1;
+        self.step *= 0.5;
+        self.halvings
+    }
+
+    /// Starts again (after a branch jump) with `fraction` of the first step.
+    pub(super) fn restart(&mut self, fraction: f64) {
+        self.step = fraction * self.step0;
+        self.halvings = 0;
+    }
 }
 
 pub(super) fn budget_spent(case: &DeorbitCase, name: &str, at: f64) -> String {

@@ -15,6 +15,7 @@
 pub mod arc;
 pub mod average;
 pub mod averaged_cold;
+pub mod averaged_walk;
 pub mod case;
 pub mod cold;
 pub mod deorbit;

@@ -201,3 +201,76 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     assert_eq!(s.path.last().unwrap().parameter, "full_from_averaged");
     assert!((s.t_f_days() - h.flown.y_f[5] / 86400.0).abs() < 1e-9);
 }
+
+/// The averaged `e_max` stage walked in the revolutions (`averaged_walk`): A/m = 30 m²/kg,
+/// no eclipses, 001's targets (`e ≤ 0.003`, `r_p ≥ r_GEO + 250 km`, `κ → 1`). From the
+/// free-`e` end `e_max` is first walked a little way down at free `L_f` (there the
+/// fixed-`L_f` problem is singular), then `L_f` is walked up with `e_max` an unknown until
+/// it falls to 0.003, and the free-`L_f` problem is solved there. Checks the path (the
+/// reachable `e_max` falls as the revolutions grow, no fold on the way), that the polish
+/// lands between the walk's last two longitudes, and the necessary conditions at the end.
+#[test]
+fn regress_averaged_e_max_walk_in_revolutions_reaches_the_target() {
+    let mut c = case(
+        30.0,
+        Terms {
+            shadow: false,
+            ..TERMS
+        },
+    );
+    let route = AveragedRoute::default();
+    let mut path = Vec::new();
+    let mut stats = SolveStats::default();
+    let deadline = Instant::now() + Duration::from_secs(900);
+    c.progress = Some(|p| eprintln!("{p:?}"));
+    let st = solve_averaged_cold(&c, &route, &mut path, &mut stats, deadline).unwrap();
+    eprintln!("{:?}, {stats:?}", st.stop);
+    assert!(st.stop.is_none(), "{:?}", st.stop);
+    assert_eq!(st.here.status, Status::Converged);
+    assert!(st.here.norm <= route.tol, "{}", st.here.norm);
+    assert_eq!(st.targets.e_max, 0.003);
+    assert_eq!(st.targets.kappa, 1.0);
+    let walk: Vec<_> = path
+        .iter()
+        .filter(|p| p.parameter == "avg_lf_e_max" && p.converged)
+        .collect();
+    assert!(walk.len() >= 2, "{walk:?}");
+    for w in walk.windows(2) {
+        assert!(w[1].value < w[0].value && w[1].revolutions > w[0].revolutions);
+    }
+    assert!(walk.iter().all(|p| p.jacobian_condition < 1e7), "{walk:?}");
+    let n = walk.len();
+    assert!(walk[n - 1].value <= 0.003 && walk[n - 2].value > 0.003);
+    let polish = path
+        .iter()
+        .rfind(|p| p.parameter == "avg_e_max" && p.converged)
+        .unwrap();
+    assert_eq!(polish.value, 0.003);
+    assert!(
+        polish.revolutions > walk[n - 2].revolutions
+            && polish.revolutions < walk[n - 1].revolutions,
+        "{polish:?}"
+    );
+    // The free-e end is reached well before: the e stage costs revolutions.
+    let free = path
+        .iter()
+        .rfind(|p| p.parameter == "avg_delta_rp_km" && p.converged)
+        .unwrap();
+    assert!(st.here.flown.l_f / std::f64::consts::TAU > free.revolutions + 0.2);
+    let y = &st.here.flown.y_f;
+    let e = y[1].hypot(y[2]);
+    assert!((e - 0.003).abs() < 1e-9, "e_f {e}");
+    assert!(y[0] / (1.0 + e) >= c.targets.rp_min_km - 1e-6, "{y:?}");
+    assert!(
+        st.here.u.nu_e > 0.0 && st.here.u.nu_rp > 0.0,
+        "{:?}",
+        st.here.u
+    );
+    // In the residual (scaled by 1 and 2π), so within the averaged tolerance.
+    assert!((st.here.flown.lam_f[5] * 86400.0 + 1.0).abs() <= route.tol);
+    assert!(
+        st.here.flown.h_f.abs() <= route.tol,
+        "H(L_f) {}",
+        st.here.flown.h_f
+    );
+}
