@@ -59,6 +59,64 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, bound: &str) -> Result<f64, C
     }
 }
 
+/// `problem.steering`: `in_plane` (001 eqs 51–52, the default) or `unrestricted`.
+fn steering_of(s: Option<&str>) -> Result<Steering, CaseError> {
+    match s.unwrap_or("in_plane") {
+        "in_plane" => Ok(Steering::InPlane),
+        "unrestricted" => Ok(Steering::Unrestricted),
+        s => Err(CaseError::invalid(
+            "problem.steering",
+            format!("{s:?}: must be in_plane or unrestricted"),
+        )),
+    }
+}
+
+/// The budget and tolerances every minimum-time `[problem]` takes.
+struct Budget {
+    max_wall_s: f64,
+    rtol: f64,
+    tol: f64,
+    max_days: f64,
+}
+
+fn budget_of(
+    max_wall_s: Option<f64>,
+    rtol: Option<f64>,
+    tol_residual: Option<f64>,
+    max_days: Option<f64>,
+) -> Result<Budget, CaseError> {
+    Ok(Budget {
+        max_wall_s: in_range(
+            "problem.max_wall_s",
+            max_wall_s.unwrap_or(3600.0),
+            1.0,
+            1e6,
+            "in [1, 1e6] s",
+        )?,
+        rtol: in_range(
+            "problem.rtol",
+            rtol.unwrap_or(1e-11),
+            1e-13,
+            1e-6,
+            "in [1e-13, 1e-6]",
+        )?,
+        tol: in_range(
+            "problem.tol_residual",
+            tol_residual.unwrap_or(1e-8),
+            1e-12,
+            1e-3,
+            "in [1e-12, 1e-3]",
+        )?,
+        max_days: in_range(
+            "problem.max_days",
+            max_days.unwrap_or(150.0),
+            1.0,
+            400.0,
+            "in [1, 400] days",
+        )?,
+    })
+}
+
 fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
 }
@@ -179,16 +237,7 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
             ),
         ));
     }
-    let steering = match t.steering.as_deref().unwrap_or("in_plane") {
-        "in_plane" => Steering::InPlane,
-        "unrestricted" => Steering::Unrestricted,
-        s => {
-            return Err(CaseError::invalid(
-                "problem.steering",
-                format!("{s:?}: must be in_plane or unrestricted"),
-            ))
-        }
-    };
+    let steering = steering_of(t.steering.as_deref())?;
     let e_max = in_range(
         "problem.e_max",
         t.e_max.unwrap_or(0.003),
@@ -228,34 +277,9 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
             ))
         }
     };
-    case.max_wall_s = in_range(
-        "problem.max_wall_s",
-        t.max_wall_s.unwrap_or(3600.0),
-        1.0,
-        1e6,
-        "in [1, 1e6] s",
-    )?;
-    case.rtol = in_range(
-        "problem.rtol",
-        t.rtol.unwrap_or(1e-11),
-        1e-13,
-        1e-6,
-        "in [1e-13, 1e-6]",
-    )?;
-    case.tol = in_range(
-        "problem.tol_residual",
-        t.tol_residual.unwrap_or(1e-8),
-        1e-12,
-        1e-3,
-        "in [1e-12, 1e-3]",
-    )?;
-    case.max_days = in_range(
-        "problem.max_days",
-        t.max_days.unwrap_or(150.0),
-        1.0,
-        400.0,
-        "in [1, 400] days",
-    )?;
+    let b = budget_of(t.max_wall_s, t.rtol, t.tol_residual, t.max_days)?;
+    (case.max_wall_s, case.rtol, case.tol, case.max_days) =
+        (b.max_wall_s, b.rtol, b.tol, b.max_days);
     Ok(case)
 }
 
@@ -338,16 +362,7 @@ pub fn phasing_case(fc: &FlyCase) -> Result<super::phasing_cold::PhasingCase, Ca
         super::phasing_cold::PhasingCase::seed001(fc.epoch, am, terms, phi0.to_radians());
     case.l0_rad = from_keplerian(k).l_rad;
     case.r0_km = r0;
-    case.steering = match t.steering.as_deref().unwrap_or("in_plane") {
-        "in_plane" => Steering::InPlane,
-        "unrestricted" => Steering::Unrestricted,
-        s => {
-            return Err(CaseError::invalid(
-                "problem.steering",
-                format!("{s:?}: must be in_plane or unrestricted"),
-            ))
-        }
-    };
+    case.steering = steering_of(t.steering.as_deref())?;
     case.e_max = in_range(
         "problem.e_max_km",
         t.e_max_km.unwrap_or(200.0),
@@ -371,33 +386,8 @@ pub fn phasing_case(fc: &FlyCase) -> Result<super::phasing_cold::PhasingCase, Ca
         "in [0.001, 90]",
     )?
     .to_radians();
-    case.max_wall_s = in_range(
-        "problem.max_wall_s",
-        t.max_wall_s.unwrap_or(3600.0),
-        1.0,
-        1e6,
-        "in [1, 1e6] s",
-    )?;
-    case.rtol = in_range(
-        "problem.rtol",
-        t.rtol.unwrap_or(1e-11),
-        1e-13,
-        1e-6,
-        "in [1e-13, 1e-6]",
-    )?;
-    case.tol = in_range(
-        "problem.tol_residual",
-        t.tol_residual.unwrap_or(1e-8),
-        1e-12,
-        1e-3,
-        "in [1e-12, 1e-3]",
-    )?;
-    case.max_days = in_range(
-        "problem.max_days",
-        t.max_days.unwrap_or(150.0),
-        1.0,
-        400.0,
-        "in [1, 400] days",
-    )?;
+    let b = budget_of(t.max_wall_s, t.rtol, t.tol_residual, t.max_days)?;
+    (case.max_wall_s, case.rtol, case.tol, case.max_days) =
+        (b.max_wall_s, b.rtol, b.tol, b.max_days);
     Ok(case)
 }
