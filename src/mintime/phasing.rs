@@ -286,12 +286,7 @@ impl ShootingProblem for PhasingShooting<'_> {
             .into());
         }
         let (fl, d) = self.fly_unknowns(&x).map_err(flight_error)?;
-        stats.rhs_evals += fl.stats.rhs_evals;
-        stats.integrations += 1;
-        stats.accepted_steps += fl.stats.accepted_steps;
-        stats.rejected_steps += fl.stats.rejected_steps;
-        stats.events_located += fl.stats.events_located;
-        stats.restarts += fl.stats.restarts;
+        stats.add(fl.stats);
         Ok(Shot {
             residual: self.residual(&x, &d),
             structure: d.crossings.len(),

@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::case::ProblemKind;
 use crate::error::Error;
 use crate::ocp::pmp::{Control, PmpSystem, DIM};
-use crate::ode::{drive, Action, AnyStepper, Options, Plan, Stats, Stepper};
+use crate::ode::{drive, Action, AnyStepper, Options, Plan, Stepper};
 use crate::propagate::Scaled;
 use crate::shoot::spsd::costate::PmpFlow;
 use crate::shoot::variational;
@@ -113,18 +113,6 @@ pub struct Resolved {
     pub stats: SolveStats,
 }
 
-fn add(stats: &mut SolveStats, s: Stats, variational: bool) {
-    stats.rhs_evals += s.rhs_evals;
-    stats.accepted_steps += s.accepted_steps;
-    stats.rejected_steps += s.rejected_steps;
-    stats.events_located += s.events_located;
-    stats.restarts += s.restarts;
-    stats.integrations += 1;
-    if variational {
-        stats.variational_rhs_evals += s.rhs_evals;
-    }
-}
-
 /// Most switches allowed in one revolution (chattering guard).
 const MAX_SWITCHES: usize = 40;
 
@@ -197,11 +185,11 @@ impl Problem<'_> {
         let tr = match out {
             Ok(tr) => tr,
             Err(e) => {
-                add(stats, st.stats(), false);
+                stats.add(st.stats());
                 return Err(e.into());
             }
         };
-        add(stats, tr.stats, false);
+        stats.add(tr.stats);
         if chattering {
             return Err(ShootError::Chattering { max: MAX_SWITCHES }.into());
         }
@@ -290,7 +278,7 @@ impl ShootingProblem for Problem<'_> {
                 &at.flown.switches_rad,
                 std::f64::consts::TAU,
             )?;
-            add(stats, s.stats, true);
+            stats.add_variational(s.stats);
             let phi = DMatrix::from_row_slice(DIM, m, &s.phi);
             Ok(self.residual_gradient() * phi)
         })())

@@ -236,12 +236,13 @@ impl SolveStats {
     }
 
     /// Adds the counts of one variational integration.
-    fn add_variational(&mut self, s: Stats) {
+    pub fn add_variational(&mut self, s: Stats) {
         self.add(s);
         self.variational_rhs_evals += s.rhs_evals;
     }
 
-    fn add(&mut self, s: Stats) {
+    /// Adds the counts of one integration (a flight, a probe, a re-flight).
+    pub fn add(&mut self, s: Stats) {
         self.rhs_evals += s.rhs_evals;
         self.accepted_steps += s.accepted_steps;
         self.rejected_steps += s.rejected_steps;
