@@ -434,39 +434,28 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     let route = AveragedRoute::default();
     let st = solve_averaged_cold(case, &route, &mut path, &mut stats, deadline)?;
     let ocp = case.ocp(am);
-    let (here, stop) = if st.stop.is_some() {
-        // The averaged walk stopped short: the full problem from where it got to, at the
-        // targets it had reached.
-        let (h, _) = full_from_averaged(
-            &ocp,
-            case,
-            st.targets,
-            st.active,
-            &st.unknowns(),
-            &mut path,
-            &mut stats,
-            deadline,
-        )?;
-        (h, st.stop.clone())
+    let (here, done) = full_from_averaged(
+        &ocp,
+        case,
+        st.targets,
+        st.active,
+        &st.unknowns(),
+        &mut path,
+        &mut stats,
+        deadline,
+    )?;
+    let stop = if st.stop.is_some() {
+        // The averaged walk stopped short: the full problem was solved from where it got
+        // to, at the targets it had reached, and the walk's reason stands.
+        st.stop.clone()
     } else {
-        let (h, dn) = full_from_averaged(
-            &ocp,
-            case,
-            st.targets,
-            st.active,
-            &st.unknowns(),
-            &mut path,
-            &mut stats,
-            deadline,
-        )?;
-        let stop = match dn {
+        match done {
             Some(_) => None,
             None => Some(format!(
                 "the full shooting did not converge from the averaged extremal at any L_f offset tried (best |r| = {:.3e})",
-                h.norm
+                here.norm
             )),
-        };
-        (h, stop)
+        }
     };
     stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
     let stop = match stop {
