@@ -49,6 +49,16 @@ struct Margins {
     phi_deg: f64,
 }
 
+/// The final osculating elements the constraints read (spec "Interfaces": `final_elements`).
+#[derive(serde::Serialize)]
+struct FinalElements {
+    a_km: f64,
+    e: f64,
+    i_deg: f64,
+    /// The phase error `φ_f`, deg.
+    phi_deg: f64,
+}
+
 #[derive(serde::Serialize)]
 struct Report<'a> {
     case: &'a str,
@@ -65,12 +75,10 @@ struct Report<'a> {
     revolutions: f64,
     eclipse_count: usize,
     eclipse_hours: f64,
-    final_a_km: f64,
-    final_e: f64,
-    final_i_deg: f64,
-    final_phi_deg: f64,
+    final_elements: FinalElements,
     phi_free_deg: f64,
-    margins: Margins,
+    /// Spec "Interfaces" name; each margin ≥ 0 when its constraint holds.
+    constraint_margins: Margins,
     active: PhasingActive,
     /// `ν_a, ν_e, ν_i, ν_φ`.
     multipliers: [f64; 4],
@@ -110,12 +118,14 @@ fn report<'a>(name: &'a str, case: &PhasingCase, s: &'a PhasingSolution) -> Repo
         revolutions: s.revolutions(case.l0_rad),
         eclipse_count: count,
         eclipse_hours: hours,
-        final_a_km: a,
-        final_e: e,
-        final_i_deg: i.to_degrees(),
-        final_phi_deg: phi.to_degrees(),
+        final_elements: FinalElements {
+            a_km: a,
+            e,
+            i_deg: i.to_degrees(),
+            phi_deg: phi.to_degrees(),
+        },
         phi_free_deg: s.phi_free_rad.to_degrees(),
-        margins: Margins {
+        constraint_margins: Margins {
             a_km: a - case.a_km,
             e: case.e_max - e,
             i_deg: (case.i_max_rad - i).to_degrees(),
@@ -265,9 +275,13 @@ fn print_table(r: &Report<'_>) {
     );
     println!(
         "  final        : a {:.6} km, e {:.7}, i {:.6} deg, phi {:+.6} deg (free lowering ended at {:+.4} deg)",
-        r.final_a_km, r.final_e, r.final_i_deg, r.final_phi_deg, r.phi_free_deg
+        r.final_elements.a_km,
+        r.final_elements.e,
+        r.final_elements.i_deg,
+        r.final_elements.phi_deg,
+        r.phi_free_deg
     );
-    let m = &r.margins;
+    let m = &r.constraint_margins;
     println!(
         "  margins      : a − r_GEO {:+.3e} km, e_max − e {:+.3e}, i_max − i {:+.4} deg, phi_tol − |phi| {:+.6} deg",
         m.a_km, m.e, m.i_deg, m.phi_deg
