@@ -1,7 +1,8 @@
 //! Cold start through the averaged dynamics ([`super::average`]): the averaged deorbit is
 //! solved by a continuation with no user guess (the raise `δ` from 2 km to the target
 //! with `e` free and `κ = 0`, then `e_max` down from the free `e_f`, then `κ → 1`, each
-//! step warm-started, a failed step halved), and its `λ̄(L₀)`, `L̄_f`, `ν̄` are the guess for
+//! step warm-started, a failed step halved; all at the case's `start_area_to_mass_m2_kg`,
+//! then A/m down to the sail's by [`super::averaged_am`]), and its `λ̄(L₀)`, `L̄_f`, `ν̄` are the guess for
 //! the full problem's shooting ([`DeorbitShooting`]). The averaged extremal has no windows
 //! in `L_f`, so the full solve is tried at `L̄_f` and then at `L̄_f` moved by
 //! [`LF_SCAN_REV`] revolutions, nearest first (001's Algorithm 1 keeps the smallest
@@ -11,6 +12,7 @@
 use std::time::Instant;
 
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
+use super::averaged_am::walk_area_to_mass;
 use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
 use super::cold::{
     condition, gauss_newton, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep,
@@ -59,6 +61,8 @@ pub struct AveragedStart {
     pub here: Here,
     pub targets: Targets,
     pub active: ActiveSet,
+    /// The A/m the extremal is at (the case's unless the A/m stage stopped short).
+    pub area_to_mass_m2_kg: f64,
     /// Why the averaged continuation stopped short (`None`: it reached the targets).
     pub stop: Option<String>,
 }
@@ -227,18 +231,25 @@ impl Walker<'_> {
 }
 
 /// The extremal a stage ended at, as the continuation's result.
-fn ended(here: Here, targets: Targets, active: ActiveSet, stop: Option<String>) -> AveragedStart {
+fn ended(
+    here: Here,
+    targets: Targets,
+    active: ActiveSet,
+    area_to_mass_m2_kg: f64,
+    stop: Option<String>,
+) -> AveragedStart {
     AveragedStart {
         here,
         targets,
         active,
+        area_to_mass_m2_kg,
         stop,
     }
 }
 
 /// The averaged deorbit of `case` from a cold start (module docs), path steps named
 /// `avg_delta_rp_km`, `avg_lf_e_max` and `avg_e_max` ([`walk_e_max_in_revolutions`]),
-/// `avg_kappa`.
+/// `avg_kappa`, `avg_area_to_mass_m2_kg` ([`walk_area_to_mass`]).
 ///
 /// # Errors
 /// [`Error`] when the first averaged solve cannot be flown.
@@ -249,7 +260,8 @@ pub fn solve_averaged_cold(
     stats: &mut SolveStats,
     deadline: Instant,
 ) -> Result<AveragedStart, Error> {
-    let ocp = case.ocp(case.area_to_mass_m2_kg);
+    let am0 = case.start_area_to_mass_m2_kg.max(case.area_to_mass_m2_kg);
+    let ocp = case.ocp(am0);
     let r_geo = seed001::r_geo_km();
     let delta_target = case.targets.rp_min_km - r_geo;
     let free_e = ActiveSet { e: false, rp: true };
@@ -266,7 +278,7 @@ pub fn solve_averaged_cold(
     record(path, "avg_delta_rp_km", delta0, &first, it, 0.0, case);
     if first.status != Status::Converged {
         let why = Some("the first averaged solve did not converge".into());
-        return Ok(ended(first, targets_at(delta0), free_e, why));
+        return Ok(ended(first, targets_at(delta0), free_e, am0, why));
     }
     let mut w = Walker {
         ocp: &ocp,
@@ -289,7 +301,7 @@ pub fn solve_averaged_cold(
         let make = |d: f64| (targets_at(d), free_e);
         let (h, at, stop) = w.walk("avg_delta_rp_km", (lo, hi, 1), here, &make, &scale)?;
         if stop.is_some() {
-            return Ok(ended(h, targets_at(at), free_e, stop));
+            return Ok(ended(h, targets_at(at), free_e, am0, stop));
         }
         here = h;
         lo = hi;
@@ -319,7 +331,7 @@ pub fn solve_averaged_cold(
         let (h, at, stop) = w.walk("avg_e_max", (e_free, e_start, 2), here, &make, &keep)?;
         targets.e_max = at;
         if stop.is_some() {
-            return Ok(ended(h, targets, active, stop));
+            return Ok(ended(h, targets, active, am0, stop));
         }
         let (h, t, stop) = walk_e_max_in_revolutions(
             &ocp,
@@ -333,7 +345,7 @@ pub fn solve_averaged_cold(
             deadline,
         )?;
         if stop.is_some() {
-            return Ok(ended(h, t, active, stop));
+            return Ok(ended(h, t, active, am0, stop));
         }
         here = h;
         targets = t;
@@ -353,10 +365,25 @@ pub fn solve_averaged_cold(
         here = h;
         targets.kappa = at;
         if stop.is_some() {
-            return Ok(ended(here, targets, active, stop));
+            return Ok(ended(here, targets, active, am0, stop));
         }
     }
-    Ok(ended(here, targets, active, None))
+    // Stage 4: A/m down to the case's, at the targets reached.
+    if am0 > case.area_to_mass_m2_kg {
+        let (h, am, stop) = walk_area_to_mass(
+            case,
+            route,
+            targets,
+            active,
+            here,
+            (am0, case.area_to_mass_m2_kg),
+            w.path,
+            w.stats,
+            deadline,
+        );
+        return Ok(ended(h, targets, active, am, stop));
+    }
+    Ok(ended(here, targets, active, am0, None))
 }
 
 /// The full problem at `targets` from the averaged extremal `start`: tried at `L̄_f` and at
@@ -430,9 +457,9 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
     let mut stats = SolveStats::default();
     let mut path = Vec::new();
-    let am = case.area_to_mass_m2_kg;
     let route = AveragedRoute::default();
     let st = solve_averaged_cold(case, &route, &mut path, &mut stats, deadline)?;
+    let am = st.area_to_mass_m2_kg;
     let ocp = case.ocp(am);
     let (here, done) = full_from_averaged(
         &ocp,

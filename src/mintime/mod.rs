@@ -14,6 +14,7 @@
 
 pub mod arc;
 pub mod average;
+pub mod averaged_am;
 pub mod averaged_cold;
 pub mod averaged_walk;
 pub mod case;

@@ -274,3 +274,62 @@ fn regress_averaged_e_max_walk_in_revolutions_reaches_the_target() {
         st.here.flown.h_f
     );
 }
+
+/// The A/m stage: the averaged extremal at 001's targets, reached at A/m 30, is carried
+/// down to A/m 24 in the averaged problem (no windows), and the full shooting converges
+/// from it. Would fail if the stage did not run, did not end at the case's A/m, moved the
+/// revolutions the wrong way (the transfer must take longer at the smaller A/m), or left
+/// the full solve a guess outside its basin.
+#[test]
+fn regress_averaged_area_to_mass_walk_then_full_shooting() {
+    let mut c = case(
+        24.0,
+        Terms {
+            shadow: false,
+            ..TERMS
+        },
+    );
+    c.start_area_to_mass_m2_kg = 30.0;
+    c.first_stage = FirstStage::Averaged;
+    c.max_wall_s = 900.0;
+    c.progress = Some(|p| eprintln!("{p:?}"));
+    let s = smartdust::mintime::averaged_cold::solve_deorbit_averaged(&c).unwrap();
+    eprintln!("{:?} {:?} {:?}", s.status, s.stop_reason, s.stats);
+    assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
+    assert_eq!(s.area_to_mass_m2_kg, 24.0);
+    assert!(s.residual_norm <= c.tol, "{}", s.residual_norm);
+    let kappa_end = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter == "avg_kappa" && p.converged)
+        .unwrap();
+    let am: Vec<_> = s
+        .path
+        .iter()
+        .filter(|p| p.parameter == "avg_area_to_mass_m2_kg" && p.converged)
+        .collect();
+    assert!(!am.is_empty());
+    assert_eq!(am.last().unwrap().value, 24.0);
+    assert!(am.windows(2).all(|w| w[1].value < w[0].value));
+    // The transfer time grows as the sail shrinks (roughly as 1/(A/m) at these sizes).
+    let ratio = am.last().unwrap().t_f_days / kappa_end.t_f_days;
+    assert!(ratio > 1.1 && ratio < 1.4, "t_f ratio {ratio}");
+    let y = &s.flown.y_f;
+    let e = y[1].hypot(y[2]);
+    assert!(e <= 0.003 + 1e-9, "e_f {e}");
+    assert!(y[0] / (1.0 + e) >= c.targets.rp_min_km - 1e-6, "{y:?}");
+    assert!(s.active.e && s.active.rp, "{:?}", s.active);
+    assert!(s.unknowns.nu_e > 0.0 && s.unknowns.nu_rp > 0.0);
+    let full = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter == "full_from_averaged")
+        .unwrap();
+    assert!(full.converged);
+    // The full t_f is near the averaged one (the averaging error, plus the L_f window).
+    let avg_t = am.last().unwrap().t_f_days;
+    assert!(
+        (full.t_f_days - avg_t).abs() < 0.05 * avg_t,
+        "{full:?} vs {avg_t}"
+    );
+}
