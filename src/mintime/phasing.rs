@@ -25,9 +25,16 @@
 //! Unknowns (scaled): `λ(L₀)·σ` (σ of [`super::deorbit::SIGMA`]), one slot that is the
 //! revolutions `(L_f − L₀)/2π` when `L_f` is free ([`Free::Longitude`]) or, at a fixed
 //! `L_f`, the target `(a* − a₀)/A` ([`Free::ATarget`], the lowering walk of
-//! [`super::phasing_cold`]; not the phase target: at fixed `L_f`, `Φ_f` fixes `t_f`), then
+//! [`super::phasing_cold`]) or the phase reached `Φ_f` in rad ([`Free::PhaseFree`]), then
 //! `ν_a, ν_e, ν_i, ν_φ`. Residuals:
 //! `ψ_a`, then `ψ` or `ν` for e, i, φ, the six costate rows (× σ) and `H` (× 2π).
+//!
+//! **The phase-free problem at fixed `L_f`** ([`Free::PhaseFree`], the catch-up walk):
+//! minimum `t_f` with `a_f = a*`, `e`/`i` by active set, the phase free and `L_f` fixed,
+//! so there is no `H(L_f)` condition and `ν_φ = 0`. The slot holds `Φ*`, and the rows
+//! that the phase constraint and `H` use in the other problems hold `ψ_φ = s(Φ_f − Φ*)/φ_tol`
+//! (so `Φ*` reports the phase reached) and `ν_φ`. Since `Φ_f = L_f − ω⊕ t_f + (α − L)`,
+//! it maximises (up to the small `α − L`) the phase reached in that many revolutions.
 
 use nalgebra::DVector;
 
@@ -89,6 +96,9 @@ pub enum Free {
     Longitude,
     /// `L_f` fixed at the value, the target `a*` an unknown.
     ATarget(f64),
+    /// `L_f` fixed at the value, the phase free (`ν_φ = 0`, no `H` row); the slot is the
+    /// phase reached `Φ_f` (module docs).
+    PhaseFree(f64),
 }
 
 /// Unscaled unknowns.
@@ -186,6 +196,7 @@ impl PhasingShooting<'_> {
         u.push(match self.free {
             Free::Longitude => (x.l_f - self.l0) / std::f64::consts::TAU,
             Free::ATarget(_) => (x.a_target_km - self.a0()) / A_SCALE_KM,
+            Free::PhaseFree(_) => x.phi_target_rad,
         });
         u.extend_from_slice(&x.nu);
         DVector::from_vec(u)
@@ -204,6 +215,10 @@ impl PhasingShooting<'_> {
             Free::ATarget(l_f) => {
                 x.l_f = l_f;
                 x.a_target_km = self.a0() + u[6] * A_SCALE_KM;
+            }
+            Free::PhaseFree(l_f) => {
+                x.l_f = l_f;
+                x.phi_target_rad = u[6];
             }
         }
         x
@@ -254,15 +269,24 @@ impl PhasingShooting<'_> {
             nu_i * 2.0 * y[4] / ti + nu_phi * c * dphi[1],
             1.0 / COST_SCALE_S + nu_phi * c * dphi[2],
         ];
+        let phase_free = matches!(self.free, Free::PhaseFree(_));
         let mut r = Vec::with_capacity(N);
         r.push(psi_a);
         r.push(if self.active.e { psi_e } else { nu_e });
         r.push(if self.active.i { psi_i } else { nu_i });
-        r.push(if self.active.phi { psi_phi } else { nu_phi });
+        r.push(if self.active.phi || phase_free {
+            psi_phi
+        } else {
+            nu_phi
+        });
         for j in 0..6 {
             r.push((d.lam_f[j] + g[j]) * SIGMA[j]);
         }
-        r.push((d.h_f - nu_phi * c * dphi[3]) * std::f64::consts::TAU);
+        r.push(if phase_free {
+            nu_phi
+        } else {
+            (d.h_f - nu_phi * c * dphi[3]) * std::f64::consts::TAU
+        });
         DVector::from_vec(r)
     }
 }

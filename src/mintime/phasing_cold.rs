@@ -10,20 +10,35 @@
 //!    solved at `a* = r_GEO`. Its phase `Φ_free` is where the catch-up starts. At fixed
 //!    `L_f` the raising extremals (`ν_a < 0`) solve the same conditions: a step that
 //!    lands on one is refused and halved.
-//! 2. **Catch-up**, `a_f = r_GEO` and `φ` active (`ν_φ = 0` at `Φ* = Φ_free`): the
-//!    phase target `Φ*` walked with `L_f` free to the goal `2π m − φ_tol` (the first
-//!    multiple of 2π above `Φ_free`, approached from behind: the sail lowers its orbit to
-//!    catch the slot up, as 001 says every case does). When `e_f` passes `e_max` the
-//!    eccentricity bound turns active (`ν_e = 0` there) and the step is solved again. At
-//!    a fold (condition above [`FOLD_CONDITION`] or the step below its floor) the walk
-//!    tries the branch ending [`BRANCH_JUMPS_REV`] later.
+//! 2. **Catch-up**, `a_f = r_GEO`: `L_f` walked up from the free extremal in the
+//!    phase-free problem at fixed `L_f` ([`Free::PhaseFree`]: minimum `t_f`, `ν_φ = 0`,
+//!    no `H` row; at the free extremal it coincides with the free-`L_f` problem), the
+//!    phase reached `Φ_f(L_f)` recorded per step, until it passes the goal
+//!    `Φ* = 2π m − φ_tol` (the first multiple of 2π above `Φ_free`, approached from
+//!    behind: the sail lowers its orbit to catch the slot up, as 001 says every case
+//!    does). The crossing is bracketed, refined by secant in `L_f`, mapped to the true
+//!    problem ([`Walker::true_guess`]) and **polished** there: free `L_f`, phase active at
+//!    `Φ*`, `ν_φ > 0` required. When `e_f` passes `e_max` the eccentricity bound turns
+//!    active (`ν_e = 0` there), when `ν_e < 0` it is released, and the step is solved again.
+//!    Far from the goal the walk takes whole revolutions, near it tenths
+//!    ([`catch_up_cap`]): `Φ_f(L_f)` oscillates once per revolution by about `±2e_f`
+//!    (the true longitude's lead over the mean one) on a slow rise, so the first
+//!    crossing is near a peak.
 //!
-//! **Status (measured on the 0° case, A/m = 12 m²/kg, 2018-01-01):** the lowering stage
-//! converges (2.64 revolutions, 2.65 d, `e_f` on its bound, `Φ_free` = −4.92°); the
-//! catch-up walk meets a fold 0.06° past `Φ_free` (condition 1e7 → 1e12) and none of the
-//! branch jumps converges, so the four cases of 001 Table 3 do not converge yet and are
-//! reported as not converged. A phase tolerance loose enough to hold `Φ_free`
-//! (`φ_tol ≥ 4.92°`) converges with the phase constraint inactive.
+//! **Why not walk `Φ*` with `L_f` free** (the first session's catch-up): every peak of
+//! `Φ_f(L_f)` is a fold of that walk (`dΦ_f/dL_f = 0`, so `ν_φ ∝ dt_f/dΦ*` is
+//! unbounded and the next solution is on the next rising part, about a revolution
+//! later). The first peak is 0.06° above `Φ_free` at 2.67 revolutions (measured on the
+//! 0° case: `Φ_f` = −4.921° at the free 2.641 revolutions, −4.859° at 2.666, −4.873°
+//! at 2.713, then rising), where that walk stopped (condition 1e7 → 1e12, 0.055° on).
+//! The walk in `L_f` passes the peaks as ordinary points (condition 1e5–2e6, 2–5
+//! Gauss–Newton iterations a step); its only hard stretch is the first 0.1 revolution
+//! after the free extremal (steps halved, up to 15 iterations), where the multipliers
+//! fall a hundredfold (the free extremal is a corner of the fixed-`L_f` family:
+//! `dt_f/dL_f` ≈ 1 day per revolution just past it, not 0).
+//!
+//! **Status:** 001's four cases converge (README "Phasing"), each to a local extremal
+//! 12–40 % slower than Table 3's.
 //!
 //! A step that does not converge is halved; every step is warm-started by linear
 //! extrapolation of the last two. The path is returned step by step.
@@ -36,8 +51,8 @@ use super::deorbit::{flight_options, COST_SCALE_S};
 use super::forces::{seed001, GeoModel, Terms};
 use super::ocp::{GeoOcp, Steering};
 use super::phasing::{
-    wrap, Free, PhasingActive, PhasingFlown, PhasingShooting, PhasingTargets, PhasingUnknowns,
-    A_SCALE_KM,
+    phase, wrap, Free, PhasingActive, PhasingFlown, PhasingShooting, PhasingTargets,
+    PhasingUnknowns, A_SCALE_KM,
 };
 use crate::astro::time::Epoch;
 use crate::error::Error;
@@ -46,13 +61,14 @@ use crate::shoot::{solve_problem, GaussNewton, JacobianKind, ShootError, SolveSt
 /// First, largest and smallest `L_f` step of a walk, revolutions.
 pub const REV_STEP: (f64, f64, f64) = (0.05, 1.0, 1e-3);
 
-/// Jacobian condition number above which the last extremal is taken to sit at a fold.
-pub const FOLD_CONDITION: f64 = 1e8;
-/// Revolutions added to `L_f` when looking for the next branch past a fold.
-pub const BRANCH_JUMPS_REV: [f64; 4] = [0.5, 1.0, 0.25, 0.75];
-
-/// First, largest and smallest step of the phase-target walk, deg.
-pub const PHI_STEP_DEG: (f64, f64, f64) = (0.5, 10.0, 1e-3);
+/// Largest `L_f` step of the catch-up walk near its goal, revolutions: `Φ_f(L_f)`
+/// oscillates once per revolution (by about `±2e_f`, the true longitude's lead over the
+/// mean one on the eccentric final orbit), so the first crossing of the goal is resolved
+/// in tenths of a revolution.
+pub const CATCH_UP_FINE_REV: f64 = 0.1;
+/// Margin below the goal, rad, at which the catch-up walk takes fine steps: the
+/// oscillation's peak-to-peak (1.3° measured at `e_f = e_max`) and some.
+pub const CATCH_UP_FINE_MARGIN_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 
 /// `L_f` of the first extremal, revolutions: half a revolution, so that its lowering arc
 /// (where the sunlight opposes the velocity) is inside it wherever the start is.
@@ -128,15 +144,17 @@ impl PhasingCase {
 }
 
 /// One step of the homotopy path: every solve is recorded, also a converged one the walk
-/// refused (a raising extremal on the lowering walk, `ν_a ≤ 0`, or `ν_φ < 0` on the
-/// catch-up) and retried with a shorter step.
+/// refused (a raising extremal on the lowering walk, `ν_a ≤ 0`) and retried with a
+/// shorter step.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PhasingStep {
-    /// `lowering` (fixed `L_f`, `a*` unknown), `catch_up` (fixed `L_f`, `Φ*` unknown) or
-    /// `free_lf` (the free-`L_f` problem at the stage's target).
+    /// `lowering` (fixed `L_f`, `a*` unknown), `free_lf` (the free-`L_f` problem at
+    /// `a* = r_GEO`), `catch_up` (fixed `L_f`, phase free, `Φ_f` reported) or `polish`
+    /// (the true problem, free `L_f`, phase active).
     pub stage: &'static str,
     pub revolutions: f64,
-    /// `a* − r₀` (km) on the lowering stage, `Φ*` (deg) on the others.
+    /// `a* − r₀` (km) on the lowering stage, `Φ*` (deg) on the others (the phase reached
+    /// on `catch_up`).
     pub target: f64,
     pub converged: bool,
     pub iterations: u64,
@@ -146,6 +164,10 @@ pub struct PhasingStep {
     pub e_active: bool,
     pub crossings: usize,
     pub jacobian_condition: f64,
+    /// `ν_a, ν_e, ν_i, ν_φ` of the step.
+    pub nu: [f64; 4],
+    /// `H(L_f)` of the step (0 on a free-`L_f` solve without the phase active).
+    pub hamiltonian: f64,
 }
 
 /// A converged (or best) rendezvous extremal.
@@ -282,6 +304,8 @@ impl Walker<'_> {
                 e_active: active.e,
                 crossings: p.flown.crossings.len(),
                 jacobian_condition: p.condition,
+                nu: p.u.nu,
+                hamiltonian: p.flown.h_f,
             };
             if let Some(f) = self.case.progress {
                 f(&step);
@@ -304,9 +328,10 @@ impl Walker<'_> {
         start: Point,
         reached: &dyn Fn(&PhasingUnknowns) -> bool,
         valid: &dyn Fn(&PhasingUnknowns) -> bool,
+        cap: &dyn Fn(Option<&PhasingUnknowns>, &PhasingUnknowns) -> f64,
     ) -> Result<Walked<(Point, Point)>, Error> {
         let tau = std::f64::consts::TAU;
-        let (h0, h_max, h_min) = REV_STEP;
+        let (h0, _, h_min) = REV_STEP;
         let mut h = h0 * tau;
         let mut prev: Option<PhasingUnknowns> = None;
         let mut here = start;
@@ -328,9 +353,12 @@ impl Walker<'_> {
             let mut trial = self.solve(stage, targets, *active, fixed(l_f), &guess);
             if let Ok(p) = &trial {
                 let e_f = p.flown.y_f[1].hypot(p.flown.y_f[2]);
-                if p.status == Status::Converged && !active.e && e_f > targets.e_max {
-                    // The eccentricity bound turns active here (ν_e = 0 at the switch).
-                    active.e = true;
+                let pin = !active.e && e_f > targets.e_max;
+                let release = active.e && p.u.nu[1] < 0.0;
+                if p.status == Status::Converged && (pin || release) {
+                    // The eccentricity bound turns active (or inactive) here: ν_e = 0
+                    // at the switch.
+                    active.e = pin;
                     let g = PhasingUnknowns {
                         nu: [p.u.nu[0], 0.0, p.u.nu[2], p.u.nu[3]],
                         ..p.u
@@ -346,7 +374,7 @@ impl Walker<'_> {
                         return Ok(Ok((here, p)));
                     }
                     here = p;
-                    h = (h * 1.5).min(h_max * tau);
+                    h = (h * 1.5).min(cap(prev.as_ref(), &here.u) * tau);
                 }
                 _ => {
                     h *= 0.5;
@@ -364,110 +392,142 @@ impl Walker<'_> {
 }
 
 impl Walker<'_> {
-    /// Looks for the branch of extremals at phase target `next` whose `L_f` is
-    /// [`BRANCH_JUMPS_REV`] later than the fold `here`, costates kept.
-    fn jump_branch(
-        &mut self,
-        mut targets: PhasingTargets,
-        active: PhasingActive,
-        here: &Point,
-        next: f64,
-    ) -> Result<Option<Point>, Error> {
-        targets.phi_target_rad = next;
-        for dr in BRANCH_JUMPS_REV {
-            let g = PhasingUnknowns {
-                l_f: here.u.l_f + dr * std::f64::consts::TAU,
-                phi_target_rad: next,
-                ..here.u
-            };
-            if let Ok(p) = self.solve("branch_jump", targets, active, Free::Longitude, &g) {
-                if p.status == Status::Converged && p.u.nu[3] >= -1e-9 {
-                    return Ok(Some(p));
-                }
-            }
-        }
-        Ok(None)
+    /// Maps a converged phase-free extremal `d` at fixed `L_f` ([`Free::PhaseFree`]) to a
+    /// guess of the true problem (free `L_f`, phase active at `Φ* = Φ_f(d)`). The adjoint
+    /// is homogeneous of degree one in `λ` and the sail law of degree zero, so `κλ` flies
+    /// the same trajectory with `κH`. The true conditions want
+    /// `λ_t = −(1/T + γ ∂Φ/∂t)` and `H = γ ∂Φ/∂L` with `γ = ν_φ s/φ_tol`; from
+    /// `λ_t(d) = −1/T` and `H(d) = H_d`: `κ = 1 + Tγ ∂Φ/∂t` and `κH_d = γ ∂Φ/∂L`, so
+    /// `γ = H_d/(∂Φ/∂L − T H_d ∂Φ/∂t)`. `ν_a, ν_e, ν_i` scale with `κ`; the `ν_φ` parts of
+    /// `λ_h, λ_k` (the node's `∂α/∂h, ∂α/∂k`, first order in the tiny inclination) are
+    /// left to the polish.
+    fn true_guess(&self, targets: &PhasingTargets, d: &Point) -> (PhasingUnknowns, f64) {
+        let (_, dphi) = phase(&self.ocp, self.lambda_geo, &d.flown.y_f, d.flown.l_f);
+        let h_d = d.flown.h_f;
+        let gamma = h_d / (dphi[3] - COST_SCALE_S * h_d * dphi[2]);
+        let kappa = 1.0 + COST_SCALE_S * gamma * dphi[2];
+        let c = targets.side / targets.phi_tol_rad;
+        let u = PhasingUnknowns {
+            lam0: d.u.lam0.map(|v| kappa * v),
+            l_f: d.flown.l_f,
+            a_target_km: targets.a_km,
+            phi_target_rad: d.flown.phi_f,
+            nu: [
+                kappa * d.u.nu[0],
+                kappa * d.u.nu[1],
+                kappa * d.u.nu[2],
+                gamma / c,
+            ],
+        };
+        (u, kappa)
     }
 
-    /// Walks the phase target `Φ*` (free `L_f`, `φ` active) from `start` (converged at
-    /// `start.u.phi_target_rad`) to `goal`, steps from [`PHI_STEP_DEG`] growing by 1.5
-    /// after a success and halved after a failure; returns the extremal at the goal or the
-    /// last converged one with the reason the walk stopped.
-    fn walk_phase(
+    /// Stage 2, the catch-up: walks `L_f` up from the free extremal `start` in the
+    /// phase-free problem at fixed `L_f` until the phase reached passes `goal`, brackets
+    /// and interpolates it there, and polishes the true problem (free `L_f`, phase active
+    /// at `goal`, `ν_φ > 0`) from the mapped costates of [`Self::true_guess`].
+    fn catch_up(
         &mut self,
         mut targets: PhasingTargets,
         active: &mut PhasingActive,
         start: Point,
         goal: f64,
     ) -> Result<Walked<Point>, Error> {
-        let (h0, h_max, h_min) = PHI_STEP_DEG;
-        let dir = (goal - start.u.phi_target_rad).signum();
-        let mut h = h0.to_radians();
-        let mut prev: Option<PhasingUnknowns> = None;
-        let mut here = start;
-        loop {
-            let at = here.u.phi_target_rad;
-            if (goal - at).abs() <= 1e-12 {
-                return Ok(Ok(here));
+        let walked = self.walk(
+            "catch_up",
+            targets,
+            active,
+            Free::PhaseFree,
+            start,
+            &|u| u.phi_target_rad >= goal,
+            &|_| true,
+            &|prev, here| catch_up_cap(prev, here, goal),
+        )?;
+        let (mut before, mut after) = match walked {
+            Ok(pair) => pair,
+            Err(e) => return Ok(Err(e)),
+        };
+        // Regula falsi on L_f (Illinois: the end kept twice has its miss halved) for the
+        // phase-free extremal that reaches `goal`; the bracket narrows on each trial.
+        let mut d = None;
+        let (mut fb, mut fa) = (
+            before.u.phi_target_rad - goal,
+            after.u.phi_target_rad - goal,
+        );
+        let mut side = 0i8;
+        for _ in 0..8 {
+            let w = (fb / (fb - fa)).clamp(0.0, 1.0);
+            let mut g = lerp(&before.u, &after.u, w);
+            g.phi_target_rad = goal;
+            let p = self.solve("catch_up", targets, *active, Free::PhaseFree(g.l_f), &g)?;
+            if p.status != Status::Converged {
+                break;
             }
-            if Instant::now() > self.deadline {
-                let why = format!(
-                    "wall-time budget of {} s spent on the catch-up walk at phase target {:.4} deg",
-                    self.case.max_wall_s,
-                    at.to_degrees()
-                );
-                return Ok(Err((here, why)));
+            let miss = p.u.phi_target_rad - goal;
+            if miss.abs() <= 1e-6 * targets.phi_tol_rad {
+                d = Some(p);
+                break;
             }
-            let next = if (goal - at).abs() <= h * 1.000_001 {
-                goal
+            if miss < 0.0 {
+                before = p;
+                fb = miss;
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
             } else {
-                at + dir * h
-            };
-            let mut guess = match &prev {
-                Some(p) => lerp(p, &here.u, 1.0 + (next - at) / (at - p.phi_target_rad)),
-                None => here.u,
-            };
-            guess.phi_target_rad = next;
-            targets.phi_target_rad = next;
-            let mut trial = self.solve("catch_up", targets, *active, Free::Longitude, &guess);
-            if let Ok(p) = &trial {
-                let e_f = p.flown.y_f[1].hypot(p.flown.y_f[2]);
-                if p.status == Status::Converged && !active.e && e_f > targets.e_max {
-                    // The eccentricity bound turns active here (ν_e = 0 at the switch).
-                    active.e = true;
-                    let g = PhasingUnknowns {
-                        nu: [p.u.nu[0], 0.0, p.u.nu[2], p.u.nu[3]],
-                        ..p.u
-                    };
-                    trial = self.solve("catch_up", targets, *active, Free::Longitude, &g);
+                after = p;
+                fa = miss;
+                if side == 1 {
+                    fb *= 0.5;
                 }
-            }
-            match trial {
-                Ok(p) if p.status == Status::Converged && p.u.nu[3] >= -1e-9 => {
-                    prev = Some(here.u);
-                    here = p;
-                    h = (h * 1.5).min(h_max.to_radians());
-                }
-                _ => {
-                    h *= 0.5;
-                    if h < h_min.to_radians() || here.condition > FOLD_CONDITION {
-                        // A fold of the branch: the next extremal ends a part of a
-                        // revolution later (the final thrust arc is used up).
-                        if let Some(p) = self.jump_branch(targets, *active, &here, next)? {
-                            prev = None;
-                            here = p;
-                            h = h0.to_radians();
-                            continue;
-                        }
-                        let why = format!(
-                            "catch-up walk: the phase step fell below {h_min} deg at {:.4} deg and no later branch converged",
-                            at.to_degrees()
-                        );
-                        return Ok(Err((here, why)));
-                    }
-                }
+                side = 1;
             }
         }
+        let d = d.unwrap_or(after);
+        let (mut g, _) = self.true_guess(&targets, &d);
+        targets.phi_target_rad = goal;
+        g.phi_target_rad = goal;
+        active.phi = true;
+        for _ in 0..3 {
+            let p = self.solve("polish", targets, *active, Free::Longitude, &g)?;
+            if p.status != Status::Converged {
+                let why = format!(
+                    "polish of the true problem at phase target {:.4} deg did not converge (|r| = {:.3e})",
+                    goal.to_degrees(),
+                    p.norm
+                );
+                return Ok(Err((p, why)));
+            }
+            // Active set of the eccentricity bound: ν_e < 0 releases it, e_f > e_max pins it.
+            let e_f = p.flown.y_f[1].hypot(p.flown.y_f[2]);
+            if active.e && p.u.nu[1] < 0.0 {
+                active.e = false;
+            } else if !active.e && e_f > targets.e_max {
+                active.e = true;
+            } else {
+                return Ok(Ok(p));
+            }
+            g = PhasingUnknowns {
+                nu: [p.u.nu[0], 0.0, p.u.nu[2], p.u.nu[3]],
+                ..p.u
+            };
+        }
+        let p = self.solve("polish", targets, *active, Free::Longitude, &g)?;
+        Ok(Ok(p))
+    }
+}
+
+/// Largest next step of the catch-up walk, revolutions: whole revolutions far from the
+/// goal (the oscillation of `Φ_f` in `L_f` is then stepped over at the same orbital
+/// position), [`CATCH_UP_FINE_REV`] once the goal is within the margin plus twice the
+/// phase gained over the last step.
+fn catch_up_cap(prev: Option<&PhasingUnknowns>, here: &PhasingUnknowns, goal: f64) -> f64 {
+    let gain = prev.map_or(0.0, |p| (here.phi_target_rad - p.phi_target_rad).max(0.0));
+    if here.phi_target_rad + 2.0 * gain + CATCH_UP_FINE_MARGIN_RAD >= goal {
+        CATCH_UP_FINE_REV
+    } else {
+        REV_STEP.1
     }
 }
 
@@ -601,6 +661,7 @@ pub fn solve_phasing_cold(case: &PhasingCase) -> Result<PhasingSolution, Error> 
         first,
         &|u| u.a_target_km <= goal_a,
         &|u| u.nu[0] > 0.0,
+        &|_, _| REV_STEP.1,
     )?;
     let (before, after) = match walked {
         Ok(pair) => pair,
@@ -618,12 +679,12 @@ pub fn solve_phasing_cold(case: &PhasingCase) -> Result<PhasingSolution, Error> 
         // Already in the slot's window: the phase constraint is inactive.
         return Ok(finish(w, low, active, targets, phi_free, None));
     }
-    // Stage 2: catch-up, the phase target walked from Φ* = Φ_free (ν_φ = 0) with L_f
-    // free. Not at fixed L_f: there `Φ_f = α(L_f) − ω⊕ t_f − const` fixes t_f itself
-    // (up to the node's tiny part), so the constraint and the cost coincide and the
-    // Jacobian is singular (measured: condition 1e12 on the first step).
+    // Stage 2: catch-up, L_f walked up in the phase-free problem at fixed L_f (regular
+    // at the free end, where it coincides with the free-L_f problem), then the polish of
+    // the true problem at the goal. Not the phase target walked with L_f free: the
+    // minimum time has infinite slope in Φ* at the free end (ν_φ → ∞), measured as a
+    // fold 0.055° on (Jacobian condition 1e7 → 1e12).
     let goal_phi = tau * (phi_free / tau).ceil() - case.phi_tol_rad;
-    active.phi = true;
     let start = Point {
         u: PhasingUnknowns {
             phi_target_rad: phi_free,
@@ -631,11 +692,17 @@ pub fn solve_phasing_cold(case: &PhasingCase) -> Result<PhasingSolution, Error> 
         },
         ..low
     };
-    let walked = w.walk_phase(targets, &mut active, start, goal_phi)?;
+    let walked = w.catch_up(targets, &mut active, start, goal_phi)?;
     match walked {
         Ok(p) => {
             targets.phi_target_rad = goal_phi;
-            Ok(finish(w, p, active, targets, phi_free, None))
+            let why = (p.u.nu[3] <= 0.0).then(|| {
+                format!(
+                    "the polished extremal has nu_phi = {:.3e} <= 0 (the phase bound is not what holds it)",
+                    p.u.nu[3]
+                )
+            });
+            Ok(finish(w, p, active, targets, phi_free, why))
         }
         Err((p, why)) => {
             targets.phi_target_rad = p.u.phi_target_rad;

@@ -1,6 +1,8 @@
 //! The minimum-time GEO slot rendezvous of seed 001 (eq 59): the cold-start lowering stage
 //! and the necessary conditions at its end, on 001's 0° case with a phase tolerance loose
-//! enough (6°) that the lowering extremal already holds it.
+//! enough (6°) that the lowering extremal already holds it; and the catch-up (the
+//! phase-free walk at fixed `L_f` and the polish of the true problem) with 4.5°, a short
+//! catch-up from the free phase −4.92°.
 
 use smartdust::astro::time::parse_epoch_utc;
 use smartdust::mintime::phasing::{a_and_grad, wrap, RESIDUAL_NAMES};
@@ -75,6 +77,79 @@ fn regress_lowering_with_a_loose_phase_tolerance_converges_from_a_cold_start() {
     assert!(s.revolutions(0.0) > 1.0 && s.revolutions(0.0) < 5.0);
     assert!(s.path.iter().any(|p| p.stage == "lowering" && p.converged));
     assert!(s.path.last().unwrap().stage == "free_lf");
+}
+
+/// `φ₀ = 0`, `φ_tol = 4.5°`: the lowering extremal ends at `Φ_free = −4.92°`, outside the
+/// window, so the catch-up runs: `L_f` walked in the phase-free problem at fixed `L_f`
+/// (every step `ν_φ = 0`, the phase reached recorded), the goal `−4.5°` bracketed and the
+/// true problem polished there. Checks convergence with every scaled residual below the
+/// tolerance, the phase on its boundary from behind, `ν_φ > 0`, `λ_t = −1/T − ν_φ ω⊕/φ_tol`,
+/// `t_f` above the free-phase `t_f`, and that the polish lands where the walk said (the
+/// phase-free extremal at the goal, costates rescaled, is the true problem's solution up
+/// to the node's tiny part): same `L_f` and `t_f`.
+#[test]
+fn regress_short_catch_up_walks_the_phase_free_family_and_polishes_the_true_problem() {
+    let epoch = parse_epoch_utc("epoch", "2018-01-01T00:00:00Z").unwrap();
+    let mut case = PhasingCase::seed001(epoch, 12.0, ALL, 0.0);
+    case.phi_tol_rad = 4.5f64.to_radians();
+    case.max_days = 10.0;
+    case.max_wall_s = 300.0;
+    let s = solve_phasing_cold(&case).unwrap();
+    for p in &s.path {
+        eprintln!("{p:?}");
+    }
+    eprintln!(
+        "t_f {:.6} d, revs {:.6}, phi_f {:.6} deg, |r| {:.2e}, {:?}, nu {:?}, {:?}",
+        s.t_f_days(),
+        s.revolutions(0.0),
+        wrap(s.flown.phi_f).to_degrees(),
+        s.residual_norm,
+        s.active,
+        s.unknowns.nu,
+        s.stats
+    );
+    assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
+    for (r, name) in s.residual.iter().zip(RESIDUAL_NAMES) {
+        assert!(r.abs() <= case.tol, "{name} = {r}");
+    }
+    assert!(s.active.phi && s.active.e && !s.active.i, "{:?}", s.active);
+    let nu_phi = s.unknowns.nu[3];
+    assert!(nu_phi > 1e-6, "nu_phi {nu_phi}");
+    // On the boundary, approached from behind.
+    let phi = wrap(s.flown.phi_f);
+    assert!((phi + case.phi_tol_rad).abs() < 1e-9, "phi_f {phi}");
+    assert!((s.phi_free_rad + case.phi_tol_rad) < -1e-3);
+    let (a, _) = a_and_grad(&s.flown.y_f);
+    assert!((a - seed001::r_geo_km()).abs() < 1e-6, "a_f {a}");
+    // λ_t = −1/T + ν_φ s ∂Φ/∂t/φ_tol with s = −1, ∂Φ/∂t = −ω⊕.
+    let omega = case.ocp().model.omega_earth_rad_s;
+    let lam_t = -1.0 / 86400.0 - nu_phi * omega / case.phi_tol_rad;
+    assert!((s.flown.lam_f[5] - lam_t).abs() < 1e-8 / 86400.0);
+    let free = s.path.iter().find(|p| p.stage == "free_lf").unwrap();
+    assert!(
+        s.t_f_days() > free.t_f_days + 0.05,
+        "{} {}",
+        s.t_f_days(),
+        free.t_f_days
+    );
+    let walk: Vec<_> = s.path.iter().filter(|p| p.stage == "catch_up").collect();
+    assert!(walk.len() >= 3);
+    for p in walk.iter().filter(|p| p.converged) {
+        assert!(
+            p.nu[3].abs() < 1e-12 && p.residual_norm <= case.tol,
+            "{p:?}"
+        );
+    }
+    let last = walk.last().unwrap();
+    let goal = -case.phi_tol_rad.to_degrees();
+    assert!(
+        last.converged && (last.target - goal).abs() < 1e-4,
+        "{last:?}"
+    );
+    let polish = s.path.last().unwrap();
+    assert!(polish.stage == "polish" && polish.converged);
+    assert!((polish.revolutions - last.revolutions).abs() < 1e-4);
+    assert!((polish.t_f_days - last.t_f_days).abs() < 1e-4);
 }
 
 /// The four shipped cases load as 001 eq 59 (Table 3's φ₀, r_GEO + 250 km, A/m 12 m²/kg,
