@@ -498,3 +498,86 @@ pub fn refly_deorbit_with(
         refly: r,
     })
 }
+
+/// Terminal margins of a rendezvous (001 eq 59d–g), each ≥ 0 when its constraint holds
+/// (`a_km` is an equality: 0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhasingMargins {
+    /// `a_f − a*`, km.
+    pub a_km: f64,
+    /// `e_max − e_f`.
+    pub e: f64,
+    /// `i_max − i_f`, deg.
+    pub i_deg: f64,
+    /// `φ_tol − |φ_f|`, deg (`φ` wrapped as the spec corrects 001 eq 60).
+    pub phi_deg: f64,
+}
+
+/// The re-flight of a rendezvous extremal with the margins it reaches.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PhasingRefly {
+    #[serde(flatten)]
+    pub refly: Refly,
+    /// Margins the re-flight reaches against the case's targets.
+    pub constraint_margins: PhasingMargins,
+    /// Re-flight's margins minus the solution's.
+    pub margin_differences: PhasingMargins,
+}
+
+/// Margins of the final MEOE `m = [p, f, g, h, k, L]` at `t_f` (s) of a rendezvous.
+pub fn phasing_margins(
+    ocp: &GeoOcp,
+    case: &super::phasing_cold::PhasingCase,
+    lambda_geo_rad: f64,
+    m: &[f64; 6],
+    t_f: f64,
+) -> PhasingMargins {
+    use super::phasing::{a_and_grad, phase, wrap};
+    let y = [m[0], m[1], m[2], m[3], m[4], t_f];
+    let (phi, _) = phase(ocp, lambda_geo_rad, &y, m[5]);
+    PhasingMargins {
+        a_km: a_and_grad(&y).0 - case.a_km,
+        e: case.e_max - e_of(m),
+        i_deg: case.i_max_rad.to_degrees() - i_deg(m),
+        phi_deg: (case.phi_tol_rad - wrap(phi).abs()).to_degrees(),
+    }
+}
+
+/// [`refly`] of the rendezvous extremal `s` of `case` (built from `fc`): the phase of the
+/// re-flight is taken at its own final true longitude and the common `t_f`.
+///
+/// # Errors
+/// As [`refly`].
+pub fn refly_phasing(
+    fc: &FlyCase,
+    case: &super::phasing_cold::PhasingCase,
+    s: &super::phasing_cold::PhasingSolution,
+) -> Result<PhasingRefly, Error> {
+    let ocp = case.ocp();
+    let opts = super::deorbit::flight_options(case.rtol);
+    let r = refly(
+        fc,
+        &Extremal {
+            ocp: &ocp,
+            area_to_mass_m2_kg: case.area_to_mass_m2_kg,
+            l0: case.l0_rad,
+            y0: case.y0(),
+            lam0: s.unknowns.lam0,
+            l_f: s.unknowns.l_f,
+            flight: &opts,
+        },
+    )?;
+    let t_f = r.t_f_days * 86_400.0;
+    let mine = phasing_margins(&ocp, case, s.lambda_geo_rad, &r.final_meoe, t_f);
+    let theirs = phasing_margins(&ocp, case, s.lambda_geo_rad, &r.solution_meoe, t_f);
+    Ok(PhasingRefly {
+        constraint_margins: mine,
+        margin_differences: PhasingMargins {
+            a_km: mine.a_km - theirs.a_km,
+            e: mine.e - theirs.e,
+            i_deg: mine.i_deg - theirs.i_deg,
+            phi_deg: mine.phi_deg - theirs.phi_deg,
+        },
+        refly: r,
+    })
+}

@@ -69,6 +69,7 @@ mod axes;
 mod chart;
 pub mod mission;
 pub mod parametric;
+pub mod phasing;
 mod region;
 mod render;
 mod trajectory;

@@ -86,11 +86,15 @@ fn regress_lowering_with_a_loose_phase_tolerance_converges_from_a_cold_start() {
 /// tolerance, the phase on its boundary from behind, `ν_φ > 0`, `λ_t = −1/T − ν_φ ω⊕/φ_tol`,
 /// `t_f` above the free-phase `t_f`, and that the polish lands where the walk said (the
 /// phase-free extremal at the goal, costates rescaled, is the true problem's solution up
-/// to the node's tiny part): same `L_f` and `t_f`.
+/// to the node's tiny part): same `L_f` and `t_f`; and the history re-flown in Cartesian
+/// form (issue 11 item 6) meets the constraints as the solution does.
 #[test]
 fn regress_short_catch_up_walks_the_phase_free_family_and_polishes_the_true_problem() {
-    let epoch = parse_epoch_utc("epoch", "2018-01-01T00:00:00Z").unwrap();
-    let mut case = PhasingCase::seed001(epoch, 12.0, ALL, 0.0);
+    use smartdust::fly::FlyCase;
+    use smartdust::mintime::case::phasing_case;
+    use smartdust::mintime::refly::refly_phasing;
+    let fc = FlyCase::from_path(std::path::Path::new("cases/geo_phasing_0.toml")).unwrap();
+    let mut case = phasing_case(&fc).unwrap();
     case.phi_tol_rad = 4.5f64.to_radians();
     case.max_days = 10.0;
     case.max_wall_s = 300.0;
@@ -150,6 +154,19 @@ fn regress_short_catch_up_walks_the_phase_free_family_and_polishes_the_true_prob
     assert!(polish.stage == "polish" && polish.converged);
     assert!((polish.revolutions - last.revolutions).abs() < 1e-4);
     assert!((polish.t_f_days - last.t_f_days).abs() < 1e-4);
+    // The history re-flown in Cartesian form by the engine reaches the same margins.
+    let r = refly_phasing(&fc, &case, &s).unwrap();
+    eprintln!("{r:?}");
+    assert!(
+        r.refly.within_tolerance && r.refly.dp_km.abs() < 1e-3,
+        "{r:?}"
+    );
+    let d = r.margin_differences;
+    assert!(
+        d.a_km.abs() < 1e-3 && d.e.abs() < 1e-8 && d.phi_deg.abs() < 1e-5,
+        "{d:?}"
+    );
+    assert!(r.constraint_margins.e > -1e-8 && r.constraint_margins.phi_deg > -1e-5);
 }
 
 /// The four shipped cases load as 001 eq 59 (Table 3's φ₀, r_GEO + 250 km, A/m 12 m²/kg,

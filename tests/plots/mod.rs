@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+mod phasing;
 mod transfer;
 
 use smartdust::plot::{

@@ -14,6 +14,7 @@ use smartdust::mintime::phasing::{a_and_grad, phase, wrap, PhasingActive, RESIDU
 use smartdust::mintime::phasing_cold::{
     solve_phasing_cold, PhasingCase, PhasingSolution, PhasingStep,
 };
+use smartdust::mintime::refly::{refly_phasing, PhasingRefly};
 use smartdust::mintime::summary::eclipses;
 use smartdust::shoot::{SolveStats, Status};
 
@@ -90,9 +91,16 @@ struct Report<'a> {
     rtol: f64,
     path: &'a [PhasingStep],
     stats: &'a SolveStats,
+    /// Issue 11 item 6: the control history re-flown by the engine (Cartesian).
+    refly: PhasingRefly,
 }
 
-fn report<'a>(name: &'a str, case: &PhasingCase, s: &'a PhasingSolution) -> Report<'a> {
+fn report<'a>(
+    name: &'a str,
+    case: &PhasingCase,
+    s: &'a PhasingSolution,
+    refly: PhasingRefly,
+) -> Report<'a> {
     let y = &s.flown.y_f;
     let (a, _) = a_and_grad(y);
     let e = y[1].hypot(y[2]);
@@ -145,6 +153,7 @@ fn report<'a>(name: &'a str, case: &PhasingCase, s: &'a PhasingSolution) -> Repo
         rtol: case.rtol,
         path: &s.path,
         stats: &s.stats,
+        refly,
     }
 }
 
@@ -233,7 +242,13 @@ pub fn run(
         case.max_wall_s
     );
     let s = solve_phasing_cold(&case)?;
-    let r = report(&fc.name, &case, &s);
+    let refly = refly_phasing(fc, &case, &s).map_err(|e| {
+        Failure::new(
+            4,
+            format!("Cartesian re-flight of the control history: {e}"),
+        )
+    })?;
+    let r = report(&fc.name, &case, &s, refly);
     if json {
         print_json(&r)?;
     } else {
@@ -318,5 +333,28 @@ fn print_table(r: &Report<'_>) {
     println!(
         "  work         : {} Gauss-Newton iterations, {} integrations, {} rhs evaluations, {} events, {:.0} ms wall (rtol {:e})",
         r.stats.iterations, r.stats.integrations, r.stats.rhs_evals, r.stats.events_located, r.stats.wall_ms, r.rtol
+    );
+    let f = &r.refly.refly;
+    println!(
+        "  re-flight    : {} — {} form, {} rtol {:e}, {} nodes every {} rad of L on {} lit arcs, {} eclipses ({:.4} h), {:.0} ms",
+        if f.within_tolerance { "holds" } else { "DOES NOT HOLD" },
+        f.state_form,
+        f.integrator,
+        f.rtol,
+        f.nodes,
+        f.node_step_rad,
+        f.lit_arcs,
+        f.eclipse_count,
+        f.eclipse_hours,
+        f.wall_ms
+    );
+    let (m, d) = (&r.refly.constraint_margins, &r.refly.margin_differences);
+    println!(
+        "    margins    : a − r_GEO {:+.6} km, e_max − e {:+.3e}, i_max − i {:+.4} deg, phi_tol − |phi| {:+.6} deg (minus the solution's: {:+.3e} km, {:+.3e}, {:+.2e} deg, {:+.3e} deg)",
+        m.a_km, m.e, m.i_deg, m.phi_deg, d.a_km, d.e, d.i_deg, d.phi_deg
+    );
+    println!(
+        "    vs MEOE    : dp {:+.3e} km, de {:+.3e}, di {:+.2e} deg, dL {:+.2e} rad, |dr| {:.3e} km (tolerance {} km in p, {:e} in e)",
+        f.dp_km, f.de, f.di_deg, f.dl_rad, f.dposition_km, f.tolerance_p_km, f.tolerance_e
     );
 }
