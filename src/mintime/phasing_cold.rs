@@ -679,11 +679,10 @@ pub fn solve_phasing_cold(case: &PhasingCase) -> Result<PhasingSolution, Error> 
         // Already in the slot's window: the phase constraint is inactive.
         return Ok(finish(w, low, active, targets, phi_free, None));
     }
-    // Stage 2: catch-up, L_f walked up in the phase-free problem at fixed L_f (regular
-    // at the free end, where it coincides with the free-L_f problem), then the polish of
-    // the true problem at the goal. Not the phase target walked with L_f free: the
-    // minimum time has infinite slope in Φ* at the free end (ν_φ → ∞), measured as a
-    // fold 0.055° on (Jacobian condition 1e7 → 1e12).
+    // Stage 2: catch-up, L_f walked up in the phase-free problem at fixed L_f (it
+    // coincides with the free-L_f problem at the free extremal), then the polish of the
+    // true problem at the goal. Not the phase target walked with L_f free: each peak of
+    // Φ_f(L_f) is a fold of that walk, the first 0.06° above Φ_free (module docs).
     let goal_phi = tau * (phi_free / tau).ceil() - case.phi_tol_rad;
     let start = Point {
         u: PhasingUnknowns {
