@@ -7,7 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use super::chart::palette::*;
-use super::chart::{Band, Figure, LabelPlace, LegendPos, LineChart, RefLine, Series};
+use super::chart::{Figure, LabelPlace, LegendPos, LineChart, RefLine, Series};
+use super::transfer::{shade, shadow_arcs_of};
 use super::{check_finite, plot_err, PlotError};
 
 /// One sample of the rendezvous history (the columns `smartdust solve --csv` writes).
@@ -44,37 +45,7 @@ const CONTROL_PX: (u32, u32) = (1200, 900);
 const ZOOM_DAYS: f64 = 3.0;
 
 fn shadow_arcs(p: &PhasingPlot) -> Vec<(f64, f64)> {
-    let mut arcs = Vec::new();
-    let mut start = None;
-    for s in &p.samples {
-        match (s.in_shadow, start) {
-            (true, None) => start = Some(s.t_days),
-            (false, Some(t0)) => {
-                arcs.push((t0, s.t_days));
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(t0), Some(last)) = (start, p.samples.last()) {
-        arcs.push((t0, last.t_days));
-    }
-    arcs
-}
-
-fn shade(c: &mut LineChart, arcs: &[(f64, f64)], lo: f64, hi: f64) {
-    for (k, &(a, b)) in arcs.iter().enumerate() {
-        c.bands.push(Band {
-            name: if k == 0 {
-                "shadow (no thrust)".into()
-            } else {
-                String::new()
-            },
-            points: vec![(a, lo, hi), (b, lo, hi)],
-            color: GREY,
-            opacity: 0.25,
-        });
-    }
+    shadow_arcs_of(p.samples.iter().map(|s| (s.t_days, s.in_shadow)))
 }
 
 /// Splits `(t, v)` where `v` jumps by more than `jump` (the wrap of the phase at ±180°,

@@ -86,27 +86,36 @@ impl TransferPlot {
     /// The shadow arcs as `(start, end)` in days: from the first sample in the shadow to
     /// the first lit sample after it.
     pub fn shadow_arcs(&self) -> Vec<(f64, f64)> {
-        let mut arcs = Vec::new();
-        let mut start = None;
-        for s in &self.samples {
-            match (s.in_shadow, start) {
-                (true, None) => start = Some(s.t_days),
-                (false, Some(t0)) => {
-                    arcs.push((t0, s.t_days));
-                    start = None;
-                }
-                _ => {}
-            }
-        }
-        if let (Some(t0), Some(last)) = (start, self.samples.last()) {
-            arcs.push((t0, last.t_days));
-        }
-        arcs
+        shadow_arcs_of(self.samples.iter().map(|s| (s.t_days, s.in_shadow)))
     }
 }
 
+/// The shadow arcs of samples `(t_days, in_shadow)` as `(start, end)` in days: from the
+/// first sample in the shadow to the first lit sample after it (an arc still open at the
+/// last sample ends there).
+pub(super) fn shadow_arcs_of(samples: impl Iterator<Item = (f64, bool)>) -> Vec<(f64, f64)> {
+    let mut arcs = Vec::new();
+    let mut start = None;
+    let mut last = None;
+    for (t, dark) in samples {
+        match (dark, start) {
+            (true, None) => start = Some(t),
+            (false, Some(t0)) => {
+                arcs.push((t0, t));
+                start = None;
+            }
+            _ => {}
+        }
+        last = Some(t);
+    }
+    if let (Some(t0), Some(t1)) = (start, last) {
+        arcs.push((t0, t1));
+    }
+    arcs
+}
+
 /// Shades `arcs` between `lo` and `hi`; the first band carries the legend entry.
-fn shade(c: &mut LineChart, arcs: &[(f64, f64)], lo: f64, hi: f64) {
+pub(super) fn shade(c: &mut LineChart, arcs: &[(f64, f64)], lo: f64, hi: f64) {
     for (k, &(a, b)) in arcs.iter().enumerate() {
         c.bands.push(Band {
             name: if k == 0 {
