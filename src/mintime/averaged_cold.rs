@@ -12,7 +12,7 @@
 use std::time::Instant;
 
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
-use super::averaged_am::walk_area_to_mass;
+use super::averaged_am::{secant, walk_area_to_mass};
 use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
 use super::cold::{
     condition, gauss_newton, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep,
@@ -192,16 +192,7 @@ impl Walker<'_> {
             let (t, a) = make(next);
             let g = match &prev {
                 // Secant: the unknowns extrapolated along the last step.
-                Some((pa, ua)) => {
-                    let w = (next - at) / (at - pa);
-                    let x = &here.u;
-                    Unknowns {
-                        lam0: std::array::from_fn(|j| x.lam0[j] + w * (x.lam0[j] - ua.lam0[j])),
-                        l_f: x.l_f + w * (x.l_f - ua.l_f),
-                        nu_e: x.nu_e + w * (x.nu_e - ua.nu_e),
-                        nu_rp: x.nu_rp + w * (x.nu_rp - ua.nu_rp),
-                    }
-                }
+                Some((pa, ua)) => secant(ua, *pa, &here.u, at, next),
                 None => guess(&here.u, at, next),
             };
             let it0 = self.stats.iterations;

@@ -71,7 +71,7 @@ pub fn run(case: &Path, history: &Path, out: &Path) -> Result<(), Failure> {
 
 fn run_phasing(fc: &FlyCase, history: &Path, out: &Path) -> Result<(), Failure> {
     let pc = phasing_case(fc)?;
-    let rows = read_columns(history, &PHASING)?;
+    let (rows, _) = read_columns(history, &PHASING, &[])?;
     let samples: Vec<PhasingSample> = rows
         .iter()
         .map(|v| PhasingSample {
@@ -121,29 +121,37 @@ fn open_history(path: &Path) -> Result<csv::Reader<std::fs::File>, Failure> {
 }
 
 /// Reads the numeric columns `names` of the history CSV at `path` ([`open_history`]), one
-/// row per record.
-fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, Failure> {
+/// row per record, followed by the columns `optional` when the header has all of them
+/// (the second value says whether it had).
+fn read_columns(
+    path: &Path,
+    names: &[&str],
+    optional: &[&str],
+) -> Result<(Vec<Vec<f64>>, bool), Failure> {
     let mut r = open_history(path)?;
     let header = r
         .headers()
         .map_err(|e| Failure::file("read", path, e))?
         .clone();
-    let cols: Vec<usize> = names
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let mut cols: Vec<(usize, &str)> = names
         .iter()
         .map(|&n| {
-            header
-                .iter()
-                .position(|h| h == n)
+            col(n)
+                .map(|k| (k, n))
                 .ok_or_else(|| bad(path, format!("has no column {n:?}")))
         })
         .collect::<Result<_, _>>()?;
+    let extra: Option<Vec<(usize, &str)>> =
+        optional.iter().map(|&n| col(n).map(|k| (k, n))).collect();
+    let has_optional = extra.is_some();
+    cols.extend(extra.unwrap_or_default());
     let mut out = Vec::new();
     for (row, rec) in r.records().enumerate() {
         let rec = rec.map_err(|e| Failure::file("read", path, e))?;
         let v: Vec<f64> = cols
             .iter()
-            .zip(names)
-            .map(|(&k, n)| {
+            .map(|&(k, n)| {
                 let s = rec.get(k).unwrap_or("");
                 s.trim().parse::<f64>().map_err(|_| {
                     bad(
@@ -155,59 +163,25 @@ fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, Failure> {
             .collect::<Result<_, _>>()?;
         out.push(v);
     }
-    Ok(out)
+    Ok((out, has_optional))
 }
 
 /// Reads the history CSV: a regular file of at most [`MAX_HISTORY_BYTES`] with the
 /// [`REQUIRED`] columns (and optionally the [`ANGLES`]).
 fn read_history(path: &Path) -> Result<Vec<TransferSample>, Failure> {
-    let mut r = open_history(path)?;
-    let header = r
-        .headers()
-        .map_err(|e| Failure::file("read", path, e))?
-        .clone();
-    let col = |name: &str| header.iter().position(|h| h == name);
-    let req: Vec<usize> = REQUIRED
+    let (rows, angles) = read_columns(path, &REQUIRED, &ANGLES)?;
+    Ok(rows
         .iter()
-        .map(|&n| col(n).ok_or_else(|| bad(path, format!("has no column {n:?}"))))
-        .collect::<Result<_, _>>()?;
-    let ang: Option<Vec<usize>> = ANGLES.iter().map(|&n| col(n)).collect();
-    let mut out = Vec::new();
-    for (row, rec) in r.records().enumerate() {
-        let rec = rec.map_err(|e| Failure::file("read", path, e))?;
-        let num = |k: usize, name: &str| -> Result<f64, Failure> {
-            let s = rec.get(k).unwrap_or("");
-            s.trim().parse::<f64>().map_err(|_| {
-                bad(
-                    path,
-                    format!("row {}: {name} = {s:?} is not a number", row + 1),
-                )
-            })
-        };
-        let v: Vec<f64> = req
-            .iter()
-            .zip(REQUIRED)
-            .map(|(&k, n)| num(k, n))
-            .collect::<Result<_, _>>()?;
-        let angles_deg = match &ang {
-            Some(a) => Some([
-                num(a[0], ANGLES[0])?,
-                num(a[1], ANGLES[1])?,
-                num(a[2], ANGLES[2])?,
-            ]),
-            None => None,
-        };
-        out.push(TransferSample {
+        .map(|v| TransferSample {
             t_days: v[0],
             p_km: v[1],
             e: v[2],
             rp_km: v[3],
             in_shadow: v[4] != 0.0,
             n_rtn: [v[5], v[6], v[7]],
-            angles_deg,
-        });
-    }
-    Ok(out)
+            angles_deg: angles.then(|| [v[8], v[9], v[10]]),
+        })
+        .collect())
 }
 
 fn bad(path: &Path, what: String) -> Failure {
