@@ -8,6 +8,7 @@
 //! cargo run --release --example 07_full_from_averaged -- CASE.toml [E_MAX]
 //! ```
 use smartdust::fly::case::FlyCase;
+use smartdust::mintime::averaged_am::no_checkpoint;
 use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_cold, AveragedRoute};
 use smartdust::mintime::case::deorbit_case;
 use smartdust::mintime::cold::PathStep;
@@ -46,7 +47,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut stats = SolveStats::default();
     let t = Instant::now();
     let deadline = t + std::time::Duration::from_secs_f64(case.max_wall_s.min(1e6));
-    let st = solve_averaged_cold(&case, &route, &mut steps, &mut stats, deadline)?;
+    let st = solve_averaged_cold(
+        &case,
+        &route,
+        &mut steps,
+        &mut stats,
+        deadline,
+        &mut no_checkpoint,
+    )?;
     eprintln!(
         "averaged: stop {:?}, {:.1} s",
         st.stop,

@@ -18,6 +18,7 @@ use std::time::Instant;
 use super::averaged_cold::{solve_averaged_at, AveragedRoute};
 use super::cold::{budget_spent, record, DeorbitCase, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
+use crate::error::Error;
 use crate::shoot::{SolveStats, Status};
 
 /// The first A/m factor per step and the smallest (largest stride) allowed.
@@ -43,35 +44,73 @@ pub(super) fn secant(xb: &Unknowns, sb: f64, x: &Unknowns, s: f64, s_next: f64) 
     }
 }
 
-/// Walks the averaged extremal `start` (converged at `targets`, `active`, A/m `am_from`)
-/// down to A/m `am_to` (module docs). Path steps are named `avg_area_to_mass_m2_kg`.
-/// Returns the last converged extremal, its A/m and why the walk stopped short (`None`:
-/// it reached `am_to`). A step whose guess cannot be flown counts as a failed step.
+/// The A/m walk's state after a converged step: what it needs to go on.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AmWalk {
+    /// The A/m and unknowns of the step before (the secant's other point).
+    pub previous: Option<(f64, Unknowns)>,
+    /// The A/m factor of the next step.
+    pub factor: f64,
+}
+
+/// The walk's state at its start: no secant yet, the first factor.
+pub fn first_walk() -> AmWalk {
+    AmWalk {
+        previous: None,
+        factor: AM_FACTOR.0,
+    }
+}
+
+/// A converged extremal of the A/m walk and what the walk needs to go on from it.
+pub struct WalkPoint<'a> {
+    pub area_to_mass_m2_kg: f64,
+    pub here: &'a Here,
+    pub walk: AmWalk,
+    pub targets: Targets,
+    pub active: ActiveSet,
+}
+
+/// Called after every converged step with the point, the path and the work counts (the
+/// checkpoint's writer); an error ends the walk.
+pub type OnStep<'a> = dyn FnMut(&WalkPoint, &[PathStep], &SolveStats) -> Result<(), Error> + 'a;
+
+/// An [`OnStep`] that keeps nothing (no checkpoint).
+pub fn no_checkpoint(_: &WalkPoint, _: &[PathStep], _: &SolveStats) -> Result<(), Error> {
+    Ok(())
+}
+
+/// Walks the averaged extremal `start` (converged at `targets`, `active`, A/m `am_from`,
+/// the walk in state `walk`: [`first_walk`] or a checkpoint's) down to A/m `am_to`
+/// (module docs). Path steps are named `avg_area_to_mass_m2_kg`. Returns the last
+/// converged extremal, its A/m and why the walk stopped short (`None`: it reached
+/// `am_to`). A step whose guess cannot be flown counts as a failed step.
+///
+/// # Errors
+/// What `on_step` returns.
 #[allow(clippy::too_many_arguments)]
 pub fn walk_area_to_mass(
     case: &DeorbitCase,
     route: &AveragedRoute,
-    targets: Targets,
-    active: ActiveSet,
+    (targets, active): (Targets, ActiveSet),
     start: Here,
     (am_from, am_to): (f64, f64),
+    walk: AmWalk,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
     deadline: Instant,
-) -> (Here, f64, Option<String>) {
+    on_step: &mut OnStep,
+) -> Result<(Here, f64, Option<String>), Error> {
     let l0 = case.l0_rad;
-    let route = AveragedRoute {
-        tol: route.tol.max(AM_WALK_TOL),
-        ..*route
-    };
-    let (mut factor, factor_max) = AM_FACTOR;
+    let route = walk_route(route);
+    let factor_max = AM_FACTOR.1;
+    let mut factor = walk.factor;
     let mut am = am_from;
     let mut here = start;
-    let mut prev: Option<(f64, Unknowns)> = None;
+    let mut prev = walk.previous;
     while am > am_to * (1.0 + 1e-12) {
         if Instant::now() > deadline {
             let why = budget_spent(case, "avg_area_to_mass_m2_kg", am);
-            return (here, am, Some(why));
+            return Ok((here, am, Some(why)));
         }
         let next = (am * factor).max(am_to);
         let guess = match &prev {
@@ -94,6 +133,17 @@ pub fn walk_area_to_mass(
                 if it <= 4 {
                     factor = factor.powf(1.3).max(factor_max);
                 }
+                let point = WalkPoint {
+                    area_to_mass_m2_kg: am,
+                    here: &here,
+                    walk: AmWalk {
+                        previous: prev,
+                        factor,
+                    },
+                    targets,
+                    active,
+                };
+                on_step(&point, path, stats)?;
             }
             other => {
                 if let Ok(h) = &other {
@@ -104,10 +154,18 @@ pub fn walk_area_to_mass(
                     let why = format!(
                         "the averaged A/m walk stalled at {am} m²/kg (step factor above {AM_FACTOR_MIN_STEP})"
                     );
-                    return (here, am, Some(why));
+                    return Ok((here, am, Some(why)));
                 }
             }
         }
     }
-    (here, am, None)
+    Ok((here, am, None))
+}
+
+/// The route of the walk's solves: the case's, its tolerance at least [`AM_WALK_TOL`].
+pub fn walk_route(route: &AveragedRoute) -> AveragedRoute {
+    AveragedRoute {
+        tol: route.tol.max(AM_WALK_TOL),
+        ..*route
+    }
 }

@@ -12,11 +12,10 @@
 use std::time::Instant;
 
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
-use super::averaged_am::{secant, walk_area_to_mass};
+use super::averaged_am::{first_walk, secant, walk_area_to_mass, OnStep, WalkPoint};
 use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
 use super::cold::{
-    condition, gauss_newton, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep,
-    Stepper,
+    condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep, Stepper,
 };
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
@@ -240,16 +239,19 @@ fn ended(
 
 /// The averaged deorbit of `case` from a cold start (module docs), path steps named
 /// `avg_delta_rp_km`, `avg_lf_e_max` and `avg_e_max` ([`walk_e_max_in_revolutions`]),
-/// `avg_kappa`, `avg_area_to_mass_m2_kg` ([`walk_area_to_mass`]).
+/// `avg_kappa`, `avg_area_to_mass_m2_kg` ([`walk_area_to_mass`]). `on_step` is called
+/// with the extremal at the targets at the starting A/m and after every step of the A/m
+/// walk ([`super::averaged_am::no_checkpoint`]: keep nothing).
 ///
 /// # Errors
-/// [`Error`] when the first averaged solve cannot be flown.
+/// [`Error`] when the first averaged solve cannot be flown, or what `on_step` returns.
 pub fn solve_averaged_cold(
     case: &DeorbitCase,
     route: &AveragedRoute,
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
     deadline: Instant,
+    on_step: &mut OnStep,
 ) -> Result<AveragedStart, Error> {
     let am0 = case.start_area_to_mass_m2_kg.max(case.area_to_mass_m2_kg);
     let ocp = case.ocp(am0);
@@ -361,17 +363,27 @@ pub fn solve_averaged_cold(
     }
     // Stage 4: A/m down to the case's, at the targets reached.
     if am0 > case.area_to_mass_m2_kg {
+        let walk = first_walk();
+        let point = WalkPoint {
+            area_to_mass_m2_kg: am0,
+            here: &here,
+            walk,
+            targets,
+            active,
+        };
+        on_step(&point, w.path, w.stats)?;
         let (h, am, stop) = walk_area_to_mass(
             case,
             route,
-            targets,
-            active,
+            (targets, active),
             here,
             (am0, case.area_to_mass_m2_kg),
+            walk,
             w.path,
             w.stats,
             deadline,
-        );
+            on_step,
+        )?;
         return Ok(ended(h, targets, active, am, stop));
     }
     Ok(ended(here, targets, active, am0, None))
@@ -435,69 +447,4 @@ pub fn full_from_averaged(
         }
         .into()),
     }
-}
-
-/// [`FirstStage::Averaged`]: the averaged continuation to the case's targets
-/// ([`super::averaged_cold::solve_averaged_cold`]), then the full shooting from its
-/// extremal with the `L_f` scan ([`super::averaged_cold::full_from_averaged`]).
-///
-/// # Errors
-/// [`Error`] when the first averaged solve or every full guess cannot be flown.
-pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
-    let t0 = Instant::now();
-    let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
-    let mut stats = SolveStats::default();
-    let mut path = Vec::new();
-    let route = AveragedRoute::default();
-    let st = solve_averaged_cold(case, &route, &mut path, &mut stats, deadline)?;
-    let am = st.area_to_mass_m2_kg;
-    let ocp = case.ocp(am);
-    let (here, done) = full_from_averaged(
-        &ocp,
-        case,
-        st.targets,
-        st.active,
-        &st.unknowns(),
-        &mut path,
-        &mut stats,
-        deadline,
-    )?;
-    let stop = if st.stop.is_some() {
-        // The averaged walk stopped short: the full problem was solved from where it got
-        // to, at the targets it had reached, and the walk's reason stands.
-        st.stop.clone()
-    } else {
-        match done {
-            Some(_) => None,
-            None => Some(format!(
-                "the full shooting did not converge from the averaged extremal at any L_f offset tried (best |r| = {:.3e})",
-                here.norm
-            )),
-        }
-    };
-    stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let stop = match stop {
-        None if here.status != Status::Converged => Some(format!(
-            "last solve not converged (|r| = {:.3e})",
-            here.norm
-        )),
-        s => s,
-    };
-    let status = match &stop {
-        None => Status::Converged,
-        Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
-    };
-    Ok(DeorbitSolution {
-        unknowns: here.u,
-        flown: here.flown,
-        residual: here.residual,
-        residual_norm: here.norm,
-        status,
-        active: st.active,
-        targets: st.targets,
-        area_to_mass_m2_kg: am,
-        path,
-        stats,
-        stop_reason: stop,
-    })
 }

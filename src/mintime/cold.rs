@@ -84,6 +84,9 @@ pub struct DeorbitCase {
     pub max_wall_s: f64,
     /// Called with every step of the path as it is taken (progress on a terminal).
     pub progress: Option<fn(&PathStep)>,
+    /// The averaged route's checkpoint file ([`super::checkpoint`]): resumed from when it
+    /// exists, written as the route goes.
+    pub checkpoint: Option<std::path::PathBuf>,
 }
 
 impl DeorbitCase {
@@ -107,6 +110,7 @@ impl DeorbitCase {
             max_wall_s: f64::INFINITY,
             first_stage: FirstStage::Revolutions,
             progress: None,
+            checkpoint: None,
         }
     }
     /// The OCP of this case at `area_to_mass` m²/kg.
@@ -128,10 +132,11 @@ impl DeorbitCase {
 }
 
 /// One step of the homotopy path.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PathStep {
-    /// `delta_rp_km`, `e_max` or `area_to_mass_m2_kg`.
-    pub parameter: &'static str,
+    /// `delta_rp_km`, `e_max`, `avg_area_to_mass_m2_kg`, … (owned when read back from a
+    /// checkpoint).
+    pub parameter: std::borrow::Cow<'static, str>,
     pub value: f64,
     pub converged: bool,
     pub iterations: u64,
@@ -279,7 +284,7 @@ pub(super) fn record(
 ) {
     let l0 = case.l0_rad;
     let step = PathStep {
-        parameter,
+        parameter: parameter.into(),
         value,
         converged: h.status == Status::Converged,
         iterations: it,
@@ -550,7 +555,7 @@ fn jump_branch(
 /// returns the last converged extremal with [`Status::NotConverged`].
 pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
     if case.first_stage == FirstStage::Averaged {
-        return super::averaged_cold::solve_deorbit_averaged(case);
+        return super::averaged_solve::solve_deorbit_averaged(case);
     }
     let t0 = Instant::now();
     let deadline = t0 + std::time::Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));

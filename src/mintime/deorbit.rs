@@ -30,14 +30,14 @@ pub const RP_SCALE_KM: f64 = 250.0;
 pub const SIGMA: [f64; 6] = [RP_SCALE_KM, 3e-3, 3e-3, 1e-3, 1e-3, COST_SCALE_S];
 
 /// Which terminal inequality constraints are treated as active.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ActiveSet {
     pub e: bool,
     pub rp: bool,
 }
 
 /// Terminal targets of the deorbit (001 eq 43d–e).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Targets {
     pub e_max: f64,
     pub rp_min_km: f64,
@@ -69,7 +69,7 @@ pub struct DeorbitFlown {
 }
 
 /// Unscaled unknowns.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Unknowns {
     pub lam0: [f64; 6],
     pub l_f: f64,

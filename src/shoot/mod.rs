@@ -198,7 +198,7 @@ impl SolveOptions {
 }
 
 /// Work counts of a solve.
-#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct SolveStats {
     pub rhs_evals: usize,
     /// Trajectory integrations (each one revolution).

@@ -5,8 +5,9 @@
 
 use smartdust::astro::time::parse_epoch_utc;
 use smartdust::mintime::average::{gauss_legendre, AveragedDynamics};
+use smartdust::mintime::averaged_am::no_checkpoint;
 use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_cold, AveragedRoute};
-use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage};
+use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, DeorbitSolution, FirstStage};
 use smartdust::mintime::deorbit::{ActiveSet, SIGMA};
 use smartdust::mintime::flight::{fly, options};
 use smartdust::mintime::{GeoOcp, Terms};
@@ -160,7 +161,15 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     let mut path = Vec::new();
     let mut stats = SolveStats::default();
     let deadline = Instant::now() + Duration::from_secs(600);
-    let st = solve_averaged_cold(&c, &route, &mut path, &mut stats, deadline).unwrap();
+    let st = solve_averaged_cold(
+        &c,
+        &route,
+        &mut path,
+        &mut stats,
+        deadline,
+        &mut no_checkpoint,
+    )
+    .unwrap();
     assert!(st.stop.is_none(), "{:?}", st.stop);
     assert_eq!(st.here.status, Status::Converged);
     let ocp = c.ocp(30.0);
@@ -223,7 +232,15 @@ fn regress_averaged_e_max_walk_in_revolutions_reaches_the_target() {
     let mut stats = SolveStats::default();
     let deadline = Instant::now() + Duration::from_secs(900);
     c.progress = Some(|p| eprintln!("{p:?}"));
-    let st = solve_averaged_cold(&c, &route, &mut path, &mut stats, deadline).unwrap();
+    let st = solve_averaged_cold(
+        &c,
+        &route,
+        &mut path,
+        &mut stats,
+        deadline,
+        &mut no_checkpoint,
+    )
+    .unwrap();
     eprintln!("{:?}, {stats:?}", st.stop);
     assert!(st.stop.is_none(), "{:?}", st.stop);
     assert_eq!(st.here.status, Status::Converged);
@@ -292,8 +309,12 @@ fn regress_averaged_area_to_mass_walk_then_full_shooting() {
     c.start_area_to_mass_m2_kg = 30.0;
     c.first_stage = FirstStage::Averaged;
     c.max_wall_s = 900.0;
-    c.progress = Some(|p| eprintln!("{p:?}"));
-    let s = smartdust::mintime::averaged_cold::solve_deorbit_averaged(&c).unwrap();
+    c.progress = Some(keep_checkpoint_at_walk_start);
+    for f in ["run", "walk_start"] {
+        let _ = std::fs::remove_file(checkpoint_file(f));
+    }
+    c.checkpoint = Some(checkpoint_file("run"));
+    let s = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&c).unwrap();
     eprintln!("{:?} {:?} {:?}", s.status, s.stop_reason, s.stats);
     assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
     assert_eq!(s.area_to_mass_m2_kg, 24.0);
@@ -332,4 +353,72 @@ fn regress_averaged_area_to_mass_walk_then_full_shooting() {
         (full.t_f_days - avg_t).abs() < 0.05 * avg_t,
         "{full:?} vs {avg_t}"
     );
+    checkpoint_resumes_and_warm_solves(&c, &s);
+}
+
+fn checkpoint_file(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("smartdust_ckpt_{name}_{}.json", std::process::id()))
+}
+
+/// Progress hook: when the A/m walk takes its first step, the checkpoint on file is the
+/// averaged extremal at the starting A/m (written before the walk); keep a copy.
+fn keep_checkpoint_at_walk_start(p: &smartdust::mintime::cold::PathStep) {
+    let kept = checkpoint_file("walk_start");
+    if p.parameter == "avg_area_to_mass_m2_kg" && !kept.exists() {
+        std::fs::copy(checkpoint_file("run"), kept).unwrap();
+    }
+}
+
+/// The run of `c` (solution `s`) left a converged full extremal in its checkpoint: solved
+/// again from it, the full shooting converges at once to the same transfer (the warm
+/// re-solve). From the copy kept at the walk's start, the route resumes there (no second
+/// cold start: one `avg_resume` step, the raise stage not walked again) and reaches the
+/// same extremal. A case other than the file's is refused, naming the field. Would fail
+/// if the checkpoint were not written, not read back bit for bit, or resumed elsewhere.
+fn checkpoint_resumes_and_warm_solves(c: &DeorbitCase, s: &DeorbitSolution) {
+    use smartdust::mintime::checkpoint::{Checkpoint, Stage};
+    let run = checkpoint_file("run");
+    let ck = Checkpoint::load(&run, c)
+        .unwrap()
+        .expect("the run's checkpoint");
+    assert_eq!(ck.stage, Stage::Full);
+    assert_eq!(ck.unknowns, s.unknowns);
+    assert_eq!(ck.path, s.path);
+    let mut warm_case = c.clone();
+    warm_case.progress = None;
+    let w = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&warm_case).unwrap();
+    assert_eq!(w.status, Status::Converged, "{:?}", w.stop_reason);
+    assert!(w.stats.iterations <= 1, "{:?}", w.stats);
+    assert_eq!(w.path.last().unwrap().parameter, "warm_full");
+    assert!((w.t_f_days() - s.t_f_days()).abs() < 1e-9 * s.t_f_days());
+
+    let kept = checkpoint_file("walk_start");
+    let start = Checkpoint::load(&kept, c).unwrap().expect("the copy");
+    assert_eq!(start.stage, Stage::Averaged);
+    assert_eq!(start.area_to_mass_m2_kg, 30.0);
+    let mut resumed = warm_case.clone();
+    resumed.checkpoint = Some(kept.clone());
+    let r = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&resumed).unwrap();
+    assert_eq!(r.status, Status::Converged, "{:?}", r.stop_reason);
+    let count =
+        |sol: &DeorbitSolution, name: &str| sol.path.iter().filter(|p| p.parameter == name).count();
+    assert_eq!(count(&r, "avg_resume"), 1);
+    assert_eq!(count(&r, "avg_delta_rp_km"), count(s, "avg_delta_rp_km"));
+    assert!(r.stats.iterations > start.stats.iterations);
+    assert!((r.t_f_days() - s.t_f_days()).abs() < 1e-6 * s.t_f_days());
+    assert_eq!(
+        Checkpoint::load(&kept, c).unwrap().map(|k| k.stage),
+        Some(Stage::Full)
+    );
+
+    let mut other = warm_case;
+    other.area_to_mass_m2_kg = 25.0;
+    let e = Checkpoint::load(&kept, &other).unwrap_err().to_string();
+    assert!(
+        e.contains("area_to_mass_m2_kg = 24") && e.contains("25"),
+        "{e}"
+    );
+    for f in [run, kept] {
+        let _ = std::fs::remove_file(f);
+    }
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use smartdust::fly::FlyCase;
 use smartdust::mintime::case::{deorbit_case, min_time_kind};
-use smartdust::mintime::cold::{solve_deorbit_cold, PathStep};
+use smartdust::mintime::cold::{solve_deorbit_cold, FirstStage, PathStep};
 use smartdust::mintime::refly::{refly_deorbit, DeorbitRefly};
 use smartdust::mintime::summary::history;
 use smartdust::report::mintime::DeorbitReport;
@@ -70,18 +70,40 @@ fn print_step(p: &PathStep) {
     );
 }
 
-pub fn run(
-    path: &Path,
-    json: bool,
-    csv: Option<&Path>,
-    max_wall_s: Option<f64>,
-) -> Result<(), Failure> {
+/// The command line of a minimum-time solve.
+pub struct Options<'a> {
+    pub json: bool,
+    pub csv: Option<&'a Path>,
+    pub max_wall_s: Option<f64>,
+    pub checkpoint: Option<&'a Path>,
+}
+
+pub fn run(path: &Path, opts: &Options) -> Result<(), Failure> {
+    let Options {
+        json,
+        csv,
+        max_wall_s,
+        checkpoint,
+    } = *opts;
     let fc = FlyCase::from_path(path)?;
     let kind = min_time_kind(&fc).unwrap_or_default();
     if kind == "min_time_phasing" {
+        if checkpoint.is_some() {
+            return Err(Failure::new(
+                2,
+                "--checkpoint: only for min_time_deorbit cases with first_stage = \"averaged\"",
+            ));
+        }
         return crate::phasing::run(&fc, json, csv, max_wall_s);
     }
     let mut case = deorbit_case(&fc)?;
+    if checkpoint.is_some() && case.first_stage != FirstStage::Averaged {
+        return Err(Failure::new(
+            2,
+            "--checkpoint: only for min_time_deorbit cases with first_stage = \"averaged\"",
+        ));
+    }
+    case.checkpoint = checkpoint.map(Path::to_path_buf);
     if let Some(w) = max_wall_s {
         if !(w.is_finite() && w >= 1.0) {
             return Err(smartdust::error::CaseError::bounds("--max-wall-s", w, "≥ 1 s").into());

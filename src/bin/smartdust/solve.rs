@@ -29,16 +29,27 @@ pub struct Args {
     /// problem.max_wall_s).
     #[arg(long)]
     max_wall_s: Option<f64>,
+    /// Minimum-time deorbit with `first_stage = "averaged"`: checkpoint file of the
+    /// continuation, written as it goes and resumed from when it exists (a converged
+    /// full extremal in it: one warm re-solve).
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
     if crate::mintime::is_min_time(&a.case) {
-        return crate::mintime::run(&a.case, a.json, a.csv.as_deref(), a.max_wall_s);
+        let opts = crate::mintime::Options {
+            json: a.json,
+            csv: a.csv.as_deref(),
+            max_wall_s: a.max_wall_s,
+            checkpoint: a.checkpoint.as_deref(),
+        };
+        return crate::mintime::run(&a.case, &opts);
     }
-    if a.csv.is_some() || a.max_wall_s.is_some() {
+    if a.csv.is_some() || a.max_wall_s.is_some() || a.checkpoint.is_some() {
         return Err(Failure::new(
             2,
-            "--csv and --max-wall-s: only for minimum-time cases ([problem] kind = \"min_time_deorbit\")",
+            "--csv, --max-wall-s and --checkpoint: only for minimum-time cases ([problem] kind = \"min_time_deorbit\")",
         ));
     }
     let mut case = Case::from_path(&a.case)?;

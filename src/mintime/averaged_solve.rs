@@ -1,0 +1,287 @@
+//! [`super::cold::FirstStage::Averaged`] end to end: the averaged continuation to the
+//! case's targets ([`super::averaged_cold::solve_averaged_cold`], or resumed from the
+//! case's checkpoint, [`super::checkpoint`]), then the full shooting from its extremal
+//! with the `L_f` scan ([`super::averaged_cold::full_from_averaged`]); or, when the
+//! checkpoint holds a converged full extremal, one warm full solve from it.
+//!
+//! Work counts: a resumed solve reports those of the runs before it plus its own (the
+//! cold start's totals, however often it was interrupted); a warm re-solve reports its
+//! own only.
+
+use std::time::{Duration, Instant};
+
+use super::averaged_am::{walk_area_to_mass, walk_route, AmWalk, WalkPoint};
+use super::averaged_cold::{
+    full_from_averaged, solve_averaged_at, solve_averaged_cold, AveragedRoute, AveragedStart,
+};
+use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
+use super::cold::{record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep};
+use super::deorbit::{ActiveSet, Targets, Unknowns};
+use crate::error::Error;
+use crate::shoot::{SolveStats, Status};
+
+/// Writes checkpoints of one run to the case's file (nothing without one).
+struct Writer<'a> {
+    case: &'a DeorbitCase,
+    started: Instant,
+    /// Wall time of the runs before this one, ms.
+    wall_before_ms: f64,
+}
+
+impl Writer<'_> {
+    #[allow(clippy::too_many_arguments)]
+    fn save(
+        &self,
+        stage: Stage,
+        area_to_mass_m2_kg: f64,
+        (targets, active): (Targets, ActiveSet),
+        unknowns: Unknowns,
+        walk: AmWalk,
+        path: &[PathStep],
+        stats: &SolveStats,
+    ) -> Result<(), Error> {
+        let Some(file) = self.case.checkpoint.as_deref() else {
+            return Ok(());
+        };
+        let mut stats = *stats;
+        stats.wall_ms = self.wall_before_ms + self.started.elapsed().as_secs_f64() * 1e3;
+        Checkpoint {
+            format: FORMAT.into(),
+            case: CaseKey::of(self.case),
+            stage,
+            area_to_mass_m2_kg,
+            targets,
+            active,
+            unknowns,
+            walk,
+            path: path.to_vec(),
+            stats,
+        }
+        .save(file)?;
+        Ok(())
+    }
+
+    fn on_step(&self, p: &WalkPoint, path: &[PathStep], stats: &SolveStats) -> Result<(), Error> {
+        self.save(
+            Stage::Averaged,
+            p.area_to_mass_m2_kg,
+            (p.targets, p.active),
+            p.here.u,
+            p.walk,
+            path,
+            stats,
+        )
+    }
+}
+
+/// The averaged route resumed from checkpoint `c` ([`Stage::Averaged`]): the extremal
+/// re-solved at its A/m (path step `avg_resume`), then the A/m walk from there.
+fn resume_averaged(
+    case: &DeorbitCase,
+    route: &AveragedRoute,
+    c: &Checkpoint,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+    deadline: Instant,
+    w: &Writer,
+) -> Result<AveragedStart, Error> {
+    let am = c.area_to_mass_m2_kg;
+    let ocp = case.ocp(am);
+    let it0 = stats.iterations;
+    let h = solve_averaged_at(
+        &ocp,
+        case,
+        &walk_route(route),
+        c.targets,
+        c.active,
+        &c.unknowns,
+        stats,
+    )?;
+    record(
+        path,
+        "avg_resume",
+        am,
+        &h,
+        stats.iterations - it0,
+        0.0,
+        case,
+    );
+    let done = |here: Here, am: f64, stop: Option<String>| AveragedStart {
+        here,
+        targets: c.targets,
+        active: c.active,
+        area_to_mass_m2_kg: am,
+        stop,
+    };
+    if h.status != Status::Converged {
+        let why = format!(
+            "the checkpoint's averaged extremal at A/m {am} did not re-converge (|r| = {:.3e})",
+            h.norm
+        );
+        return Ok(done(h, am, Some(why)));
+    }
+    if am <= case.area_to_mass_m2_kg {
+        return Ok(done(h, am, None));
+    }
+    let (h, am, stop) = walk_area_to_mass(
+        case,
+        route,
+        (c.targets, c.active),
+        h,
+        (am, case.area_to_mass_m2_kg),
+        c.walk,
+        path,
+        stats,
+        deadline,
+        &mut |p, path, stats| w.on_step(p, path, stats),
+    )?;
+    Ok(done(h, am, stop))
+}
+
+/// The solution at `here`, its status from `stop` and the last solve.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    here: Here,
+    (targets, active): (Targets, ActiveSet),
+    area_to_mass_m2_kg: f64,
+    path: Vec<PathStep>,
+    mut stats: SolveStats,
+    wall_ms: f64,
+    stop: Option<String>,
+) -> DeorbitSolution {
+    stats.wall_ms = wall_ms;
+    let stop = match stop {
+        None if here.status != Status::Converged => Some(format!(
+            "last solve not converged (|r| = {:.3e})",
+            here.norm
+        )),
+        s => s,
+    };
+    let status = match &stop {
+        None => Status::Converged,
+        Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
+    };
+    DeorbitSolution {
+        unknowns: here.u,
+        flown: here.flown,
+        residual: here.residual,
+        residual_norm: here.norm,
+        status,
+        active,
+        targets,
+        area_to_mass_m2_kg,
+        path,
+        stats,
+        stop_reason: stop,
+    }
+}
+
+/// [`super::cold::FirstStage::Averaged`] (module docs).
+///
+/// # Errors
+/// [`Error`] when the first averaged solve or every full guess cannot be flown, or the
+/// checkpoint cannot be read (or was written for another case) or written.
+pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
+    let t0 = Instant::now();
+    let deadline = t0 + Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
+    let resumed = match case.checkpoint.as_deref() {
+        Some(p) => Checkpoint::load(p, case)?,
+        None => None,
+    };
+    let route = AveragedRoute::default();
+    let am_case = case.area_to_mass_m2_kg;
+    if let Some(c) = resumed.as_ref().filter(|c| c.stage == Stage::Full) {
+        // The warm re-solve: its own work counts, the earlier path kept.
+        let mut stats = SolveStats::default();
+        let mut path = c.path.clone();
+        let h = solve_at(
+            &case.ocp(am_case),
+            case,
+            c.targets,
+            c.active,
+            &c.unknowns,
+            &mut stats,
+        )?;
+        record(
+            &mut path,
+            "warm_full",
+            am_case,
+            &h,
+            stats.iterations,
+            0.0,
+            case,
+        );
+        let wall = t0.elapsed().as_secs_f64() * 1e3;
+        return Ok(finish(
+            h,
+            (c.targets, c.active),
+            am_case,
+            path,
+            stats,
+            wall,
+            None,
+        ));
+    }
+    let w = Writer {
+        case,
+        started: t0,
+        wall_before_ms: resumed.as_ref().map_or(0.0, |c| c.stats.wall_ms),
+    };
+    let (mut path, mut stats) = match &resumed {
+        Some(c) => (c.path.clone(), c.stats),
+        None => (Vec::new(), SolveStats::default()),
+    };
+    let st = match &resumed {
+        Some(c) => resume_averaged(case, &route, c, &mut path, &mut stats, deadline, &w)?,
+        None => solve_averaged_cold(
+            case,
+            &route,
+            &mut path,
+            &mut stats,
+            deadline,
+            &mut |p, path, stats| w.on_step(p, path, stats),
+        )?,
+    };
+    let am = st.area_to_mass_m2_kg;
+    let (here, done) = full_from_averaged(
+        &case.ocp(am),
+        case,
+        st.targets,
+        st.active,
+        &st.unknowns(),
+        &mut path,
+        &mut stats,
+        deadline,
+    )?;
+    let stop = if st.stop.is_some() {
+        // The averaged walk stopped short: the full problem was solved from where it got
+        // to, at the targets it had reached, and the walk's reason stands.
+        st.stop.clone()
+    } else {
+        match done {
+            Some(_) => None,
+            None => Some(format!(
+                "the full shooting did not converge from the averaged extremal at any L_f offset tried (best |r| = {:.3e})",
+                here.norm
+            )),
+        }
+    };
+    if stop.is_none() && here.status == Status::Converged {
+        let walk = AmWalk {
+            previous: None,
+            factor: 1.0,
+        };
+        let pair = (st.targets, st.active);
+        w.save(Stage::Full, am, pair, here.u, walk, &path, &stats)?;
+    }
+    let wall = w.wall_before_ms + t0.elapsed().as_secs_f64() * 1e3;
+    Ok(finish(
+        here,
+        (st.targets, st.active),
+        am,
+        path,
+        stats,
+        wall,
+        stop,
+    ))
+}
