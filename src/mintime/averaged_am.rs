@@ -9,8 +9,8 @@
 //! the full targets can be carried from A/m 30 down to the case's A/m: each step is a
 //! factor in A/m (the first [`AM_FACTOR`]`.0`), the guess the secant through the last two
 //! extremals in `ln(A/m)` (the first step scales the revolutions by the A/m ratio: the
-//! transfer time goes roughly as 1/(A/m)), a step that converges within four Gauss–Newton
-//! iterations lets the next factor grow (`f^1.3`, at most [`AM_FACTOR`]`.1`), a failed
+//! transfer time goes roughly as 1/(A/m)), a step that converges within [`AM_GROW_ITERATIONS`]
+//! Gauss–Newton iterations lets the next factor grow (`f^1.3`, at most [`AM_FACTOR`]`.1`), a failed
 //! step takes its square root.
 
 use std::time::Instant;
@@ -23,6 +23,10 @@ use crate::shoot::{SolveStats, Status};
 
 /// The first A/m factor per step and the smallest (largest stride) allowed.
 pub const AM_FACTOR: (f64, f64) = (0.8, 0.5);
+/// Iterations within which a converged step lets the next factor grow. At 4 the walk
+/// (vernal, no eclipses, A/m 30 → 1) kept factors of 0.91–0.96 from A/m 6 on, where most
+/// steps took 5–7 iterations (30 → 2.29 in 1815 s); at 5 its factors stayed near 0.69.
+pub const AM_GROW_ITERATIONS: u64 = 5;
 /// A step factor closer to 1 than this ends the walk as stalled.
 pub const AM_FACTOR_MIN_STEP: f64 = 0.99;
 /// Residual tolerance of the walk's averaged solves, at least: the longer averaged flights
@@ -130,7 +134,7 @@ pub fn walk_area_to_mass(
                 prev = Some((am, here.u));
                 here = h;
                 am = next;
-                if it <= 4 {
+                if it <= AM_GROW_ITERATIONS {
                     factor = factor.powf(1.3).max(factor_max);
                 }
                 let point = WalkPoint {
