@@ -15,8 +15,9 @@ use super::averaged_cold::{
     full_from_averaged, solve_averaged_at, solve_averaged_cold, AveragedRoute, AveragedStart,
 };
 use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
-use super::cold::{record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep};
+use super::cold::{record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
+use super::forces::Terms;
 use crate::error::Error;
 use crate::shoot::{SolveStats, Status};
 
@@ -176,12 +177,126 @@ fn finish(
     }
 }
 
-/// [`super::cold::FirstStage::Averaged`] (module docs).
+/// The warm re-solve from the converged full extremal of checkpoint `c`: its own work
+/// counts, the earlier path kept.
+fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSolution, Error> {
+    let am = case.area_to_mass_m2_kg;
+    let mut stats = SolveStats::default();
+    let mut path = c.path.clone();
+    let h = solve_at(
+        &case.ocp(am),
+        case,
+        c.targets,
+        c.active,
+        &c.unknowns,
+        &mut stats,
+    )?;
+    record(&mut path, "warm_full", am, &h, stats.iterations, 0.0, case);
+    let wall = t0.elapsed().as_secs_f64() * 1e3;
+    Ok(finish(
+        h,
+        (c.targets, c.active),
+        am,
+        path,
+        stats,
+        wall,
+        None,
+    ))
+}
+
+/// [`super::cold::FirstStage::Averaged`] (module docs). With the shadow on, the averaged
+/// stages and the first full solve are those of the case without it, and the eclipses
+/// are then brought in by the full shooting walked in the shadow cone's scale `σ` from 0
+/// to 1 ([`super::forces::GeoModel::shadow_scale`]; path steps `shadow_scale`, the first
+/// step straight to 1, halved on a failure), as 001 started its eclipsed solutions from
+/// the non-eclipsed ones. A checkpoint holding the case's converged eclipsed extremal is
+/// warm re-solved; one written for the same case without eclipses (any stage) is resumed
+/// from, and then holds the eclipsed extremal.
 ///
 /// # Errors
 /// [`Error`] when the first averaged solve or every full guess cannot be flown, or the
 /// checkpoint cannot be read (or was written for another case) or written.
 pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
+    if !case.terms.shadow {
+        return solve_unshadowed(case);
+    }
+    let t0 = Instant::now();
+    let deadline = t0 + Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
+    if let Some(p) = case.checkpoint.as_deref() {
+        if let Some(c) = Checkpoint::read(p)? {
+            if c.stage == Stage::Full && c.fits(p, case).is_ok() {
+                return warm(case, &c, t0);
+            }
+        }
+    }
+    let lit = DeorbitCase {
+        terms: Terms {
+            shadow: false,
+            ..case.terms
+        },
+        ..case.clone()
+    };
+    let s = solve_unshadowed(&lit)?;
+    if s.status != Status::Converged {
+        let why = format!(
+            "without eclipses, before the shadow walk: {}",
+            s.stop_reason.as_deref().unwrap_or("not converged")
+        );
+        return Ok(DeorbitSolution {
+            status: Status::NotConverged(why.clone()),
+            stop_reason: Some(why),
+            ..s
+        });
+    }
+    let t_walk = Instant::now();
+    let start = Here {
+        u: s.unknowns,
+        flown: s.flown,
+        residual: s.residual,
+        norm: s.residual_norm,
+        status: s.status,
+        condition: 0.0,
+    };
+    let am = case.area_to_mass_m2_kg;
+    let pair = (s.targets, s.active);
+    let make = |sigma: f64| {
+        let mut ocp = case.ocp(am);
+        ocp.model.shadow_scale = sigma;
+        (ocp, pair.0, pair.1)
+    };
+    let mut path = s.path;
+    let mut stats = s.stats;
+    let (here, _, stop) = walk(
+        case,
+        "shadow_scale",
+        0.0,
+        1.0,
+        1,
+        start,
+        &make,
+        &|u, _, _| *u,
+        &mut path,
+        &mut stats,
+        deadline,
+    )?;
+    let w = Writer {
+        case,
+        started: t_walk,
+        wall_before_ms: s.stats.wall_ms,
+    };
+    if stop.is_none() && here.status == Status::Converged {
+        let walk = AmWalk {
+            previous: None,
+            factor: 1.0,
+        };
+        w.save(Stage::Full, am, pair, here.u, walk, &path, &stats)?;
+    }
+    let wall = s.stats.wall_ms + t_walk.elapsed().as_secs_f64() * 1e3;
+    Ok(finish(here, pair, am, path, stats, wall, stop))
+}
+
+/// [`solve_deorbit_averaged`] without the shadow (module docs).
+fn solve_unshadowed(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
     let t0 = Instant::now();
     let deadline = t0 + Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
     let resumed = match case.checkpoint.as_deref() {
@@ -189,38 +304,8 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
         None => None,
     };
     let route = AveragedRoute::default();
-    let am_case = case.area_to_mass_m2_kg;
     if let Some(c) = resumed.as_ref().filter(|c| c.stage == Stage::Full) {
-        // The warm re-solve: its own work counts, the earlier path kept.
-        let mut stats = SolveStats::default();
-        let mut path = c.path.clone();
-        let h = solve_at(
-            &case.ocp(am_case),
-            case,
-            c.targets,
-            c.active,
-            &c.unknowns,
-            &mut stats,
-        )?;
-        record(
-            &mut path,
-            "warm_full",
-            am_case,
-            &h,
-            stats.iterations,
-            0.0,
-            case,
-        );
-        let wall = t0.elapsed().as_secs_f64() * 1e3;
-        return Ok(finish(
-            h,
-            (c.targets, c.active),
-            am_case,
-            path,
-            stats,
-            wall,
-            None,
-        ));
+        return warm(case, c, t0);
     }
     let w = Writer {
         case,

@@ -139,6 +139,18 @@ impl Checkpoint {
     /// [`CaseError`] when the file cannot be read or parsed, has another format, or was
     /// written for another case (the first field that differs is named).
     pub fn load(path: &Path, case: &DeorbitCase) -> Result<Option<Checkpoint>, CaseError> {
+        match Self::read(path)? {
+            Some(c) => c.fits(path, case).map(|()| Some(c)),
+            None => Ok(None),
+        }
+    }
+
+    /// Reads the checkpoint at `path` without checking its case: `Ok(None)` when there is
+    /// no file yet.
+    ///
+    /// # Errors
+    /// [`CaseError`] when the file cannot be read or parsed, or has another format.
+    pub fn read(path: &Path) -> Result<Option<Checkpoint>, CaseError> {
         let bad = |why: String| CaseError::invalid(format!("checkpoint {}", path.display()), why);
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
@@ -153,6 +165,17 @@ impl Checkpoint {
                 c.format
             )));
         }
+        Ok(Some(c))
+    }
+
+    /// Whether `self` (read from `path`) was written for `case`.
+    ///
+    /// # Errors
+    /// [`CaseError`] naming the first field that differs, or an A/m outside the case's
+    /// range.
+    pub fn fits(&self, path: &Path, case: &DeorbitCase) -> Result<(), CaseError> {
+        let bad = |why: String| CaseError::invalid(format!("checkpoint {}", path.display()), why);
+        let c = self;
         if let Some((field, file, here)) = c.case.first_difference(&CaseKey::of(case)) {
             return Err(bad(format!(
                 "written for {field} = {file}, this case has {here}"
@@ -167,6 +190,6 @@ impl Checkpoint {
                 c.area_to_mass_m2_kg, case.area_to_mass_m2_kg, case.start_area_to_mass_m2_kg
             )));
         }
-        Ok(Some(c))
+        Ok(())
     }
 }

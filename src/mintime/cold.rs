@@ -306,7 +306,7 @@ pub(super) fn record(
 /// failed step; `make` builds (ocp, targets, active) at a parameter value, `guess`
 /// adjusts the last unknowns to the new value.
 #[allow(clippy::too_many_arguments)]
-fn walk(
+pub(super) fn walk(
     case: &DeorbitCase,
     name: &'static str,
     from: f64,

@@ -78,6 +78,10 @@ pub struct GeoModel {
     /// Characteristic acceleration at 1 au, km/s².
     pub a_c_km_s2: f64,
     pub terms: Terms,
+    /// Scale `σ` of the shadow cone (1: Earth's): the shadow function is `c − σ(a + b)`,
+    /// so the eclipses shrink to nothing as `σ → 0` (the homotopy that brings them in,
+    /// [`super::averaged_solve`]).
+    pub shadow_scale: f64,
     pub sky: Sky,
 }
 
@@ -165,7 +169,7 @@ impl GeoModel {
         to_rtn(&basis, &a)
     }
 
-    /// Shadow event function `c − (a + b)` (conical, penumbra as umbra; Montenbruck & Gill
+    /// Shadow event function `c − σ(a + b)` (`σ` = [`GeoModel::shadow_scale`]; conical, penumbra as umbra; Montenbruck & Gill
     /// §3.4.2, [`crate::force::shadow`]): negative when any part of the solar disk is
     /// hidden by the Earth. `a`, `b`: apparent radii of Sun and Earth, `c`: their
     /// separation, seen from the sail.
@@ -179,7 +183,7 @@ impl GeoModel {
         let b = (dr.recip() * self.r_eq_km).asin();
         let m = [-r[0], -r[1], -r[2]];
         let c = norm(&cross(&m, &to_sun)).atan2(dot(&m, &to_sun));
-        c - (a + b)
+        c - (a + b) * self.shadow_scale
     }
 }
 
@@ -225,6 +229,7 @@ impl GeoModel {
             au_km: c::AU_KM,
             a_c_km_s2: c::a_c_km_s2(area_to_mass_m2_kg),
             terms,
+            shadow_scale: 1.0,
             sky: Sky::tabulate(&eph, 0.0, span_s, super::sky::DEFAULT_NODE_S),
         }
     }

@@ -422,3 +422,52 @@ fn checkpoint_resumes_and_warm_solves(c: &DeorbitCase, s: &DeorbitSolution) {
         let _ = std::fs::remove_file(f);
     }
 }
+
+/// The averaged route on an eclipse case (A/m 30, vernal: an eclipse every revolution)
+/// solves the case without the shadow, then brings the eclipses in by walking the shadow
+/// cone's scale `σ` 0 → 1 in the full shooting. Would fail if the walk did not end at the
+/// sharp shadow (`σ = 1`), the extremal crossed no shadow boundary, the eclipses did not
+/// cost time (thrust is off in them), or the checkpoint did not end with the eclipsed
+/// extremal (warm re-solved at once).
+#[test]
+fn regress_averaged_route_brings_eclipses_in_by_the_shadow_scale() {
+    let mut c = case(30.0, TERMS);
+    c.first_stage = FirstStage::Averaged;
+    c.max_wall_s = 900.0;
+    c.progress = Some(|p| eprintln!("{p:?}"));
+    let file = checkpoint_file("eclipse");
+    let _ = std::fs::remove_file(&file);
+    c.checkpoint = Some(file.clone());
+    let s = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&c).unwrap();
+    eprintln!("{:?} {:?} {:?}", s.status, s.stop_reason, s.stats);
+    assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
+    assert!(s.residual_norm <= c.tol, "{}", s.residual_norm);
+    let lit = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter == "full_from_averaged" && p.converged)
+        .expect("the full solve without eclipses");
+    assert_eq!(lit.crossings, 0);
+    let last = s.path.last().unwrap();
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_scale", 1.0));
+    assert!(last.converged);
+    assert!(s.flown.crossings.len() >= 2, "{}", s.flown.crossings.len());
+    assert!(
+        s.t_f_days() > lit.t_f_days,
+        "{} vs {}",
+        s.t_f_days(),
+        lit.t_f_days
+    );
+    let y = &s.flown.y_f;
+    let e = y[1].hypot(y[2]);
+    assert!(e <= 0.003 + 1e-9, "e_f {e}");
+    assert!(y[0] / (1.0 + e) >= c.targets.rp_min_km - 1e-6, "{y:?}");
+    let mut again = c.clone();
+    again.progress = None;
+    let w = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&again).unwrap();
+    assert_eq!(w.status, Status::Converged, "{:?}", w.stop_reason);
+    assert_eq!(w.path.last().unwrap().parameter, "warm_full");
+    assert!(w.stats.iterations <= 1, "{:?}", w.stats);
+    assert!((w.t_f_days() - s.t_f_days()).abs() < 1e-9 * s.t_f_days());
+    let _ = std::fs::remove_file(file);
+}
