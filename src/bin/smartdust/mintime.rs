@@ -6,6 +6,7 @@ use std::path::Path;
 
 use smartdust::fly::FlyCase;
 use smartdust::mintime::case::{deorbit_case, min_time_kind};
+use smartdust::mintime::checkpoint::Checkpoint;
 use smartdust::mintime::cold::{solve_deorbit_cold, FirstStage, PathStep};
 use smartdust::mintime::refly::{refly_deorbit, DeorbitRefly};
 use smartdust::mintime::summary::history;
@@ -111,8 +112,17 @@ pub fn run(path: &Path, opts: &Options) -> Result<(), Failure> {
         case.max_wall_s = w;
     }
     case.progress = Some(print_step);
+    let from = match checkpoint.map(Checkpoint::read).transpose()? {
+        Some(Some(c)) => format!(
+            "from the checkpoint ({:?} extremal at A/m {} m²/kg, {} path steps)",
+            c.stage,
+            c.area_to_mass_m2_kg,
+            c.path.len()
+        ),
+        _ => "from a cold start".into(),
+    };
     eprintln!(
-        "smartdust solve: {kind} from a cold start (A/m {} m²/kg from {}, budget {} s)",
+        "smartdust solve: {kind} {from} (A/m {} m²/kg from {}, budget {} s)",
         case.area_to_mass_m2_kg, case.start_area_to_mass_m2_kg, case.max_wall_s
     );
     let s = solve_deorbit_cold(&case)?;
