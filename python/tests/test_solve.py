@@ -23,7 +23,10 @@ from conftest import (
 def test_regress_solve_equals_cli_json(path):
     kind = case_kind(path)
     if kind == "min_time":
-        pytest.skip("minimum-time Earth-orbit solve: minutes per case, tested by its own binding")
+        pytest.skip(
+            "minimum-time Earth-orbit solve: minutes to hours per case, no Python binding;"
+            " tested in the Rust suite (tests/mintime)"
+        )
     code, cli, err = run_cli("solve", str(path), "--json")
     if kind != "planar":
         # A 3D `fly` / `mission` case is not a planar case: `smartdust solve` refuses it
