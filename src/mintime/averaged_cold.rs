@@ -14,14 +14,13 @@ use std::time::Instant;
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
 use super::averaged_am::{first_walk, secant, walk_area_to_mass, OnStep, WalkPoint};
 use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
-use super::cold::{
-    condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep, Stepper,
-};
+use super::cold::{condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep};
 use super::deorbit::{
     flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
 };
 use super::forces::seed001;
 use super::ocp::GeoOcp;
+use super::stepper::Stepper;
 use crate::error::Error;
 use crate::shoot::{solve_problem, ShootError, SolveStats, Status};
 

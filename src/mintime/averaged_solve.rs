@@ -15,7 +15,7 @@ use super::averaged_cold::{
     full_from_averaged, solve_averaged_at, solve_averaged_cold, AveragedRoute, AveragedStart,
 };
 use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
-use super::cold::{record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
+use super::cold::{finish, record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
 use super::forces::Terms;
 use crate::error::Error;
@@ -137,44 +137,6 @@ fn resume_averaged(
         &mut |p, path, stats| w.on_step(p, path, stats),
     )?;
     Ok(done(h, am, stop))
-}
-
-/// The solution at `here`, its status from `stop` and the last solve.
-#[allow(clippy::too_many_arguments)]
-fn finish(
-    here: Here,
-    (targets, active): (Targets, ActiveSet),
-    area_to_mass_m2_kg: f64,
-    path: Vec<PathStep>,
-    mut stats: SolveStats,
-    wall_ms: f64,
-    stop: Option<String>,
-) -> DeorbitSolution {
-    stats.wall_ms = wall_ms;
-    let stop = match stop {
-        None if here.status != Status::Converged => Some(format!(
-            "last solve not converged (|r| = {:.3e})",
-            here.norm
-        )),
-        s => s,
-    };
-    let status = match &stop {
-        None => Status::Converged,
-        Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
-    };
-    DeorbitSolution {
-        unknowns: here.u,
-        flown: here.flown,
-        residual: here.residual,
-        residual_norm: here.norm,
-        status,
-        active,
-        targets,
-        area_to_mass_m2_kg,
-        path,
-        stats,
-        stop_reason: stop,
-    }
 }
 
 /// The warm re-solve from the converged full extremal of checkpoint `c`: its own work

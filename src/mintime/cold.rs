@@ -33,6 +33,7 @@ use super::deorbit::{
 };
 use super::forces::{seed001, GeoModel, Terms};
 use super::ocp::{GeoOcp, Steering};
+use super::stepper::Stepper;
 use crate::astro::time::Epoch;
 use crate::error::Error;
 use crate::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Status};
@@ -394,55 +395,6 @@ pub(super) fn walk(
     Ok((here, at, None))
 }
 
-/// Step control of the parameter walks: steps of `step0` towards the target, the last one
-/// cut to land on it; a failed step is halved, and a step that succeeded without a halving
-/// grows by 1.5 (up to `step0`).
-pub(super) struct Stepper {
-    step0: f64,
-    step: f64,
-    halvings: usize,
-}
-
-impl Stepper {
-    pub(super) fn new(step0: f64) -> Self {
-        Stepper {
-            step0,
-            step: step0,
-            halvings: 0,
-        }
-    }
-
-    /// The next parameter value from `at` towards `to`.
-    pub(super) fn next(&self, at: f64, to: f64) -> f64 {
-        if (to - at).abs() <= self.step.abs() * 1.0000001 {
-            to
-        } else {
-            at + self.step
-        }
-    }
-
-    /// A step converged.
-    pub(super) fn accept(&mut self) {
-        if self.halvings == 0 {
-            self.step = (self.step * 1.5).clamp(-self.step0.abs(), self.step0.abs());
-        }
-        self.halvings = 0;
-    }
-
-    /// A step failed: halves it; returns the halvings since the last success.
-    pub(super) fn halve(&mut self) -> usize {
-        self.halvings += 1;
-        self.step *= 0.5;
-        self.halvings
-    }
-
-    /// Starts again (after a branch jump) with `fraction` of the first step.
-    pub(super) fn restart(&mut self, fraction: f64) {
-        self.step = fraction * self.step0;
-        self.halvings = 0;
-    }
-}
-
 pub(super) fn budget_spent(case: &DeorbitCase, name: &str, at: f64) -> String {
     format!(
         "wall-time budget of {} s spent with {name} at {at}",
@@ -585,36 +537,10 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         0.0,
         case,
     );
-    let finish =
-        |here: Here, active, targets, am, path, mut stats: SolveStats, stop: Option<String>| {
-            stats.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
-            let stop = match stop {
-                None if here.status != Status::Converged => Some(format!(
-                    "last solve not converged (|r| = {:.3e})",
-                    here.norm
-                )),
-                s => s,
-            };
-            let status = match &stop {
-                None => Status::Converged,
-                Some(why) => {
-                    Status::NotConverged(format!("the homotopy stopped before its target: {why}"))
-                }
-            };
-            DeorbitSolution {
-                unknowns: here.u,
-                flown: here.flown,
-                residual: here.residual,
-                residual_norm: here.norm,
-                status,
-                active,
-                targets,
-                area_to_mass_m2_kg: am,
-                path,
-                stats,
-                stop_reason: stop,
-            }
-        };
+    let finish = |here: Here, active, targets, am, path, stats, stop: Option<String>| {
+        let wall = t0.elapsed().as_secs_f64() * 1e3;
+        finish(here, (targets, active), am, path, stats, wall, stop)
+    };
     if first.status != Status::Converged {
         return Ok(finish(
             first,
@@ -791,4 +717,42 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
         }
     }
     Ok(finish(here, active, targets, am, path, stats, None))
+}
+
+/// The solution at `here`, its status from `stop` and the last solve.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn finish(
+    here: Here,
+    (targets, active): (Targets, ActiveSet),
+    area_to_mass_m2_kg: f64,
+    path: Vec<PathStep>,
+    mut stats: SolveStats,
+    wall_ms: f64,
+    stop: Option<String>,
+) -> DeorbitSolution {
+    stats.wall_ms = wall_ms;
+    let stop = match stop {
+        None if here.status != Status::Converged => Some(format!(
+            "last solve not converged (|r| = {:.3e})",
+            here.norm
+        )),
+        s => s,
+    };
+    let status = match &stop {
+        None => Status::Converged,
+        Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
+    };
+    DeorbitSolution {
+        unknowns: here.u,
+        flown: here.flown,
+        residual: here.residual,
+        residual_norm: here.norm,
+        status,
+        active,
+        targets,
+        area_to_mass_m2_kg,
+        path,
+        stats,
+        stop_reason: stop,
+    }
 }

@@ -33,6 +33,7 @@ pub mod phasing;
 pub mod phasing_cold;
 pub mod refly;
 pub mod sky;
+pub mod stepper;
 pub mod summary;
 
 pub use forces::{seed001, GeoModel, Terms};

@@ -6,8 +6,12 @@
 use smartdust::astro::time::parse_epoch_utc;
 use smartdust::mintime::average::{gauss_legendre, AveragedDynamics};
 use smartdust::mintime::averaged_am::no_checkpoint;
-use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_cold, AveragedRoute};
-use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, DeorbitSolution, FirstStage};
+use smartdust::mintime::averaged_cold::{
+    full_from_averaged, solve_averaged_cold, AveragedRoute, AveragedStart,
+};
+use smartdust::mintime::cold::{
+    solve_deorbit_cold, DeorbitCase, DeorbitSolution, FirstStage, PathStep,
+};
 use smartdust::mintime::deorbit::{ActiveSet, SIGMA};
 use smartdust::mintime::flight::{fly, options};
 use smartdust::mintime::{GeoOcp, Terms};
@@ -26,6 +30,28 @@ fn case(area_to_mass: f64, terms: Terms) -> DeorbitCase {
     let mut c = DeorbitCase::seed001(epoch, area_to_mass, terms, 0.0);
     c.max_days = 20.0;
     c
+}
+
+/// The averaged cold start of `c` within `secs`, no checkpoint: the extremal, its path and
+/// work counts.
+fn averaged_cold(
+    c: &DeorbitCase,
+    route: &AveragedRoute,
+    secs: u64,
+) -> (AveragedStart, Vec<PathStep>, SolveStats) {
+    let mut path = Vec::new();
+    let mut stats = SolveStats::default();
+    let deadline = Instant::now() + Duration::from_secs(secs);
+    let st = solve_averaged_cold(
+        c,
+        route,
+        &mut path,
+        &mut stats,
+        deadline,
+        &mut no_checkpoint,
+    )
+    .unwrap();
+    (st, path, stats)
 }
 
 /// Costates of a mid-transfer extremal's size (scaled by `σ` they are O(1)), with a primer
@@ -158,18 +184,8 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     c.targets.e_max = 1.0;
     c.targets.kappa = 0.0;
     let route = AveragedRoute::default();
-    let mut path = Vec::new();
-    let mut stats = SolveStats::default();
+    let (st, mut path, stats) = averaged_cold(&c, &route, 600);
     let deadline = Instant::now() + Duration::from_secs(600);
-    let st = solve_averaged_cold(
-        &c,
-        &route,
-        &mut path,
-        &mut stats,
-        deadline,
-        &mut no_checkpoint,
-    )
-    .unwrap();
     assert!(st.stop.is_none(), "{:?}", st.stop);
     assert_eq!(st.here.status, Status::Converged);
     let ocp = c.ocp(30.0);
@@ -228,19 +244,8 @@ fn regress_averaged_e_max_walk_in_revolutions_reaches_the_target() {
         },
     );
     let route = AveragedRoute::default();
-    let mut path = Vec::new();
-    let mut stats = SolveStats::default();
-    let deadline = Instant::now() + Duration::from_secs(900);
     c.progress = Some(|p| eprintln!("{p:?}"));
-    let st = solve_averaged_cold(
-        &c,
-        &route,
-        &mut path,
-        &mut stats,
-        deadline,
-        &mut no_checkpoint,
-    )
-    .unwrap();
+    let (st, path, stats) = averaged_cold(&c, &route, 900);
     eprintln!("{:?}, {stats:?}", st.stop);
     assert!(st.stop.is_none(), "{:?}", st.stop);
     assert_eq!(st.here.status, Status::Converged);
