@@ -30,11 +30,12 @@ pub const AM_GROW_ITERATIONS: u64 = 5;
 /// A step factor closer to 1 than this ends the walk as stalled.
 pub const AM_FACTOR_MIN_STEP: f64 = 0.99;
 /// Residual tolerance of the walk's averaged solves, at least: the longer averaged flights
-/// do not get below ≈ 1e-7 (A/m 1 vernal, no eclipses, route tol 1e-7: Gauss–Newton ended
-/// at 1.2e-7 and 1.5e-7 after 8 and 14 iterations at A/m 4.27 and 4.21, 35 days), and the
-/// walk's extremals are only guesses (the full shooting after it is held to the case's
-/// `tol_residual`).
-pub const AM_WALK_TOL: f64 = 1e-6;
+/// do not get much below it (A/m 1 vernal, no eclipses, route tol 1e-7: Gauss–Newton ended
+/// at 1.2e-7 and 1.5e-7 after 8 and 14 iterations at A/m 4.27 and 4.21, 35 days; at tol
+/// 1e-6 the step to A/m 1.323, 84 days, ended at 1.05e-6 after 15 iterations and was
+/// thrown away), and the walk's extremals are only guesses (the full shooting after it is
+/// held to the case's `tol_residual`).
+pub const AM_WALK_TOL: f64 = 3e-6;
 
 /// The unknowns extrapolated from `(x_b, x)` at `(s_b, s)` to `s_next` (linear in `s`).
 pub(super) fn secant(xb: &Unknowns, sb: f64, x: &Unknowns, s: f64, s_next: f64) -> Unknowns {
