@@ -389,8 +389,9 @@ pub fn solve_averaged_cold(
 }
 
 /// The full problem at `targets` from the averaged extremal `start`: tried at `L̄_f` and at
-/// the [`LF_SCAN_REV`] offsets, nearest first; returns the first that converges, or the
-/// best residual with `None` for the offset.
+/// the [`LF_SCAN_REV`] offsets, nearest first, while the budget lasts (`L̄_f` itself
+/// always); returns the first that converges, or the best residual with `None` for the
+/// offset.
 ///
 /// # Errors
 /// [`Error`] when no guess could be flown at all.
@@ -407,8 +408,10 @@ pub fn full_from_averaged(
 ) -> Result<(Here, Option<f64>), Error> {
     let mut best: Option<Here> = None;
     let mut last_err = None;
-    for dn in LF_SCAN_REV {
-        if Instant::now() > deadline {
+    for (k, dn) in LF_SCAN_REV.into_iter().enumerate() {
+        // The first offset is always tried, so that a spent budget still returns a full
+        // extremal (not converged) rather than none.
+        if k > 0 && Instant::now() > deadline {
             break;
         }
         let g = Unknowns {

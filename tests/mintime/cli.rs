@@ -65,12 +65,12 @@ fn regress_bad_deorbit_values_name_field_and_bound() {
             "problem.steering",
         ),
         (
-            "max_wall_s = 3600.0",
+            "max_wall_s = 14400.0",
             "max_wall_s = 0.0",
             "problem.max_wall_s",
         ),
         (
-            "max_wall_s = 3600.0",
+            "max_wall_s = 14400.0",
             "max_wall_s = 1.0\nfoo = 1",
             "problem",
         ),
@@ -167,7 +167,8 @@ fn regress_cli_solve_out_of_budget_reports_the_path_and_exits_3() {
     );
     let path = v["path"].as_array().unwrap();
     assert!(!path.is_empty());
-    assert_eq!(path[0]["parameter"], "delta_rp_km");
+    // The shipped cases take the averaged route: its first step is the averaged raise.
+    assert_eq!(path[0]["parameter"], "avg_delta_rp_km");
     for key in [
         "t_f_days",
         "revolutions",
