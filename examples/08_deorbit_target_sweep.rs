@@ -11,7 +11,7 @@
 //! cargo run --release --example 08_deorbit_target_sweep -- CASE.toml CHECKPOINT.json e_max 0.0035 0.00424
 //! ```
 use smartdust::fly::case::FlyCase;
-use smartdust::mintime::averaged_am::walk_route;
+use smartdust::mintime::averaged_am::{secant, walk_route};
 use smartdust::mintime::averaged_cold::{full_from_averaged, solve_averaged_at, AveragedRoute};
 use smartdust::mintime::case::deorbit_case;
 use smartdust::mintime::checkpoint::{Checkpoint, Stage};
@@ -31,16 +31,6 @@ fn value(t: &Targets, param: &str) -> f64 {
         t.e_max
     } else {
         t.kappa
-    }
-}
-
-fn lerp(a: &Unknowns, b: &Unknowns, w: f64) -> Unknowns {
-    let m = |x: f64, y: f64| y + w * (y - x);
-    Unknowns {
-        lam0: std::array::from_fn(|j| m(a.lam0[j], b.lam0[j])),
-        l_f: m(a.l_f, b.l_f),
-        nu_e: m(a.nu_e, b.nu_e),
-        nu_rp: m(a.nu_rp, b.nu_rp),
     }
 }
 
@@ -107,7 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let guess = match pts.len() {
                 1 => u0,
-                n => lerp(&pts[n - 2].1, &u0, (v - v0) / (v0 - pts[n - 2].0)),
+                n => secant(&pts[n - 2].1, pts[n - 2].0, &u0, v0, v),
             };
             let it0 = stats.iterations;
             let h = solve_averaged_at(

@@ -38,7 +38,7 @@ pub const AM_FACTOR_MIN_STEP: f64 = 0.99;
 pub const AM_WALK_TOL: f64 = 3e-6;
 
 /// The unknowns extrapolated from `(x_b, x)` at `(s_b, s)` to `s_next` (linear in `s`).
-pub(super) fn secant(xb: &Unknowns, sb: f64, x: &Unknowns, s: f64, s_next: f64) -> Unknowns {
+pub fn secant(xb: &Unknowns, sb: f64, x: &Unknowns, s: f64, s_next: f64) -> Unknowns {
     let w = (s_next - s) / (s - sb);
     let m = |a: f64, b: f64| b + w * (b - a);
     Unknowns {
