@@ -183,3 +183,50 @@ fn regress_cli_solve_out_of_budget_reports_the_path_and_exits_3() {
     assert!(v["stats"]["rhs_evals"].as_u64().unwrap() > 0);
     assert!(stderr.contains("path:"), "{stderr}");
 }
+
+/// The converged extremals shipped in `cases/checkpoints/` (the README's seed 001 table)
+/// still fit their cases and re-solve at once: `smartdust solve CASE --checkpoint FILE`
+/// (a copy: a solve may rewrite its checkpoint) converges in at most one Gauss–Newton
+/// iteration to the README's t_f and eclipses, and the Cartesian re-flight holds. Would
+/// fail if the case key, the model or the shooting function changed under them.
+#[test]
+fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
+    for (name, t_f, eclipses, hours) in [
+        ("vernal_no_eclipse", 99.0296, 0, 0.0),
+        ("vernal", 99.0330, 23, 21.906),
+        ("summer_no_eclipse", 100.3363, 0, 0.0),
+    ] {
+        let copy = std::env::temp_dir().join(format!(
+            "smartdust_shipped_ckpt_{name}_{}.json",
+            std::process::id()
+        ));
+        std::fs::copy(format!("cases/checkpoints/geo_deorbit_{name}.json"), &copy).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_smartdust"))
+            .args([
+                "solve",
+                &format!("cases/geo_deorbit_{name}.toml"),
+                "--json",
+                "--checkpoint",
+                copy.to_str().unwrap(),
+            ])
+            .output()
+            .expect("run smartdust");
+        let _ = std::fs::remove_file(&copy);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{name}: {stderr}");
+        let v: serde_json::Value = serde_json::from_str(stdout.trim()).expect("one JSON object");
+        assert_eq!(v["status"], "converged", "{name}");
+        assert!(v["stats"]["iterations"].as_u64().unwrap() <= 1, "{name}");
+        let path = v["path"].as_array().unwrap();
+        assert_eq!(path.last().unwrap()["parameter"], "warm_full", "{name}");
+        let got = v["t_f_days"].as_f64().unwrap();
+        assert!((got - t_f).abs() < 1e-4, "{name}: t_f {got}");
+        assert_eq!(v["eclipse_count"], eclipses, "{name}");
+        let h = v["eclipse_hours"].as_f64().unwrap();
+        assert!((h - hours).abs() < 1e-3, "{name}: {h} h");
+        assert!(v["residual_norm"].as_f64().unwrap() <= 1e-8, "{name}");
+        assert_eq!(v["refly"]["within_tolerance"], true, "{name}");
+        assert_eq!(v["refly"]["eclipse_count"], eclipses, "{name}");
+    }
+}
