@@ -218,13 +218,21 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     );
     assert_eq!(h.status, Status::Converged);
     assert_eq!(dn, Some(0.0));
-    // The same route as the cold start's `first_stage = "averaged"`.
+    // The cold start's `first_stage = "averaged"` solves this eclipse case without the
+    // shadow and then walks the shadow in: the same extremal by another route.
     c.first_stage = FirstStage::Averaged;
     let s = solve_deorbit_cold(&c).unwrap();
     assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
     assert!(s.path.iter().any(|p| p.parameter == "avg_delta_rp_km"));
-    assert_eq!(s.path.last().unwrap().parameter, "full_from_averaged");
-    assert!((s.t_f_days() - h.flown.y_f[5] / 86400.0).abs() < 1e-9);
+    let last = s.path.last().unwrap();
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_scale", 1.0));
+    eprintln!(
+        "by the shadow walk: t_f {:.9} d vs {:.9} d",
+        s.t_f_days(),
+        h.flown.y_f[5] / 86400.0
+    );
+    assert_eq!(s.flown.crossings.len(), h.flown.crossings.len());
+    assert!((s.t_f_days() - h.flown.y_f[5] / 86400.0).abs() < 1e-8);
 }
 
 /// The averaged `e_max` stage walked in the revolutions (`averaged_walk`): A/m = 30 m²/kg,
