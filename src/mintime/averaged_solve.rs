@@ -156,6 +156,7 @@ fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSoluti
     record(&mut path, "warm_full", am, &h, stats.iterations, 0.0, case);
     let wall = t0.elapsed().as_secs_f64() * 1e3;
     Ok(finish(
+        case.terms,
         h,
         (c.targets, c.active),
         am,
@@ -254,7 +255,7 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
         w.save(Stage::Full, am, pair, here.u, walk, &path, &stats)?;
     }
     let wall = s.stats.wall_ms + t_walk.elapsed().as_secs_f64() * 1e3;
-    Ok(finish(here, pair, am, path, stats, wall, stop))
+    Ok(finish(case.terms, here, pair, am, path, stats, wall, stop))
 }
 
 /// [`solve_deorbit_averaged`] without the shadow (module docs).
@@ -323,6 +324,7 @@ fn solve_unshadowed(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
     }
     let wall = w.wall_before_ms + t0.elapsed().as_secs_f64() * 1e3;
     Ok(finish(
+        case.terms,
         here,
         (st.targets, st.active),
         am,

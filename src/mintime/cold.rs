@@ -159,6 +159,9 @@ pub struct PathStep {
 /// A converged (or best) deorbit extremal.
 #[derive(Debug, Clone)]
 pub struct DeorbitSolution {
+    /// The force terms the extremal is of: the case's, or without the shadow when an
+    /// eclipse case stopped before its shadow walk.
+    pub terms: Terms,
     pub unknowns: Unknowns,
     pub flown: DeorbitFlown,
     pub residual: DVector<f64>,
@@ -179,6 +182,12 @@ impl DeorbitSolution {
     }
     pub fn revolutions(&self, l0: f64) -> f64 {
         (self.flown.l_f - l0) / std::f64::consts::TAU
+    }
+    /// The OCP the extremal is of: `case`'s at the solved A/m, with [`Self::terms`].
+    pub fn ocp(&self, case: &DeorbitCase) -> GeoOcp {
+        let mut ocp = case.ocp(self.area_to_mass_m2_kg);
+        ocp.model.terms = self.terms;
+        ocp
     }
 }
 
@@ -539,7 +548,16 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
     );
     let finish = |here: Here, active, targets, am, path, stats, stop: Option<String>| {
         let wall = t0.elapsed().as_secs_f64() * 1e3;
-        finish(here, (targets, active), am, path, stats, wall, stop)
+        finish(
+            case.terms,
+            here,
+            (targets, active),
+            am,
+            path,
+            stats,
+            wall,
+            stop,
+        )
     };
     if first.status != Status::Converged {
         return Ok(finish(
@@ -722,6 +740,7 @@ pub fn solve_deorbit_cold(case: &DeorbitCase) -> Result<DeorbitSolution, Error> 
 /// The solution at `here`, its status from `stop` and the last solve.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn finish(
+    terms: Terms,
     here: Here,
     (targets, active): (Targets, ActiveSet),
     area_to_mass_m2_kg: f64,
@@ -743,6 +762,7 @@ pub(super) fn finish(
         Some(why) => Status::NotConverged(format!("the homotopy stopped before its target: {why}")),
     };
     DeorbitSolution {
+        terms,
         unknowns: here.u,
         flown: here.flown,
         residual: here.residual,

@@ -349,7 +349,12 @@ pub fn refly_with(
     let solution: [f64; 6] = [zf[0], zf[1], zf[2], zf[3], zf[4], x.l_f];
     let t_f = zf[5];
     let days = t_f / 86_400.0;
-    let case = engine_case(fc, x.area_to_mass_m2_kg)?;
+    let mut case = engine_case(fc, x.area_to_mass_m2_kg)?;
+    if !x.ocp.model.terms.shadow {
+        // An extremal of the problem without the shadow (an eclipse case stopped before
+        // its shadow walk) is flown without it.
+        case.shadow = crate::force::shadow::ShadowModel::None;
+    }
     let setup = crate::fly::build::build(&case, days)?;
     let old = setup.system;
     let history = Arc::new(history);
@@ -472,7 +477,7 @@ pub fn refly_deorbit_with(
     edit: impl FnOnce(&mut ControlHistory),
 ) -> Result<DeorbitRefly, Error> {
     use super::summary::{margins, Margins};
-    let ocp = case.ocp(s.area_to_mass_m2_kg);
+    let ocp = s.ocp(case);
     let opts = super::deorbit::flight_options(case.rtol);
     let r = refly_with(
         fc,

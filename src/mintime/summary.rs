@@ -91,7 +91,7 @@ pub fn history(
     s: &DeorbitSolution,
     step_rad: f64,
 ) -> Result<Vec<HistoryRow>, FlightError> {
-    let ocp = case.ocp(s.area_to_mass_m2_kg);
+    let ocp = s.ocp(case);
     let (l0, l_f) = (case.l0_rad, s.unknowns.l_f);
     let fl = fly(
         &ocp,

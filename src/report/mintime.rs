@@ -65,7 +65,7 @@ impl DeorbitReport {
             k: y[4],
             l_rad: s.flown.l_f,
         });
-        let t = case.terms;
+        let t = s.terms;
         DeorbitReport {
             status: match s.status {
                 Status::Converged => "converged",
