@@ -62,6 +62,27 @@ impl Writer<'_> {
         Ok(())
     }
 
+    /// The full extremal `here` as a [`Stage::Full`] checkpoint, when the solve reached
+    /// its target (`stop` is `None`) and converged.
+    fn save_if_converged(
+        &self,
+        here: &Here,
+        stop: Option<&str>,
+        am: f64,
+        pair: (Targets, ActiveSet),
+        path: &[PathStep],
+        stats: &SolveStats,
+    ) -> Result<(), Error> {
+        if stop.is_some() || here.status != Status::Converged {
+            return Ok(());
+        }
+        let walk = AmWalk {
+            previous: None,
+            factor: 1.0,
+        };
+        self.save(Stage::Full, am, pair, here.u, walk, path, stats)
+    }
+
     fn on_step(&self, p: &WalkPoint, path: &[PathStep], stats: &SolveStats) -> Result<(), Error> {
         self.save(
             Stage::Averaged,
@@ -247,13 +268,7 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
         started: t_walk,
         wall_before_ms: s.stats.wall_ms,
     };
-    if stop.is_none() && here.status == Status::Converged {
-        let walk = AmWalk {
-            previous: None,
-            factor: 1.0,
-        };
-        w.save(Stage::Full, am, pair, here.u, walk, &path, &stats)?;
-    }
+    w.save_if_converged(&here, stop.as_deref(), am, pair, &path, &stats)?;
     let wall = s.stats.wall_ms + t_walk.elapsed().as_secs_f64() * 1e3;
     Ok(finish(case.terms, here, pair, am, path, stats, wall, stop))
 }
@@ -314,14 +329,8 @@ fn solve_unshadowed(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
             )),
         }
     };
-    if stop.is_none() && here.status == Status::Converged {
-        let walk = AmWalk {
-            previous: None,
-            factor: 1.0,
-        };
-        let pair = (st.targets, st.active);
-        w.save(Stage::Full, am, pair, here.u, walk, &path, &stats)?;
-    }
+    let pair = (st.targets, st.active);
+    w.save_if_converged(&here, stop.as_deref(), am, pair, &path, &stats)?;
     let wall = w.wall_before_ms + t0.elapsed().as_secs_f64() * 1e3;
     Ok(finish(
         case.terms,
