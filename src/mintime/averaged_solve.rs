@@ -189,13 +189,19 @@ fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSoluti
 }
 
 /// [`super::cold::FirstStage::Averaged`] (module docs). With the shadow on, the averaged
-/// stages and the first full solve are those of the case without it, and the eclipses
-/// are then brought in by the full shooting walked in the shadow cone's scale `σ` from 0
-/// to 1 ([`super::forces::GeoModel::shadow_scale`]; path steps `shadow_scale`, the first
-/// step straight to 1, halved on a failure), as 001 started its eclipsed solutions from
-/// the non-eclipsed ones. A checkpoint holding the case's converged eclipsed extremal is
-/// warm re-solved; one written for the same case without eclipses (any stage) is resumed
-/// from, and then holds the eclipsed extremal.
+/// stages and the first full solve are those of the case without it, as 001 started its
+/// eclipsed solutions from the non-eclipsed ones. The eclipses are then brought in by the
+/// full shooting walked in the shadow's depth `d` from 0 to 1
+/// ([`super::forces::GeoModel::shadow_depth`]; path steps `shadow_depth`, the first step
+/// straight to 1, halved on a failure): the whole cone from the first step, its
+/// boundaries crossed with no effect at `d = 0`, the jumps growing with `d`. When that
+/// walk stalls short of the budget, it is walked again from the same start in the cone's
+/// scale `σ` ([`super::forces::GeoModel::shadow_scale`], steps `shadow_scale`), which
+/// grows the eclipses from nothing instead (it stalls where an eclipse appears grazing:
+/// the 2018 summer case at `σ` 0.5864, whose depth walk goes through). A checkpoint
+/// holding the case's converged eclipsed extremal is warm re-solved; one written for the
+/// same case without eclipses (any stage) is resumed from, and then holds the eclipsed
+/// extremal.
 ///
 /// # Errors
 /// [`Error`] when the first averaged solve or every full guess cannot be flown, or the
@@ -243,26 +249,40 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     };
     let am = case.area_to_mass_m2_kg;
     let pair = (s.targets, s.active);
-    let make = |sigma: f64| {
-        let mut ocp = case.ocp(am);
-        ocp.model.shadow_scale = sigma;
-        (ocp, pair.0, pair.1)
-    };
     let mut path = s.path;
     let mut stats = s.stats;
-    let (here, _, stop) = walk(
-        case,
-        "shadow_scale",
-        0.0,
-        1.0,
-        1,
-        start,
-        &make,
-        &|u, _, _| *u,
-        &mut path,
-        &mut stats,
-        deadline,
-    )?;
+    let walk_in = |h: Homotopy, path: &mut Vec<PathStep>, stats: &mut SolveStats| {
+        let make = |v: f64| {
+            let mut ocp = case.ocp(am);
+            match h {
+                Homotopy::Scale => ocp.model.shadow_scale = v,
+                Homotopy::Depth => ocp.model.shadow_depth = v,
+            }
+            (ocp, pair.0, pair.1)
+        };
+        let name = match h {
+            Homotopy::Scale => "shadow_scale",
+            Homotopy::Depth => "shadow_depth",
+        };
+        let start = start.clone();
+        walk(
+            case,
+            name,
+            0.0,
+            1.0,
+            1,
+            start,
+            &make,
+            &|u, _, _| *u,
+            path,
+            stats,
+            deadline,
+        )
+    };
+    let (mut here, _, mut stop) = walk_in(Homotopy::Depth, &mut path, &mut stats)?;
+    if stop.is_some() && Instant::now() < deadline {
+        (here, _, stop) = walk_in(Homotopy::Scale, &mut path, &mut stats)?;
+    }
     let w = Writer {
         case,
         started: t_walk,
@@ -271,6 +291,13 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     w.save_if_converged(&here, stop.as_deref(), am, pair, &path, &stats)?;
     let wall = s.stats.wall_ms + t_walk.elapsed().as_secs_f64() * 1e3;
     Ok(finish(case.terms, here, pair, am, path, stats, wall, stop))
+}
+
+/// The two ways [`solve_deorbit_averaged`] brings the eclipses in.
+#[derive(Clone, Copy)]
+enum Homotopy {
+    Scale,
+    Depth,
 }
 
 /// [`solve_deorbit_averaged`] without the shadow (module docs).

@@ -8,6 +8,9 @@
 //! kind = "min_time_deorbit"        # 001 eq 43
 //! e_max = 0.003                    # e_f ≤ e_max (the disk f² + g² ≤ e_max²)
 //! rp_raise_km = 250.0              # r_p,f ≥ r_GEO + rp_raise_km
+//! raise_bound = "perigee"          # perigee: r_p,f = p_f/(1 + e_f) (001 eq 43e, eq 47)
+//!                                  # | semi_latus_rectum: p_f (001 eq 48, the bound 001
+//!                                  # gave GPOPS-II)
 //! steering = "in_plane"            # in_plane (001 eqs 51–52) | unrestricted
 //! start_area_to_mass_m2_kg = 30.0  # the homotopy's first A/m (default: the sail's)
 //! first_stage = "revolutions"      # revolutions (walk L_f) | raise (walk δ, jump folds)
@@ -36,6 +39,7 @@ struct DeorbitTable {
     kind: String,
     e_max: Option<f64>,
     rp_raise_km: Option<f64>,
+    raise_bound: Option<String>,
     steering: Option<String>,
     start_area_to_mass_m2_kg: Option<f64>,
     max_wall_s: Option<f64>,
@@ -252,12 +256,23 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
         2000.0,
         "in [2, 2000] km",
     )?;
+    // `kappa` in `r_p = p/(1 + κe)`: 1 bounds the perigee, 0 the semi-latus rectum.
+    let kappa = match t.raise_bound.as_deref().unwrap_or("perigee") {
+        "perigee" => 1.0,
+        "semi_latus_rectum" => 0.0,
+        s => {
+            return Err(CaseError::invalid(
+                "problem.raise_bound",
+                format!("{s:?}: must be perigee or semi_latus_rectum"),
+            ))
+        }
+    };
     let mut case = DeorbitCase::seed001(fc.epoch, am, terms, m.l_rad);
     case.steering = steering;
     case.targets = Targets {
         e_max,
         rp_min_km: seed001::r_geo_km() + raise,
-        kappa: 1.0,
+        kappa,
     };
     case.start_area_to_mass_m2_kg = in_range(
         "problem.start_area_to_mass_m2_kg",

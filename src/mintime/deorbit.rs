@@ -68,6 +68,32 @@ pub struct DeorbitFlown {
     pub lit0: bool,
 }
 
+impl DeorbitFlown {
+    /// When the flight ends inside an eclipse: final longitudes just past that eclipse's
+    /// exit (its length taken from the eclipse before it, stretched by 1.1 and 1.5), the
+    /// guesses for the branch that ends lit beyond it. A walk whose final point slides to
+    /// the exit from inside (the shadow-depth walk, [`super::averaged_solve`]) stalls
+    /// there: `H(L_f) = 0` changes form across the boundary. Empty when the flight ends
+    /// lit or has no earlier eclipse to measure.
+    pub fn past_final_eclipse(&self) -> Vec<f64> {
+        let n = self.crossings.len();
+        let lit_final = self.lit0 ^ (n % 2 == 1);
+        if lit_final || n < 3 || !self.crossings[n - 1].entry {
+            return Vec::new();
+        }
+        let (entry, exit) = (&self.crossings[n - 3], &self.crossings[n - 2]);
+        if !entry.entry || exit.entry {
+            return Vec::new();
+        }
+        let length = exit.l_rad - entry.l_rad;
+        [1.1, 1.5]
+            .iter()
+            .map(|k| self.crossings[n - 1].l_rad + k * length)
+            .filter(|l| *l > self.l_f)
+            .collect()
+    }
+}
+
 /// Unscaled unknowns.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Unknowns {

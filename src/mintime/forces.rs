@@ -82,6 +82,11 @@ pub struct GeoModel {
     /// so the eclipses shrink to nothing as `σ → 0` (the homotopy that brings them in,
     /// [`super::averaged_solve`]).
     pub shadow_scale: f64,
+    /// Depth `d` of the shadow: the share of the sail's acceleration it takes away (1:
+    /// Earth's shadow, the sharp problem). At `d = 0` the boundaries are crossed with no
+    /// effect, so walking `d` from 0 to 1 brings the eclipses in at their full size, with
+    /// the jump conditions growing with `d` ([`super::averaged_solve`]).
+    pub shadow_depth: f64,
     pub sky: Sky,
 }
 
@@ -158,13 +163,29 @@ impl GeoModel {
         l: D,
         n_rtn: Option<&[f64; 3]>,
     ) -> V3d<D> {
+        self.perturbation_dimmed(y, l, n_rtn, 1.0)
+    }
+
+    /// [`GeoModel::perturbation`] with the sail's acceleration times `light` (the share
+    /// of sunlight left: `1 − d` in the shadow, [`GeoModel::shadow_depth`]).
+    pub fn perturbation_dimmed<D: DualNum<f64> + Copy>(
+        &self,
+        y: &[D],
+        l: D,
+        n_rtn: Option<&[f64; 3]>,
+        light: f64,
+    ) -> V3d<D> {
         let (r, basis) = position_and_rtn(y, l);
         let t = y[5];
         let mut a = self.natural(t, &r);
         if let Some(n) = n_rtn {
             let ni = from_rtn(&basis, &lift(n));
             let s = self.sail(t, &r, &ni);
-            a = [a[0] + s[0], a[1] + s[1], a[2] + s[2]];
+            a = [
+                a[0] + s[0] * light,
+                a[1] + s[1] * light,
+                a[2] + s[2] * light,
+            ];
         }
         to_rtn(&basis, &a)
     }
@@ -230,6 +251,7 @@ impl GeoModel {
             a_c_km_s2: c::a_c_km_s2(area_to_mass_m2_kg),
             terms,
             shadow_scale: 1.0,
+            shadow_depth: 1.0,
             sky: Sky::tabulate(&eph, 0.0, span_s, super::sky::DEFAULT_NODE_S),
         }
     }

@@ -156,7 +156,8 @@ impl GeoOcp {
         lam: &[f64; 6],
         lit: bool,
     ) -> Result<Option<[f64; 3]>, SteeringError> {
-        if !lit || self.model.a_c_km_s2 == 0.0 {
+        let light = self.light(lit);
+        if light <= 0.0 || self.model.a_c_km_s2 == 0.0 {
             return Ok(None);
         }
         let mu = self.model.mu_km3_s2;
@@ -176,7 +177,7 @@ impl GeoOcp {
                 let mut n =
                     locally_optimal_normal(&s, &generated::dh_dd(l, y, &d0, lam, mu))?.n_hat;
                 for _ in 0..30 {
-                    let d = self.model.perturbation(y, l, Some(&n));
+                    let d = self.model.perturbation_dimmed(y, l, Some(&n), light);
                     let next =
                         locally_optimal_normal(&s, &generated::dh_dd(l, y, &d, lam, mu))?.n_hat;
                     let change = (0..3).map(|j| (next[j] - n[j]).abs()).fold(0.0, f64::max);
@@ -202,15 +203,37 @@ impl GeoOcp {
         lit: bool,
     ) -> Result<Eval, SteeringError> {
         let n = self.control(l, y, lam, lit)?;
-        Ok(self.eval_at(l, y, lam, n.as_ref()))
+        Ok(self.eval_dimmed(l, y, lam, n.as_ref(), self.light(lit)))
+    }
+
+    /// The share of the sail's acceleration left on one side of the shadow boundary: 1 in
+    /// sunlight, `1 − d` in the shadow ([`super::forces::GeoModel::shadow_depth`]).
+    pub fn light(&self, lit: bool) -> f64 {
+        if lit {
+            1.0
+        } else {
+            (1.0 - self.model.shadow_depth).clamp(0.0, 1.0)
+        }
     }
 
     /// [`GeoOcp::eval`] at a given normal (`None`: sail off), the normal held fixed in the
     /// costate equations.
     pub fn eval_at(&self, l: f64, y: &[f64; 6], lam: &[f64; 6], n_rtn: Option<&[f64; 3]>) -> Eval {
+        self.eval_dimmed(l, y, lam, n_rtn, 1.0)
+    }
+
+    /// [`GeoOcp::eval_at`] with the sail's acceleration times `light`.
+    fn eval_dimmed(
+        &self,
+        l: f64,
+        y: &[f64; 6],
+        lam: &[f64; 6],
+        n_rtn: Option<&[f64; 3]>,
+        light: f64,
+    ) -> Eval {
         let mu = self.model.mu_km3_s2;
         let (yd, ld) = seeded(y, l);
-        let dd = self.model.perturbation(&yd, ld, n_rtn);
+        let dd = self.model.perturbation_dimmed(&yd, ld, n_rtn, light);
         let delta = [dd[0].re, dd[1].re, dd[2].re];
         let jac = [grad(dd[0]), grad(dd[1]), grad(dd[2])];
         let f = generated::rates(l, y, &delta, mu);

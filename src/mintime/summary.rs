@@ -28,7 +28,8 @@ pub const RESIDUAL_NAMES: [&str; 9] = [
 /// Terminal margins, each ≥ 0 when its constraint holds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Margins {
-    /// `r_p,f − r_p,min`, km (`r_p = p/(1 + e)`).
+    /// `r_p,f − r_p,min`, km, of the case's raise bound: `r_p = p/(1 + κe)`, the perigee
+    /// for `raise_bound = "perigee"` (κ = 1), `p_f` for `"semi_latus_rectum"` (κ = 0).
     pub rp_km: f64,
     /// `e_max − e_f`.
     pub e: f64,
@@ -36,7 +37,7 @@ pub struct Margins {
 
 /// Margins of the final MEOE `y` against the case's targets.
 pub fn margins(y: &[f64; 6], targets: &Targets) -> Margins {
-    let (e, rp, _) = rp_and_grad(y, 1.0);
+    let (e, rp, _) = rp_and_grad(y, targets.kappa);
     Margins {
         rp_km: rp - targets.rp_min_km,
         e: targets.e_max - e,

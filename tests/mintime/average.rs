@@ -225,7 +225,7 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
     assert!(s.path.iter().any(|p| p.parameter == "avg_delta_rp_km"));
     let last = s.path.last().unwrap();
-    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_scale", 1.0));
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
     eprintln!(
         "by the shadow walk: t_f {:.9} d vs {:.9} d",
         s.t_f_days(),
@@ -437,13 +437,13 @@ fn checkpoint_resumes_and_warm_solves(c: &DeorbitCase, s: &DeorbitSolution) {
 }
 
 /// The averaged route on an eclipse case (A/m 30, vernal: an eclipse every revolution)
-/// solves the case without the shadow, then brings the eclipses in by walking the shadow
-/// cone's scale `σ` 0 → 1 in the full shooting. Would fail if the walk did not end at the
-/// sharp shadow (`σ = 1`), the extremal crossed no shadow boundary, the eclipses did not
+/// solves the case without the shadow, then brings the eclipses in by walking the shadow's
+/// depth `d` 0 → 1 in the full shooting. Would fail if the walk did not end at the sharp
+/// shadow (`d = 1`), the extremal crossed no shadow boundary, the eclipses did not
 /// cost time (thrust is off in them), or the checkpoint did not end with the eclipsed
 /// extremal (warm re-solved at once).
 #[test]
-fn regress_averaged_route_brings_eclipses_in_by_the_shadow_scale() {
+fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
     let mut c = case(30.0, TERMS);
     c.first_stage = FirstStage::Averaged;
     c.max_wall_s = 900.0;
@@ -462,7 +462,7 @@ fn regress_averaged_route_brings_eclipses_in_by_the_shadow_scale() {
         .expect("the full solve without eclipses");
     assert_eq!(lit.crossings, 0);
     let last = s.path.last().unwrap();
-    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_scale", 1.0));
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
     assert!(last.converged);
     assert!(s.flown.crossings.len() >= 2, "{}", s.flown.crossings.len());
     assert!(

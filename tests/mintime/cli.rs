@@ -6,6 +6,7 @@ use std::process::Command;
 
 use smartdust::fly::FlyCase;
 use smartdust::mintime::case::{deorbit_case, min_time_kind};
+use smartdust::mintime::deorbit::Targets;
 use smartdust::mintime::seed001;
 use smartdust::mintime::summary::{eclipses, margins};
 use smartdust::mintime::{flight::Crossing, Steering};
@@ -44,6 +45,23 @@ fn regress_shipped_deorbit_cases_load_as_001_eq_43() {
     }
 }
 
+/// `raise_bound` picks the form of 001's raise target: the perigee (eq 43e, the default)
+/// or the semi-latus rectum (eq 48, the bound 001 handed to GPOPS-II).
+#[test]
+fn regress_raise_bound_selects_perigee_or_semi_latus_rectum() {
+    let fc = |text: &str| deorbit_case(&FlyCase::from_toml_str(text, "t").unwrap()).unwrap();
+    let perigee = with(
+        "rp_raise_km = 250.0",
+        "rp_raise_km = 250.0\nraise_bound = \"perigee\"",
+    );
+    assert_eq!(fc(&perigee).targets.kappa, 1.0);
+    let p = with(
+        "rp_raise_km = 250.0",
+        "rp_raise_km = 250.0\nraise_bound = \"semi_latus_rectum\"",
+    );
+    assert_eq!(fc(&p).targets.kappa, 0.0);
+}
+
 fn with(key_line: &str, replacement: &str) -> String {
     let text = std::fs::read_to_string("cases/geo_deorbit_vernal.toml").unwrap();
     assert!(text.contains(key_line), "{key_line}");
@@ -63,6 +81,11 @@ fn regress_bad_deorbit_values_name_field_and_bound() {
             "steering = \"in_plane\"",
             "steering = \"free\"",
             "problem.steering",
+        ),
+        (
+            "rp_raise_km = 250.0",
+            "rp_raise_km = 250.0\nraise_bound = \"apogee\"",
+            "problem.raise_bound",
         ),
         (
             "max_wall_s = 14400.0",
@@ -110,7 +133,7 @@ fn regress_bad_deorbit_values_name_field_and_bound() {
 #[test]
 fn analytic_margins_and_eclipse_hours() {
     let rp_min = seed001::r_geo_km() + 250.0;
-    let targets = smartdust::mintime::deorbit::Targets {
+    let targets = Targets {
         e_max: 0.003,
         rp_min_km: rp_min,
         kappa: 1.0,
@@ -121,6 +144,17 @@ fn analytic_margins_and_eclipse_hours() {
     let m = margins(&y, &targets);
     assert!((m.rp_km - 1.0).abs() < 1e-9, "{m:?}");
     assert!((m.e - 1e-4).abs() < 1e-15, "{m:?}");
+    // 001's eq 48 bound (`raise_bound = "semi_latus_rectum"`, κ = 0) measures p itself:
+    // the same state is (rp_min + 1)·e ≈ 122.6 km further above it.
+    let m0 = margins(
+        &y,
+        &Targets {
+            kappa: 0.0,
+            ..targets
+        },
+    );
+    assert!((m0.rp_km - (y[0] - rp_min)).abs() < 1e-9, "{m0:?}");
+    assert!(m0.rp_km > 120.0, "{m0:?}");
     let c = |t_s: f64, entry: bool| Crossing {
         l_rad: 0.0,
         t_s,

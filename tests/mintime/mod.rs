@@ -276,10 +276,84 @@ fn analytic_sky_table_matches_the_series_and_its_rate() {
 /// `λ(L₀)·δy₀` with `λ(L_f)·δy(L_f)` by central differences.
 #[test]
 fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
-    let o = GeoOcp {
+    adjoint_identity_across_eclipses(&GeoOcp {
         model: model(5.0, ALL),
         steering: Steering::InPlane,
+    });
+}
+
+/// The shadow-depth homotopy (`GeoModel::shadow_depth`, the eclipse cases' route): at
+/// depth 0 the boundaries are crossed with no jump and the flight is the one without the
+/// shadow; part-way, the jump conditions still keep the adjoint identity.
+#[test]
+fn fd_shadow_depth_zero_is_the_lit_flight_and_half_keeps_the_identity() {
+    let mut faint = model(5.0, ALL);
+    faint.shadow_depth = 0.0;
+    let faint = GeoOcp {
+        model: faint,
+        steering: Steering::InPlane,
     };
+    let lit = GeoOcp {
+        model: model(
+            5.0,
+            Terms {
+                shadow: false,
+                ..ALL
+            },
+        ),
+        steering: Steering::InPlane,
+    };
+    let y0 = [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0];
+    let lam0 = [30.0, 2e3, -1e3, 10.0, -5.0, -1.0];
+    let opts = options(1e-12, &[1e2, 1e4, 1e4, 1e4, 1e4, 1.0]);
+    let lf = 2.0 * std::f64::consts::TAU;
+    let a = fly(&faint, 0.0, &y0, &lam0, lf, &opts).unwrap();
+    let b = fly(&lit, 0.0, &y0, &lam0, lf, &opts).unwrap();
+    assert!(a.crossings.len() >= 2, "{:?}", a.crossings);
+    assert!(b.crossings.is_empty());
+    for c in &a.crossings {
+        assert!(c.pi.abs() < 1e-12, "{c:?}");
+    }
+    let (za, zb) = (&a.trajectory.y_final, &b.trajectory.y_final);
+    for j in 0..12 {
+        assert!(
+            (za[j] - zb[j]).abs() <= 1e-8 * zb[j].abs().max(1.0),
+            "component {j}: depth 0 {} vs no shadow {}",
+            za[j],
+            zb[j]
+        );
+    }
+    let mut half = model(5.0, ALL);
+    half.shadow_depth = 0.5;
+    let half = GeoOcp {
+        model: half,
+        steering: Steering::InPlane,
+    };
+    let h = fly(&half, 0.0, &y0, &lam0, lf, &opts).unwrap();
+    let pi_half = h.crossings[0].pi;
+    let full = fly(
+        &GeoOcp {
+            model: model(5.0, ALL),
+            steering: Steering::InPlane,
+        },
+        0.0,
+        &y0,
+        &lam0,
+        lf,
+        &opts,
+    )
+    .unwrap();
+    // The first jump is where the two flights part: half the thrust step gives half the
+    // multiplier, to the sail's small share of the boundary's rate `Ṡ`.
+    assert!(
+        (pi_half - 0.5 * full.crossings[0].pi).abs() <= 1e-4 * full.crossings[0].pi.abs(),
+        "{pi_half} vs {}",
+        full.crossings[0].pi
+    );
+    adjoint_identity_across_eclipses(&half);
+}
+
+fn adjoint_identity_across_eclipses(o: &GeoOcp) {
     let y0 = [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0];
     let lam0 = [30.0, 2e3, -1e3, 10.0, -5.0, -1.0];
     let lam_scale = [1e2, 1e4, 1e4, 1e4, 1e4, 1.0];
@@ -287,7 +361,7 @@ fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
     // 2018-03-20 is in the eclipse season: one eclipse per revolution near local midnight.
     let l0 = 0.0;
     let lf = 2.0 * std::f64::consts::TAU;
-    let base = fly(&o, l0, &y0, &lam0, lf, &opts).unwrap();
+    let base = fly(o, l0, &y0, &lam0, lf, &opts).unwrap();
     assert!(base.crossings.len() >= 2, "{:?}", base.crossings);
     for c in &base.crossings {
         assert!(c.h_residual < 1e-12, "{c:?}");
@@ -303,10 +377,7 @@ fn fd_jump_conditions_keep_the_adjoint_identity_across_eclipses() {
         let end = |s: f64| {
             let mut y = y0;
             y[j] += s;
-            fly(&o, l0, &y, &lam0, lf, &opts)
-                .unwrap()
-                .trajectory
-                .y_final
+            fly(o, l0, &y, &lam0, lf, &opts).unwrap().trajectory.y_final
         };
         let (p, m) = (end(steps[j]), end(-steps[j]));
         let lhs = lam0[j];

@@ -269,14 +269,16 @@ fn print_table(r: &DeorbitReport) {
     );
     let fe = &r.final_elements;
     println!(
-        "  final        : a {:.4} km, e {:.7}, i {:.6} deg, r_p {:.4} km",
+        "  final        : a {:.4} km, e {:.7}, i {:.6} deg, r_p {:.4} km, p {:.4} km",
         fe.a_km,
         fe.e,
         fe.i_deg,
-        fe.a_km * (1.0 - fe.e)
+        fe.a_km * (1.0 - fe.e),
+        fe.a_km * (1.0 - fe.e * fe.e)
     );
+    let bound = if r.targets.kappa == 0.0 { "p_f" } else { "r_p" };
     println!(
-        "  margins      : r_p − r_p,min {:+.6} km, e_max − e {:+.3e} (case targets r_p ≥ {:.4} km, e ≤ {}; solved e_max {}, kappa {})",
+        "  margins      : {bound} − min {:+.6} km, e_max − e {:+.3e} (case targets {bound} ≥ {:.4} km, e ≤ {}; solved e_max {}, kappa {})",
         r.constraint_margins.rp_km,
         r.constraint_margins.e,
         r.targets.rp_min_km,
