@@ -1,8 +1,10 @@
 //! [`super::cold::FirstStage::Averaged`] end to end: the averaged continuation to the
 //! case's targets ([`super::averaged_cold::solve_averaged_cold`], or resumed from the
 //! case's checkpoint, [`super::checkpoint`]), then the full shooting from its extremal
-//! with the `L_f` scan ([`super::averaged_cold::full_from_averaged`]); or, when the
-//! checkpoint holds a converged full extremal, one warm full solve from it.
+//! with the `L_f` scan ([`super::averaged_cold::full_from_averaged`]), then the descent
+//! to the fastest neighbouring revolution count ([`super::descent`]; with eclipses, once
+//! without them and once after they are walked in); or, when the checkpoint holds a
+//! converged full extremal, one warm full solve from it.
 //!
 //! Work counts: a resumed solve reports those of the runs before it plus its own (the
 //! cold start's totals, however often it was interrupted); a warm re-solve reports its
@@ -17,6 +19,7 @@ use super::averaged_cold::{
 use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
 use super::cold::{finish, record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
+use super::descent::descend;
 use super::forces::Terms;
 use crate::error::Error;
 use crate::shoot::{SolveStats, Status};
@@ -283,6 +286,9 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     if stop.is_some() && Instant::now() < deadline {
         (here, _, stop) = walk_in(Homotopy::Scale, &mut path, &mut stats)?;
     }
+    if stop.is_none() {
+        here = descend(case, am, pair, here, &mut path, &mut stats, deadline)?;
+    }
     let w = Writer {
         case,
         started: t_walk,
@@ -357,6 +363,10 @@ fn solve_unshadowed(case: &DeorbitCase) -> Result<DeorbitSolution, Error> {
         }
     };
     let pair = (st.targets, st.active);
+    let here = match stop {
+        None => descend(case, am, pair, here, &mut path, &mut stats, deadline)?,
+        Some(_) => here,
+    };
     w.save_if_converged(&here, stop.as_deref(), am, pair, &path, &stats)?;
     let wall = w.wall_before_ms + t0.elapsed().as_secs_f64() * 1e3;
     Ok(finish(

@@ -224,7 +224,11 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     let s = solve_deorbit_cold(&c).unwrap();
     assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
     assert!(s.path.iter().any(|p| p.parameter == "avg_delta_rp_km"));
-    let last = s.path.last().unwrap();
+    let last = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter.starts_with("shadow"))
+        .unwrap();
     assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
     eprintln!(
         "by the shadow walk: t_f {:.9} d vs {:.9} d",
@@ -366,7 +370,32 @@ fn regress_averaged_area_to_mass_walk_then_full_shooting() {
         (full.t_f_days - avg_t).abs() < 0.05 * avg_t,
         "{full:?} vs {avg_t}"
     );
+    assert_descent_kept_the_fastest(&s);
     checkpoint_resumes_and_warm_solves(&c, &s);
+}
+
+/// The revolution descent (`mintime::descent`) that ends the route: each accepted step is
+/// faster than the extremal before it, and the solution is the last and fastest of the
+/// converged full extremals after the last walk step.
+fn assert_descent_kept_the_fastest(s: &DeorbitSolution) {
+    let start = s
+        .path
+        .iter()
+        .rposition(|p| p.parameter != "descend_revolutions")
+        .unwrap();
+    let mut t = s.path[start].t_f_days;
+    assert!(s.path[start].converged, "{:?}", s.path[start]);
+    for p in &s.path[start + 1..] {
+        assert!(p.converged && p.t_f_days < t, "{p:?} after {t} d");
+        t = p.t_f_days;
+    }
+    assert!((s.t_f_days() - t).abs() < 1e-9, "{} vs {t}", s.t_f_days());
+    eprintln!(
+        "descent: {} steps, {:.6} → {:.6} d",
+        s.path.len() - 1 - start,
+        s.path[start].t_f_days,
+        t
+    );
 }
 
 fn checkpoint_file(name: &str) -> std::path::PathBuf {
@@ -461,9 +490,14 @@ fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
         .rfind(|p| p.parameter == "full_from_averaged" && p.converged)
         .expect("the full solve without eclipses");
     assert_eq!(lit.crossings, 0);
-    let last = s.path.last().unwrap();
+    let last = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter.starts_with("shadow"))
+        .unwrap();
     assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
     assert!(last.converged);
+    assert_descent_kept_the_fastest(&s);
     assert!(s.flown.crossings.len() >= 2, "{}", s.flown.crossings.len());
     assert!(
         s.t_f_days() > lit.t_f_days,

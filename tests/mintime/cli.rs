@@ -229,6 +229,9 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
         ("vernal_no_eclipse", 99.0296, 0, 0.0),
         ("vernal", 99.0330, 23, 21.906),
         ("summer_no_eclipse", 100.3363, 0, 0.0),
+        ("autumnal_no_eclipse", 96.2524, 0, 0.0),
+        ("autumnal", 96.2579, 23, 22.002),
+        ("winter_no_eclipse", 96.7598, 0, 0.0),
     ] {
         let copy = std::env::temp_dir().join(format!(
             "smartdust_shipped_ckpt_{name}_{}.json",
