@@ -232,6 +232,8 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
         ("autumnal_no_eclipse", 96.2524, 0, 0.0),
         ("autumnal", 96.2579, 23, 22.002),
         ("winter_no_eclipse", 96.7598, 0, 0.0),
+        ("vernal_no_eclipse_eq48", 54.6604, 0, 0.0),
+        ("vernal_eq48", 55.6032, 23, 21.909),
     ] {
         let copy = std::env::temp_dir().join(format!(
             "smartdust_shipped_ckpt_{name}_{}.json",
