@@ -224,12 +224,7 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
     let s = solve_deorbit_cold(&c).unwrap();
     assert_eq!(s.status, Status::Converged, "{:?}", s.stop_reason);
     assert!(s.path.iter().any(|p| p.parameter == "avg_delta_rp_km"));
-    let last = s
-        .path
-        .iter()
-        .rfind(|p| p.parameter.starts_with("shadow"))
-        .unwrap();
-    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
+    assert_shadow_walk_ended_sharp(&s);
     eprintln!(
         "by the shadow walk: t_f {:.9} d vs {:.9} d",
         s.t_f_days(),
@@ -374,6 +369,17 @@ fn regress_averaged_area_to_mass_walk_then_full_shooting() {
     checkpoint_resumes_and_warm_solves(&c, &s);
 }
 
+/// The last shadow-walk step of `s`: the depth walk, at the sharp shadow (`d = 1`).
+fn assert_shadow_walk_ended_sharp(s: &DeorbitSolution) -> &PathStep {
+    let last = s
+        .path
+        .iter()
+        .rfind(|p| p.parameter.starts_with("shadow"))
+        .unwrap();
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
+    last
+}
+
 /// The revolution descent (`mintime::descent`) that ends the route: each accepted step is
 /// faster than the extremal before it, and the solution is the last and fastest of the
 /// converged full extremals after the last walk step.
@@ -490,12 +496,7 @@ fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
         .rfind(|p| p.parameter == "full_from_averaged" && p.converged)
         .expect("the full solve without eclipses");
     assert_eq!(lit.crossings, 0);
-    let last = s
-        .path
-        .iter()
-        .rfind(|p| p.parameter.starts_with("shadow"))
-        .unwrap();
-    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
+    let last = assert_shadow_walk_ended_sharp(&s);
     assert!(last.converged);
     assert_descent_kept_the_fastest(&s);
     assert!(s.flown.crossings.len() >= 2, "{}", s.flown.crossings.len());
