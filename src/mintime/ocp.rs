@@ -203,7 +203,7 @@ impl GeoOcp {
         lit: bool,
     ) -> Result<Eval, SteeringError> {
         let n = self.control(l, y, lam, lit)?;
-        Ok(self.eval_dimmed(l, y, lam, n.as_ref(), self.light(lit)))
+        Ok(self.eval_at(l, y, lam, n.as_ref(), self.light(lit)))
     }
 
     /// The share of the sail's acceleration left on one side of the shadow boundary: 1 in
@@ -217,13 +217,8 @@ impl GeoOcp {
     }
 
     /// [`GeoOcp::eval`] at a given normal (`None`: sail off), the normal held fixed in the
-    /// costate equations.
-    pub fn eval_at(&self, l: f64, y: &[f64; 6], lam: &[f64; 6], n_rtn: Option<&[f64; 3]>) -> Eval {
-        self.eval_dimmed(l, y, lam, n_rtn, 1.0)
-    }
-
-    /// [`GeoOcp::eval_at`] with the sail's acceleration times `light`.
-    fn eval_dimmed(
+    /// costate equations, the sail's acceleration times `light` ([`GeoOcp::light`]).
+    pub fn eval_at(
         &self,
         l: f64,
         y: &[f64; 6],
