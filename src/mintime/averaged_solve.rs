@@ -21,6 +21,7 @@ use super::cold::{finish, record, solve_at, walk, DeorbitCase, DeorbitSolution, 
 use super::deorbit::{ActiveSet, Targets, Unknowns};
 use super::descent::descend;
 use super::forces::Terms;
+use super::route::EclipseRoute;
 use crate::error::Error;
 use crate::shoot::{SolveStats, Status};
 
@@ -164,12 +165,14 @@ fn resume_averaged(
 }
 
 /// The warm re-solve from the converged full extremal of checkpoint `c`: its own work
-/// counts, the earlier path kept.
+/// counts, the earlier path kept. With [`DeorbitCase::descend_warm`] the revolution
+/// descent follows, and a faster extremal it finds replaces the checkpoint's (its work
+/// counts those of the checkpoint plus this run's).
 fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSolution, Error> {
     let am = case.area_to_mass_m2_kg;
     let mut stats = SolveStats::default();
     let mut path = c.path.clone();
-    let h = solve_at(
+    let mut h = solve_at(
         &case.ocp(am),
         case,
         c.targets,
@@ -178,6 +181,23 @@ fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSoluti
         &mut stats,
     )?;
     record(&mut path, "warm_full", am, &h, stats.iterations, 0.0, case);
+    if case.descend_warm {
+        let deadline = t0 + Duration::from_secs_f64(case.max_wall_s.clamp(0.0, 1e9));
+        let steps = path.len();
+        let pair = (c.targets, c.active);
+        h = descend(case, am, pair, h, &mut path, &mut stats, deadline)?;
+        if path.len() > steps {
+            let w = Writer {
+                case,
+                started: t0,
+                wall_before_ms: c.stats.wall_ms,
+            };
+            let mut all = c.stats;
+            all.absorb(&stats);
+            all.wall_ms = c.stats.wall_ms;
+            w.save_if_converged(&h, None, am, pair, &path, &all)?;
+        }
+    }
     let wall = t0.elapsed().as_secs_f64() * 1e3;
     Ok(finish(
         case.terms,
@@ -193,13 +213,22 @@ fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSoluti
 
 /// [`super::cold::FirstStage::Averaged`] (module docs). With the shadow on, the averaged
 /// stages and the first full solve are those of the case without it, as 001 started its
-/// eclipsed solutions from the non-eclipsed ones. The eclipses are then brought in by the
-/// full shooting walked in the shadow's depth `d` from 0 to 1
-/// ([`super::forces::GeoModel::shadow_depth`]; path steps `shadow_depth`, the first step
-/// straight to 1, halved on a failure): the whole cone from the first step, its
-/// boundaries crossed with no effect at `d = 0`, the jumps growing with `d`. When that
-/// walk stalls short of the budget, it is walked again from the same start in the cone's
-/// scale `σ` ([`super::forces::GeoModel::shadow_scale`], steps `shadow_scale`), which
+/// eclipsed solutions from the non-eclipsed ones. The eclipses are then brought in along
+/// the case's [`EclipseRoute`] (`auto`: each route below from the same start, the next
+/// one only when the last stalled short of the budget):
+/// - `depth`: the full shooting walked in the shadow's depth `d` from 0 to 1
+///   ([`super::forces::GeoModel::shadow_depth`]; path steps `shadow_depth`, the first
+///   step straight to 1, halved on a failure): the whole cone from the first step, its
+///   boundaries crossed with no effect at `d = 0`, the jumps growing with `d`;
+/// - `smoothed`: the same walk with the shadow smoothed over [`SMOOTH_WIDTH`]`.0`
+///   ([`super::forces::GeoModel::shadow_width`]; steps `smooth_shadow_depth`), no
+///   boundary located and the share of sunlight's gradient in the costates; then the
+///   width walked down to [`SMOOTH_WIDTH`]`.1` in log10 (`smooth_shadow_width_log10`);
+///   then the sharp problem solved from there (`shadow_sharp`). Nothing in it is
+///   singular where an eclipse appears or vanishes grazing, where the sharp flight's
+///   jump multipliers blow up;
+/// - `scale`: the cone's scale `σ` walked from 0 to 1
+///   ([`super::forces::GeoModel::shadow_scale`], steps `shadow_scale`), which
 /// grows the eclipses from nothing instead (it stalls where an eclipse appears grazing:
 /// the 2018 summer case at `σ` 0.5864, whose depth walk goes through). A checkpoint
 /// holding the case's converged eclipsed extremal is warm re-solved; one written for the
@@ -254,27 +283,32 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     let pair = (s.targets, s.active);
     let mut path = s.path;
     let mut stats = s.stats;
-    let walk_in = |h: Homotopy, path: &mut Vec<PathStep>, stats: &mut SolveStats| {
+    let walk_in = |h: Homotopy,
+                   from: &Here,
+                   (a, b, steps): (f64, f64, usize),
+                   path: &mut Vec<PathStep>,
+                   stats: &mut SolveStats| {
         let make = |v: f64| {
             let mut ocp = case.ocp(am);
+            let m = &mut ocp.model;
             match h {
-                Homotopy::Scale => ocp.model.shadow_scale = v,
-                Homotopy::Depth => ocp.model.shadow_depth = v,
+                Homotopy::Scale => m.shadow_scale = v,
+                Homotopy::Depth => m.shadow_depth = v,
+                Homotopy::SmoothDepth => {
+                    m.shadow_width = SMOOTH_WIDTH.0;
+                    m.shadow_depth = v;
+                }
+                Homotopy::SmoothWidth => m.shadow_width = 10f64.powf(v),
             }
             (ocp, pair.0, pair.1)
         };
-        let name = match h {
-            Homotopy::Scale => "shadow_scale",
-            Homotopy::Depth => "shadow_depth",
-        };
-        let start = start.clone();
         walk(
             case,
-            name,
-            0.0,
-            1.0,
-            1,
-            start,
+            h.name(),
+            a,
+            b,
+            steps,
+            from.clone(),
             &make,
             &|u, _, _| *u,
             path,
@@ -282,9 +316,43 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
             deadline,
         )
     };
-    let (mut here, _, mut stop) = walk_in(Homotopy::Depth, &mut path, &mut stats)?;
-    if stop.is_some() && Instant::now() < deadline {
-        (here, _, stop) = walk_in(Homotopy::Scale, &mut path, &mut stats)?;
+    let (mut here, mut stop) = (start.clone(), None::<String>);
+    for (k, route) in case.eclipse_route.sequence().iter().enumerate() {
+        if k > 0 && (stop.is_none() || Instant::now() >= deadline) {
+            break;
+        }
+        let unit = (0.0, 1.0, 1);
+        (here, stop) = match route {
+            EclipseRoute::Depth | EclipseRoute::Auto => {
+                let (h, _, s) = walk_in(Homotopy::Depth, &start, unit, &mut path, &mut stats)?;
+                (h, s)
+            }
+            EclipseRoute::Scale => {
+                let (h, _, s) = walk_in(Homotopy::Scale, &start, unit, &mut path, &mut stats)?;
+                (h, s)
+            }
+            EclipseRoute::Smoothed => {
+                // The depth walked in at the widest smoothing, the width walked down (in
+                // log10), then the sharp problem solved from the narrowest.
+                let (w0, w1) = (SMOOTH_WIDTH.0.log10(), SMOOTH_WIDTH.1.log10());
+                let (h, _, s) =
+                    walk_in(Homotopy::SmoothDepth, &start, unit, &mut path, &mut stats)?;
+                let (h, _, s) = match s {
+                    None => walk_in(
+                        Homotopy::SmoothWidth,
+                        &h,
+                        (w0, w1, SMOOTH_STEPS),
+                        &mut path,
+                        &mut stats,
+                    )?,
+                    s => (h, 0.0, s),
+                };
+                match s {
+                    None => sharpen(case, am, pair, &h, &mut path, &mut stats)?,
+                    s => (h, s),
+                }
+            }
+        };
     }
     if stop.is_none() {
         here = descend(case, am, pair, here, &mut path, &mut stats, deadline)?;
@@ -299,11 +367,63 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     Ok(finish(case.terms, here, pair, am, path, stats, wall, stop))
 }
 
-/// The two ways [`solve_deorbit_averaged`] brings the eclipses in.
+/// The sharp problem solved from the smoothed extremal `h` at the narrowest width (path
+/// step `shadow_sharp`), with the reason when it does not converge.
+fn sharpen(
+    case: &DeorbitCase,
+    am: f64,
+    pair: (Targets, ActiveSet),
+    h: &Here,
+    path: &mut Vec<PathStep>,
+    stats: &mut SolveStats,
+) -> Result<(Here, Option<String>), Error> {
+    let it0 = stats.iterations;
+    let sharp = solve_at(&case.ocp(am), case, pair.0, pair.1, &h.u, stats)?;
+    record(
+        path,
+        "shadow_sharp",
+        1.0,
+        &sharp,
+        stats.iterations - it0,
+        0.0,
+        case,
+    );
+    let stop = (sharp.status != Status::Converged).then(|| {
+        format!(
+            "the sharp shadow did not converge from the smoothed extremal at width {:e} rad (|r| = {:.3e})",
+            SMOOTH_WIDTH.1, sharp.norm
+        )
+    });
+    Ok((sharp, stop))
+}
+
+/// Widest and narrowest width of the smoothed route's shadow (rad of the shadow
+/// function, [`super::forces::GeoModel::shadow_width`]): at 0.05 rad the sunlight fades
+/// over about 11 min of a GEO orbit, at 1e-5 rad over 0.1 s.
+pub const SMOOTH_WIDTH: (f64, f64) = (0.05, 1e-5);
+/// First steps of the width walk, from the widest to the narrowest (a factor 2.9 each).
+const SMOOTH_STEPS: usize = 8;
+
+/// The ways [`solve_deorbit_averaged`] brings the eclipses in: the sharp shadow's depth,
+/// the smoothed shadow's depth then width, the sharp shadow's cone scale.
 #[derive(Clone, Copy)]
 enum Homotopy {
-    Scale,
     Depth,
+    SmoothDepth,
+    SmoothWidth,
+    Scale,
+}
+
+impl Homotopy {
+    /// Its path steps' parameter name.
+    fn name(self) -> &'static str {
+        match self {
+            Homotopy::Depth => "shadow_depth",
+            Homotopy::SmoothDepth => "smooth_shadow_depth",
+            Homotopy::SmoothWidth => "smooth_shadow_width_log10",
+            Homotopy::Scale => "shadow_scale",
+        }
+    }
 }
 
 /// [`solve_deorbit_averaged`] without the shadow (module docs).

@@ -15,6 +15,8 @@
 //! start_area_to_mass_m2_kg = 30.0  # the homotopy's first A/m (default: the sail's)
 //! first_stage = "revolutions"      # revolutions (walk L_f) | raise (walk δ, jump folds)
 //!                                  # | averaged (the averaged BVP, then the full one)
+//! eclipse_route = "auto"           # auto | depth | smoothed | scale: how the averaged
+//!                                  # route brings the eclipses in (super::route)
 //! max_wall_s = 3600.0              # wall-time budget of the continuation
 //! rtol = 1e-11                     # integration tolerance of every flight
 //! tol_residual = 1e-8              # scaled shooting residual
@@ -27,6 +29,7 @@ use super::cold::{DeorbitCase, FirstStage};
 use super::deorbit::Targets;
 use super::forces::{seed001, Terms};
 use super::ocp::Steering;
+use super::route::EclipseRoute;
 use crate::error::CaseError;
 use crate::fly::case::{CaseFrame, FlyCase, Gravity, SailModel};
 use crate::force::shadow::ShadowModel;
@@ -47,6 +50,7 @@ struct DeorbitTable {
     tol_residual: Option<f64>,
     max_days: Option<f64>,
     first_stage: Option<String>,
+    eclipse_route: Option<String>,
 }
 
 /// The `[problem] kind` of a case, when it is a minimum-time one.
@@ -292,6 +296,13 @@ pub fn deorbit_case(fc: &FlyCase) -> Result<DeorbitCase, CaseError> {
             ))
         }
     };
+    let route = t.eclipse_route.as_deref().unwrap_or("auto");
+    case.eclipse_route = EclipseRoute::parse(route).ok_or_else(|| {
+        CaseError::invalid(
+            "problem.eclipse_route",
+            format!("{route:?}: must be auto, depth, smoothed or scale"),
+        )
+    })?;
     let b = budget_of(t.max_wall_s, t.rtol, t.tol_residual, t.max_days)?;
     (case.max_wall_s, case.rtol, case.tol, case.max_days) =
         (b.max_wall_s, b.rtol, b.tol, b.max_days);

@@ -35,6 +35,7 @@ use super::deorbit::{
 };
 use super::forces::{seed001, GeoModel, Terms};
 use super::ocp::{GeoOcp, Steering};
+use super::route::EclipseRoute;
 use super::stepper::Stepper;
 use crate::astro::time::Epoch;
 use crate::error::Error;
@@ -82,6 +83,10 @@ pub struct DeorbitCase {
     pub max_days: f64,
     /// How the first stage raises the target from the small start.
     pub first_stage: FirstStage,
+    /// How the averaged route brings the eclipses in ([`EclipseRoute`]).
+    pub eclipse_route: EclipseRoute,
+    /// A warm re-solve from a converged checkpoint also runs the revolution descent.
+    pub descend_warm: bool,
     /// Wall-time budget of the whole continuation, s: when it is spent the walk stops
     /// and returns the last converged extremal as not converged, with the path reached.
     pub max_wall_s: f64,
@@ -112,6 +117,8 @@ impl DeorbitCase {
             max_days: 150.0,
             max_wall_s: f64::INFINITY,
             first_stage: FirstStage::Revolutions,
+            eclipse_route: EclipseRoute::Auto,
+            descend_warm: false,
             progress: None,
             checkpoint: None,
         }

@@ -96,7 +96,8 @@ impl OdeSystem for Flow<'_> {
         }
     }
     fn n_events(&self) -> usize {
-        usize::from(self.ocp.model.terms.shadow && self.ocp.model.a_c_km_s2 > 0.0)
+        let m = &self.ocp.model;
+        usize::from(m.terms.shadow && !m.smoothed() && m.a_c_km_s2 > 0.0)
     }
     fn event(&self, _i: usize, l: f64, z: &[f64]) -> f64 {
         let (y, _) = split(z);

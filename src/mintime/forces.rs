@@ -87,6 +87,12 @@ pub struct GeoModel {
     /// effect, so walking `d` from 0 to 1 brings the eclipses in at their full size, with
     /// the jump conditions growing with `d` ([`super::averaged_solve`]).
     pub shadow_depth: f64,
+    /// Width `ε` (rad of the shadow function) of a smoothed shadow, 0 for the sharp one:
+    /// with `ε > 0` the sail's share of sunlight is `1 − d (1 − tanh(S/ε))/2`
+    /// ([`GeoModel::smooth_light`]) at every point, no boundary is located and no jump
+    /// applied; walking `ε` down to 0 continues a smoothed extremal to the sharp problem
+    /// ([`super::averaged_solve`]).
+    pub shadow_width: f64,
     pub sky: Sky,
 }
 
@@ -163,17 +169,19 @@ impl GeoModel {
         l: D,
         n_rtn: Option<&[f64; 3]>,
     ) -> V3d<D> {
-        self.perturbation_dimmed(y, l, n_rtn, 1.0)
+        self.perturbation_dimmed(y, l, n_rtn, D::one())
     }
 
     /// [`GeoModel::perturbation`] with the sail's acceleration times `light` (the share
-    /// of sunlight left: `1 − d` in the shadow, [`GeoModel::shadow_depth`]).
+    /// of sunlight left: `1 − d` in the shadow, [`GeoModel::shadow_depth`], or the
+    /// smoothed share, [`GeoModel::smooth_light`], whose gradient then enters the
+    /// costates through `∂Δ/∂y`).
     pub fn perturbation_dimmed<D: DualNum<f64> + Copy>(
         &self,
         y: &[D],
         l: D,
         n_rtn: Option<&[f64; 3]>,
-        light: f64,
+        light: D,
     ) -> V3d<D> {
         let (r, basis) = position_and_rtn(y, l);
         let t = y[5];
@@ -205,6 +213,27 @@ impl GeoModel {
         let m = [-r[0], -r[1], -r[2]];
         let c = norm(&cross(&m, &to_sun)).atan2(dot(&m, &to_sun));
         c - (a + b) * self.shadow_scale
+    }
+
+    /// Whether the shadow is on and smoothed ([`GeoModel::shadow_width`] `> 0`).
+    pub fn smoothed(&self) -> bool {
+        self.terms.shadow && self.shadow_width > 0.0
+    }
+
+    /// The smoothed share of sunlight `1 − d (1 − tanh(S/ε))/2` at `(y, L)`
+    /// ([`GeoModel::shadow_width`] `ε`, [`GeoModel::shadow_depth`] `d`, `S` the shadow
+    /// function): 1 deep in sunlight, `1 − d` deep in the shadow, `1 − d/2` on the
+    /// boundary. Only meaningful when [`GeoModel::smoothed`].
+    pub fn smooth_light<D: DualNum<f64> + Copy>(&self, y: &[D], l: D) -> D {
+        let s = self.shadow_function(y, l) / self.shadow_width;
+        // Past |S/ε| = 40, tanh is ±1 to the last bit (and num-dual's tanh of a dual
+        // overflows near 355: cosh² past f64's range).
+        let th = if s.re().abs() > 40.0 {
+            D::from(s.re().signum())
+        } else {
+            s.tanh()
+        };
+        D::one() - (D::one() - th) * (0.5 * self.shadow_depth)
     }
 }
 
@@ -252,6 +281,7 @@ impl GeoModel {
             terms,
             shadow_scale: 1.0,
             shadow_depth: 1.0,
+            shadow_width: 0.0,
             sky: Sky::tabulate(&eph, 0.0, span_s, super::sky::DEFAULT_NODE_S),
         }
     }

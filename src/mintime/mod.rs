@@ -33,6 +33,7 @@ pub mod ocp;
 pub mod phasing;
 pub mod phasing_cold;
 pub mod refly;
+pub mod route;
 pub mod sky;
 pub mod stepper;
 pub mod summary;

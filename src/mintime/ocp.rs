@@ -32,6 +32,13 @@
 //! state-dependent surface) are `λ⁺ = λ⁻ + π ∂S/∂y`, `H⁺ = H⁻ − π ∂S/∂L`, so
 //! `π = λ⁻·(F⁻ − F⁺) / (∂S/∂y·F⁺ + ∂S/∂L)`. At an exit `F⁺` is flown with the sail law
 //! at `λ⁺`, so `π` is found by a fixed-point iteration ([`GeoOcp::jump`]).
+//!
+//! **Smoothed shadow** (a homotopy only, [`super::route::EclipseRoute::Smoothed`]): with
+//! [`super::forces::GeoModel::shadow_width`] `ε > 0` the sail's acceleration is scaled by
+//! the share `ν = 1 − d (1 − tanh(S/ε))/2` at every point, no boundary is located, and
+//! `∂ν/∂y` enters `λ'` with the rest of `∂Δ/∂y` through the same forward mode. The sail
+//! law is unchanged (`ν > 0` scales `H`'s sail term, not its maximiser). As `ε → 0` the
+//! smoothed flight tends to the sharp one with its jumps (`tests/mintime/smooth.rs`).
 
 use nalgebra::{Const, SVector, U1};
 use num_dual::{Derivative, DualSVec64};
@@ -156,7 +163,7 @@ impl GeoOcp {
         lam: &[f64; 6],
         lit: bool,
     ) -> Result<Option<[f64; 3]>, SteeringError> {
-        let light = self.light(lit);
+        let light = self.light_at(l, y, lit);
         if light <= 0.0 || self.model.a_c_km_s2 == 0.0 {
             return Ok(None);
         }
@@ -216,8 +223,22 @@ impl GeoOcp {
         }
     }
 
+    /// The share of the sail's acceleration at `(L, y)`: the smoothed one when the
+    /// shadow is smoothed ([`super::forces::GeoModel::smooth_light`]; `lit` ignored),
+    /// else [`GeoOcp::light`].
+    pub fn light_at(&self, l: f64, y: &[f64; 6], lit: bool) -> f64 {
+        if self.model.smoothed() {
+            self.model.smooth_light(y, l)
+        } else {
+            self.light(lit)
+        }
+    }
+
     /// [`GeoOcp::eval`] at a given normal (`None`: sail off), the normal held fixed in the
-    /// costate equations, the sail's acceleration times `light` ([`GeoOcp::light`]).
+    /// costate equations, the sail's acceleration times `light` ([`GeoOcp::light`]). With
+    /// a smoothed shadow `light` is ignored: the share is
+    /// [`super::forces::GeoModel::smooth_light`] at `(L, y)`, and its gradient enters `λ'`
+    /// through `∂Δ/∂y`.
     pub fn eval_at(
         &self,
         l: f64,
@@ -228,6 +249,11 @@ impl GeoOcp {
     ) -> Eval {
         let mu = self.model.mu_km3_s2;
         let (yd, ld) = seeded(y, l);
+        let light = if self.model.smoothed() {
+            self.model.smooth_light(&yd, ld)
+        } else {
+            D7::from(light)
+        };
         let dd = self.model.perturbation_dimmed(&yd, ld, n_rtn, light);
         let delta = [dd[0].re, dd[1].re, dd[2].re];
         let jac = [grad(dd[0]), grad(dd[1]), grad(dd[2])];

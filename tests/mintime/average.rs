@@ -14,6 +14,7 @@ use smartdust::mintime::cold::{
 };
 use smartdust::mintime::deorbit::{ActiveSet, SIGMA};
 use smartdust::mintime::flight::{fly, options};
+use smartdust::mintime::route::EclipseRoute;
 use smartdust::mintime::{GeoOcp, Terms};
 use smartdust::shoot::{SolveStats, Status};
 use std::time::{Duration, Instant};
@@ -369,14 +370,14 @@ fn regress_averaged_area_to_mass_walk_then_full_shooting() {
     checkpoint_resumes_and_warm_solves(&c, &s);
 }
 
-/// The last shadow-walk step of `s`: the depth walk, at the sharp shadow (`d = 1`).
+/// The last step of `s` that brought the eclipses in, at the sharp shadow.
 fn assert_shadow_walk_ended_sharp(s: &DeorbitSolution) -> &PathStep {
     let last = s
         .path
         .iter()
         .rfind(|p| p.parameter.starts_with("shadow"))
         .unwrap();
-    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
+    assert_eq!(last.value, 1.0, "{last:?}");
     last
 }
 
@@ -476,15 +477,28 @@ fn checkpoint_resumes_and_warm_solves(c: &DeorbitCase, s: &DeorbitSolution) {
 /// depth `d` 0 → 1 in the full shooting. Would fail if the walk did not end at the sharp
 /// shadow (`d = 1`), the extremal crossed no shadow boundary, the eclipses did not
 /// cost time (thrust is off in them), or the checkpoint did not end with the eclipsed
-/// extremal (warm re-solved at once).
+/// extremal (warm re-solved at once). The `smoothed` route from the same extremal without
+/// eclipses must end, sharp, on the same extremal.
 #[test]
-fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
+fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth_or_smoothed() {
     let mut c = case(30.0, TERMS);
     c.first_stage = FirstStage::Averaged;
     c.max_wall_s = 900.0;
     c.progress = Some(|p| eprintln!("{p:?}"));
-    let file = checkpoint_file("eclipse");
-    let _ = std::fs::remove_file(&file);
+    // The case without eclipses once, its converged extremal the start of both routes.
+    let lit_file = checkpoint_file("eclipse_lit");
+    let _ = std::fs::remove_file(&lit_file);
+    let mut lit_case = c.clone();
+    lit_case.terms.shadow = false;
+    lit_case.checkpoint = Some(lit_file.clone());
+    let lit_s = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&lit_case).unwrap();
+    assert_eq!(lit_s.status, Status::Converged, "{:?}", lit_s.stop_reason);
+    let from_lit = |name: &str| {
+        let f = checkpoint_file(name);
+        std::fs::copy(&lit_file, &f).unwrap();
+        f
+    };
+    let file = from_lit("eclipse");
     c.checkpoint = Some(file.clone());
     let s = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&c).unwrap();
     eprintln!("{:?} {:?} {:?}", s.status, s.stop_reason, s.stats);
@@ -497,14 +511,15 @@ fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
         .expect("the full solve without eclipses");
     assert_eq!(lit.crossings, 0);
     let last = assert_shadow_walk_ended_sharp(&s);
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_depth", 1.0));
     assert!(last.converged);
     assert_descent_kept_the_fastest(&s);
     assert!(s.flown.crossings.len() >= 2, "{}", s.flown.crossings.len());
     assert!(
-        s.t_f_days() > lit.t_f_days,
+        s.t_f_days() > lit_s.t_f_days(),
         "{} vs {}",
         s.t_f_days(),
-        lit.t_f_days
+        lit_s.t_f_days()
     );
     let y = &s.flown.y_f;
     let e = y[1].hypot(y[2]);
@@ -517,5 +532,25 @@ fn regress_averaged_route_brings_eclipses_in_by_the_shadow_depth() {
     assert_eq!(w.path.last().unwrap().parameter, "warm_full");
     assert!(w.stats.iterations <= 1, "{:?}", w.stats);
     assert!((w.t_f_days() - s.t_f_days()).abs() < 1e-9 * s.t_f_days());
-    let _ = std::fs::remove_file(file);
+
+    let mut sm = c.clone();
+    sm.eclipse_route = EclipseRoute::Smoothed;
+    let sm_file = from_lit("eclipse_smoothed");
+    sm.checkpoint = Some(sm_file.clone());
+    let t = smartdust::mintime::averaged_solve::solve_deorbit_averaged(&sm).unwrap();
+    assert_eq!(t.status, Status::Converged, "{:?}", t.stop_reason);
+    assert!(t.path.iter().all(|p| p.parameter != "shadow_depth"));
+    assert!(t.path.iter().any(|p| p.parameter == "smooth_shadow_depth"));
+    let last = assert_shadow_walk_ended_sharp(&t);
+    assert_eq!((last.parameter.as_ref(), last.value), ("shadow_sharp", 1.0));
+    assert_eq!(t.flown.crossings.len(), s.flown.crossings.len());
+    assert!(
+        (t.t_f_days() - s.t_f_days()).abs() < 1e-6,
+        "smoothed {} d vs depth {} d",
+        t.t_f_days(),
+        s.t_f_days()
+    );
+    for f in [file, lit_file, sm_file] {
+        let _ = std::fs::remove_file(f);
+    }
 }

@@ -88,6 +88,11 @@ fn regress_bad_deorbit_values_name_field_and_bound() {
             "problem.raise_bound",
         ),
         (
+            "rp_raise_km = 250.0",
+            "rp_raise_km = 250.0\neclipse_route = \"sideways\"",
+            "problem.eclipse_route",
+        ),
+        (
             "max_wall_s = 14400.0",
             "max_wall_s = 0.0",
             "problem.max_wall_s",
@@ -267,5 +272,26 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
         assert!(v["residual_norm"].as_f64().unwrap() <= 1e-8, "{name}");
         assert_eq!(v["refly"]["within_tolerance"], true, "{name}");
         assert_eq!(v["refly"]["eclipse_count"], eclipses, "{name}");
+    }
+}
+
+/// `--descend` runs the revolution descent after a warm re-solve: without a checkpoint
+/// (a cold start descends anyway) or on a case that is not a minimum-time one, it is
+/// refused with one line naming it and exit code 2, before any solve.
+#[test]
+fn regress_descend_needs_a_checkpoint_of_a_min_time_case() {
+    for case in [
+        "cases/geo_deorbit_vernal.toml",
+        "cases/geo_deorbit_vernal_no_eclipse_eq48.toml",
+        "cases/acs3_incl_drag_free.toml",
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_smartdust"))
+            .args(["solve", case, "--descend"])
+            .output()
+            .expect("run smartdust");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{case}: {stderr}");
+        assert!(stderr.contains("--descend"), "{stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
     }
 }

@@ -12,6 +12,7 @@ mod average;
 mod cli;
 mod phasing;
 mod refly;
+mod smooth;
 
 use num_dual::{Dual64, DualNum};
 use proptest::prelude::*;
@@ -354,6 +355,13 @@ fn fd_shadow_depth_zero_is_the_lit_flight_and_half_keeps_the_identity() {
 }
 
 fn adjoint_identity_across_eclipses(o: &GeoOcp) {
+    adjoint_identity(o, 2);
+}
+
+/// `λ(L₀)·δy(L₀) = λ(L_f)·δy(L_f)` over two revolutions of the 2018 vernal season by
+/// central differences of the final state in each initial state component, the flight
+/// crossing at least `min_crossings` located shadow boundaries.
+fn adjoint_identity(o: &GeoOcp, min_crossings: usize) {
     let y0 = [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0];
     let lam0 = [30.0, 2e3, -1e3, 10.0, -5.0, -1.0];
     let lam_scale = [1e2, 1e4, 1e4, 1e4, 1e4, 1.0];
@@ -362,7 +370,11 @@ fn adjoint_identity_across_eclipses(o: &GeoOcp) {
     let l0 = 0.0;
     let lf = 2.0 * std::f64::consts::TAU;
     let base = fly(o, l0, &y0, &lam0, lf, &opts).unwrap();
-    assert!(base.crossings.len() >= 2, "{:?}", base.crossings);
+    assert!(
+        base.crossings.len() >= min_crossings,
+        "{:?}",
+        base.crossings
+    );
     for c in &base.crossings {
         assert!(c.h_residual < 1e-12, "{c:?}");
     }

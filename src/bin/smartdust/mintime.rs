@@ -77,6 +77,7 @@ pub struct Options<'a> {
     pub csv: Option<&'a Path>,
     pub max_wall_s: Option<f64>,
     pub checkpoint: Option<&'a Path>,
+    pub descend: bool,
 }
 
 pub fn run(path: &Path, opts: &Options) -> Result<(), Failure> {
@@ -85,7 +86,14 @@ pub fn run(path: &Path, opts: &Options) -> Result<(), Failure> {
         csv,
         max_wall_s,
         checkpoint,
+        descend,
     } = *opts;
+    if descend && checkpoint.is_none() {
+        return Err(Failure::new(
+            2,
+            "--descend: only with --checkpoint (a cold start ends with the descent anyway)",
+        ));
+    }
     let fc = FlyCase::from_path(path)?;
     let kind = min_time_kind(&fc).unwrap_or_default();
     if kind == "min_time_phasing" {
@@ -105,6 +113,7 @@ pub fn run(path: &Path, opts: &Options) -> Result<(), Failure> {
         ));
     }
     case.checkpoint = checkpoint.map(Path::to_path_buf);
+    case.descend_warm = descend;
     if let Some(w) = max_wall_s {
         if !(w.is_finite() && w >= 1.0) {
             return Err(smartdust::error::CaseError::bounds("--max-wall-s", w, "≥ 1 s").into());

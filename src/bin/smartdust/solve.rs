@@ -34,6 +34,11 @@ pub struct Args {
     /// full extremal in it: one warm re-solve).
     #[arg(long)]
     checkpoint: Option<PathBuf>,
+    /// With --checkpoint holding a converged extremal: after its warm re-solve, also
+    /// search the neighbouring revolution counts (the descent a cold start ends with) and
+    /// keep a faster extremal in the checkpoint.
+    #[arg(long)]
+    descend: bool,
 }
 
 pub fn run(a: Args) -> Result<(), Failure> {
@@ -43,13 +48,14 @@ pub fn run(a: Args) -> Result<(), Failure> {
             csv: a.csv.as_deref(),
             max_wall_s: a.max_wall_s,
             checkpoint: a.checkpoint.as_deref(),
+            descend: a.descend,
         };
         return crate::mintime::run(&a.case, &opts);
     }
-    if a.csv.is_some() || a.max_wall_s.is_some() || a.checkpoint.is_some() {
+    if a.csv.is_some() || a.max_wall_s.is_some() || a.checkpoint.is_some() || a.descend {
         return Err(Failure::new(
             2,
-            "--csv, --max-wall-s and --checkpoint: only for minimum-time cases ([problem] kind = \"min_time_deorbit\")",
+            "--csv, --max-wall-s, --checkpoint and --descend: only for minimum-time cases ([problem] kind = \"min_time_deorbit\")",
         ));
     }
     let mut case = Case::from_path(&a.case)?;
