@@ -228,9 +228,10 @@ fn warm(case: &DeorbitCase, c: &Checkpoint, t0: Instant) -> Result<DeorbitSoluti
 ///   singular where an eclipse appears or vanishes grazing, where the sharp flight's
 ///   jump multipliers blow up;
 /// - `scale`: the cone's scale `σ` walked from 0 to 1
-///   ([`super::forces::GeoModel::shadow_scale`], steps `shadow_scale`), which
-/// grows the eclipses from nothing instead (it stalls where an eclipse appears grazing:
-/// the 2018 summer case at `σ` 0.5864, whose depth walk goes through). A checkpoint
+///   ([`super::forces::GeoModel::shadow_scale`], steps `shadow_scale`), which grows the
+///   eclipses from nothing instead (it stalls where an eclipse appears grazing).
+///
+/// The revolution descent follows a route that reached the sharp shadow. A checkpoint
 /// holding the case's converged eclipsed extremal is warm re-solved; one written for the
 /// same case without eclipses (any stage) is resumed from, and then holds the eclipsed
 /// extremal.
