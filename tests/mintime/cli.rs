@@ -24,8 +24,12 @@ const CASES: [(&str, bool, f64); 8] = [
 
 #[test]
 fn regress_shipped_deorbit_cases_load_as_001_eq_43() {
-    for (name, shadow, l0_deg) in CASES {
-        let p = format!("cases/geo_deorbit_{name}.toml");
+    let forms = [("", 1.0), ("_eq48", 0.0)];
+    for ((name, shadow, l0_deg), (form, kappa)) in CASES
+        .into_iter()
+        .flat_map(|c| forms.into_iter().map(move |f| (c, f)))
+    {
+        let p = format!("cases/geo_deorbit_{name}{form}.toml");
         let fc =
             FlyCase::from_path(std::path::Path::new(&p)).unwrap_or_else(|e| panic!("{p}: {e}"));
         assert_eq!(min_time_kind(&fc).as_deref(), Some("min_time_deorbit"));
@@ -40,7 +44,7 @@ fn regress_shipped_deorbit_cases_load_as_001_eq_43() {
             c.l0_rad
         );
         assert_eq!(c.targets.e_max, 0.003);
-        assert_eq!(c.targets.kappa, 1.0);
+        assert_eq!(c.targets.kappa, kappa, "{p}");
         assert!((c.targets.rp_min_km - seed001::r_geo_km() - 250.0).abs() < 1e-9);
     }
 }
@@ -239,6 +243,12 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
         ("winter_no_eclipse", 96.7598, 0, 0.0),
         ("vernal_no_eclipse_eq48", 54.6604, 0, 0.0),
         ("vernal_eq48", 55.6032, 23, 21.909),
+        ("summer_no_eclipse_eq48", 59.2136, 0, 0.0),
+        ("summer_eq48", 59.2136, 0, 0.0),
+        ("autumnal_no_eclipse_eq48", 54.8873, 0, 0.0),
+        ("autumnal_eq48", 55.9259, 23, 22.005),
+        ("winter_no_eclipse_eq48", 55.8068, 0, 0.0),
+        ("winter_eq48", 55.8068, 0, 0.0),
     ] {
         let copy = std::env::temp_dir().join(format!(
             "smartdust_shipped_ckpt_{name}_{}.json",
