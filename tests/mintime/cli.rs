@@ -237,10 +237,11 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
     for (name, t_f, eclipses, hours) in [
         ("vernal_no_eclipse", 99.0296, 0, 0.0),
         ("vernal", 99.0330, 23, 21.906),
-        ("summer_no_eclipse", 100.3363, 0, 0.0),
+        ("summer_no_eclipse", 99.3972, 0, 0.0),
+        ("summer", 103.4965, 34, 33.737),
         ("autumnal_no_eclipse", 96.2524, 0, 0.0),
         ("autumnal", 96.2579, 23, 22.002),
-        ("winter_no_eclipse", 96.7598, 0, 0.0),
+        ("winter_no_eclipse", 95.9866, 0, 0.0),
         ("vernal_no_eclipse_eq48", 54.6604, 0, 0.0),
         ("vernal_eq48", 55.6032, 23, 21.909),
         ("summer_no_eclipse_eq48", 59.2136, 0, 0.0),
