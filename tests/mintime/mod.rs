@@ -156,25 +156,38 @@ proptest! {
         // H is a sum of terms λ_j·f_j far larger than H itself (2.3e4 against 9.2e3 in a
         // case proptest found); its rounding over a step is of order ε·Σ|λ_j f_j|, so the
         // steps in the MEOE angles are 1e-5 (1e-7 left a rounding error of 1.3e-4 in λ'[3]).
-        let terms: f64 = (0..6).map(|j| (lam[j] * e.f[j]).abs()).sum();
-        for j in 0..6 {
-            let hmax = |s: f64| {
-                let mut yp = y;
-                yp[j] += s;
-                o.eval(l, &yp, &lam, true).unwrap().h
-            };
-            let hs = steps[j];
-            // Richardson-extrapolated central difference (sixth order). Tolerance 1e-5
-            // relative plus the rounding of H over the step, 64 ε Σ|λ_j f_j| / h; the exact
+        for (j, (fd, rounding)) in minus_dh_dy_by_differences(&o, l, &y, &lam, &steps).into_iter().enumerate() {
+            // Tolerance 1e-5 relative plus the rounding of H over the step; the exact
             // check of the chain rule is the AD test above.
-            let d1 = (hmax(hs) - hmax(-hs)) / (2.0 * hs);
-            let d2 = (hmax(2.0 * hs) - hmax(-2.0 * hs)) / (4.0 * hs);
-            let fd = -(4.0 * d1 - d2) / 3.0;
-            let rounding = 64.0 * f64::EPSILON * terms / hs;
             prop_assert!((e.lam_dot[j] - fd).abs() <= 1e-5 * fd.abs() + rounding,
                 "λ'[{j}] {} vs FD {fd} (H {})", e.lam_dot[j], e.h);
         }
     }
+}
+
+/// `−∂H/∂y_j` of the maximised `H` (the sail law re-optimised at every perturbed state) by
+/// Richardson-extrapolated central differences with `steps[j]`, each with the rounding
+/// of `H` over its step, `64 ε Σ|λ_j f_j| / h`.
+fn minus_dh_dy_by_differences(
+    o: &GeoOcp,
+    l: f64,
+    y: &[f64; 6],
+    lam: &[f64; 6],
+    steps: &[f64; 6],
+) -> [(f64, f64); 6] {
+    let e = o.eval(l, y, lam, true).unwrap();
+    let terms: f64 = (0..6).map(|j| (lam[j] * e.f[j]).abs()).sum();
+    std::array::from_fn(|j| {
+        let h = |s: f64| {
+            let mut yp = *y;
+            yp[j] += s;
+            o.eval(l, &yp, lam, true).unwrap().h
+        };
+        let hs = steps[j];
+        let d1 = (h(hs) - h(-hs)) / (2.0 * hs);
+        let d2 = (h(2.0 * hs) - h(-2.0 * hs)) / (4.0 * hs);
+        (-(4.0 * d1 - d2) / 3.0, 64.0 * f64::EPSILON * terms / hs)
+    })
 }
 
 #[test]

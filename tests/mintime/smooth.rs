@@ -6,7 +6,7 @@
 use smartdust::mintime::flight::{fly, options};
 use smartdust::mintime::{seed001, GeoOcp, Steering};
 
-use super::{adjoint_identity, model, ALL};
+use super::{adjoint_identity, minus_dh_dy_by_differences, model, ALL};
 
 fn smoothed(width: f64, depth: f64) -> GeoOcp {
     let mut m = model(5.0, ALL);
@@ -67,18 +67,8 @@ fn fd_smoothed_shadow_costates_match_central_differences_where_the_light_fades()
             .fold(0.0, f64::max);
         assert!(gap > 1e-3, "S/ε {ratio}: λ' gap to the lit one {gap}");
         let steps = [1e-3, 1e-6, 1e-6, 1e-6, 1e-6, 1e-2];
-        let terms: f64 = (0..6).map(|j| (lam[j] * e.f[j]).abs()).sum();
-        for j in 0..6 {
-            let h = |s: f64| {
-                let mut yp = y;
-                yp[j] += s;
-                o.eval(l, &yp, &lam, true).unwrap().h
-            };
-            let hs = steps[j];
-            let d1 = (h(hs) - h(-hs)) / (2.0 * hs);
-            let d2 = (h(2.0 * hs) - h(-2.0 * hs)) / (4.0 * hs);
-            let fd = -(4.0 * d1 - d2) / 3.0;
-            let rounding = 64.0 * f64::EPSILON * terms / hs;
+        let fds = minus_dh_dy_by_differences(&o, l, &y, &lam, &steps);
+        for (j, (fd, rounding)) in fds.into_iter().enumerate() {
             assert!(
                 (e.lam_dot[j] - fd).abs() <= 1e-5 * fd.abs() + rounding,
                 "S/ε {ratio}, λ'[{j}] {} vs FD {fd}",
