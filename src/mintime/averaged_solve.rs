@@ -19,6 +19,7 @@ use super::averaged_cold::{
 use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
 use super::cold::{finish, record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
+use super::depth_arc::walk_past_fold;
 use super::descent::descend;
 use super::forces::Terms;
 use super::route::EclipseRoute;
@@ -284,26 +285,27 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
     let pair = (s.targets, s.active);
     let mut path = s.path;
     let mut stats = s.stats;
+    let ocp_at = |h: Homotopy, v: f64| {
+        let mut ocp = case.ocp(am);
+        let m = &mut ocp.model;
+        match h {
+            Homotopy::Scale => m.shadow_scale = v,
+            Homotopy::Depth => m.shadow_depth = v,
+            Homotopy::SmoothDepth => {
+                m.shadow_width = SMOOTH_WIDTH.0;
+                m.shadow_depth = v;
+            }
+            Homotopy::SmoothWidth => m.shadow_width = 10f64.powf(v),
+        }
+        ocp
+    };
     let walk_in = |h: Homotopy,
                    from: &Here,
                    (a, b, steps): (f64, f64, usize),
                    path: &mut Vec<PathStep>,
                    stats: &mut SolveStats| {
-        let make = |v: f64| {
-            let mut ocp = case.ocp(am);
-            let m = &mut ocp.model;
-            match h {
-                Homotopy::Scale => m.shadow_scale = v,
-                Homotopy::Depth => m.shadow_depth = v,
-                Homotopy::SmoothDepth => {
-                    m.shadow_width = SMOOTH_WIDTH.0;
-                    m.shadow_depth = v;
-                }
-                Homotopy::SmoothWidth => m.shadow_width = 10f64.powf(v),
-            }
-            (ocp, pair.0, pair.1)
-        };
-        walk(
+        let make = |v: f64| (ocp_at(h, v), pair.0, pair.1);
+        let (here, at, stop) = walk(
             case,
             h.name(),
             a,
@@ -315,7 +317,26 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
             path,
             stats,
             deadline,
-        )
+        )?;
+        // A depth walk that stalled at a fold goes on in L_f with the depth an unknown.
+        let depth = matches!(h, Homotopy::Depth | Homotopy::SmoothDepth);
+        if depth && stop.is_some() && Instant::now() < deadline {
+            let (h2, _, s2) = walk_past_fold(
+                case,
+                &ocp_at(h, at),
+                pair,
+                here.clone(),
+                (at, b),
+                h.fold_name(),
+                path,
+                stats,
+                deadline,
+            )?;
+            if s2.is_none() {
+                return Ok::<_, Error>((h2, b, None));
+            }
+        }
+        Ok((here, at, stop))
     };
     let (mut here, mut stop) = (start.clone(), None::<String>);
     for (k, route) in case.eclipse_route.sequence().iter().enumerate() {
@@ -423,6 +444,14 @@ impl Homotopy {
             Homotopy::SmoothDepth => "smooth_shadow_depth",
             Homotopy::SmoothWidth => "smooth_shadow_width_log10",
             Homotopy::Scale => "shadow_scale",
+        }
+    }
+
+    /// The path steps' name of its walk past a fold in `L_f` ([`walk_past_fold`]).
+    fn fold_name(self) -> &'static str {
+        match self {
+            Homotopy::SmoothDepth => "smooth_shadow_depth_in_longitude",
+            _ => "shadow_depth_in_longitude",
         }
     }
 }

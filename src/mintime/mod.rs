@@ -22,6 +22,7 @@ pub mod case;
 pub mod checkpoint;
 pub mod cold;
 pub mod deorbit;
+pub mod depth_arc;
 pub mod descent;
 pub mod flight;
 pub mod forces;

@@ -10,6 +10,7 @@
 
 mod average;
 mod cli;
+mod depth_arc;
 mod phasing;
 mod refly;
 mod smooth;
