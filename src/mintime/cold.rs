@@ -16,8 +16,8 @@
 //! `λ(L₀)` growing without bound. No local continuation passes a fold; the walk detects
 //! it ([`FOLD_CONDITION`], or [`MAX_HALVINGS`] / [`MAX_FAILURES`]) and looks for the
 //! neighbouring branch at the same parameter value: first with the change the last jump
-//! made, then past the final eclipse when the flight ends in one
-//! ([`super::deorbit::DeorbitFlown::past_final_eclipse`]), then (on the raise walk) by a
+//! made, then beside the final eclipse when the flight ends in one
+//! ([`super::deorbit::DeorbitFlown::beside_final_eclipse`]), then (on the raise walk) by a
 //! bridge in `L_f` from the fold to the next branch
 //! ([`super::arc::bridge_fold`]), then with the final longitude's guess moved
 //! on by [`BRANCH_JUMPS_REV`] revolutions (001's Algorithm 1 searches its revolution count
@@ -467,7 +467,7 @@ fn jump_branch(
     let value_km = targets.rp_min_km - case.y0()[0];
     let past: Vec<Unknowns> = fold
         .flown
-        .past_final_eclipse()
+        .beside_final_eclipse()
         .into_iter()
         .map(|l_f| Unknowns { l_f, ..*g })
         .collect();

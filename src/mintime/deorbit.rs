@@ -71,11 +71,15 @@ pub struct DeorbitFlown {
 impl DeorbitFlown {
     /// When the flight ends inside an eclipse: final longitudes just past that eclipse's
     /// exit (its length taken from the eclipse before it, stretched by 1.1 and 1.5), the
-    /// guesses for the branch that ends lit beyond it. A walk whose final point slides to
-    /// the exit from inside (the shadow-depth walk, [`super::averaged_solve`]) stalls
-    /// there: `H(L_f) = 0` changes form across the boundary. Empty when the flight ends
-    /// lit or has no earlier eclipse to measure.
-    pub fn past_final_eclipse(&self) -> Vec<f64> {
+    /// guesses for the branch that ends lit beyond it, then just before its entry (0.05
+    /// and 0.2 of that length), for the branch that ends lit before it. A walk whose final
+    /// point slides to the exit from inside (the shadow-depth walk,
+    /// [`super::averaged_solve`]) stalls there: `H(L_f) = 0` changes form across the
+    /// boundary; one whose final point sits deeper in an eclipse as the shadow darkens
+    /// (2018 winter, eq 43e) stalls with a singular Jacobian, the sail having almost no
+    /// say over the final point. Empty when the flight ends lit or has no earlier eclipse
+    /// to measure.
+    pub fn beside_final_eclipse(&self) -> Vec<f64> {
         let n = self.crossings.len();
         let lit_final = self.lit0 ^ (n % 2 == 1);
         if lit_final || n < 3 || !self.crossings[n - 1].entry {
@@ -86,10 +90,12 @@ impl DeorbitFlown {
             return Vec::new();
         }
         let length = exit.l_rad - entry.l_rad;
-        [1.1, 1.5]
-            .iter()
-            .map(|k| self.crossings[n - 1].l_rad + k * length)
+        let last_entry = self.crossings[n - 1].l_rad;
+        let past = [1.1, 1.5].map(|k| last_entry + k * length);
+        let before = [0.05, 0.2].map(|k| last_entry - k * length);
+        past.into_iter()
             .filter(|l| *l > self.l_f)
+            .chain(before.into_iter().filter(|l| *l > exit.l_rad))
             .collect()
     }
 }

@@ -72,3 +72,37 @@ fn regress_depth_at_longitude_recovers_the_depth_of_an_extremal() {
         );
     }
 }
+
+/// A flight that ends inside an eclipse offers final longitudes beside it: past its exit
+/// (1.1 and 1.5 eclipse lengths after its entry, the length measured on the eclipse
+/// before) and before its entry (0.05 and 0.2 lengths), none at or before the earlier
+/// eclipse's exit; a flight that ends lit offers none.
+#[test]
+fn regress_guesses_beside_the_final_eclipse() {
+    use smartdust::mintime::deorbit::DeorbitFlown;
+    use smartdust::mintime::flight::Crossing;
+    let c = |l_rad: f64, entry: bool| Crossing {
+        l_rad,
+        t_s: l_rad * 1e4,
+        entry,
+        pi: 0.0,
+        h_residual: 0.0,
+    };
+    let flown = |crossings: Vec<Crossing>, l_f: f64| DeorbitFlown {
+        l_f,
+        y_f: [0.0; 6],
+        lam_f: [0.0; 6],
+        h_f: 0.0,
+        crossings,
+        lit0: true,
+    };
+    let inside = flown(vec![c(10.0, true), c(10.1, false), c(16.0, true)], 16.05);
+    let got = inside.beside_final_eclipse();
+    let want = [16.11, 16.15, 15.995, 15.98];
+    assert_eq!(got.len(), want.len(), "{got:?}");
+    for (g, w) in got.iter().zip(want) {
+        assert!((g - w).abs() < 1e-12, "{got:?}");
+    }
+    let lit = flown(vec![c(10.0, true), c(10.1, false)], 12.0);
+    assert!(lit.beside_final_eclipse().is_empty());
+}
