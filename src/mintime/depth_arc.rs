@@ -108,7 +108,10 @@ pub(super) fn walk_past_fold(
     let (h0, h_max, h_min) = STEP_REV;
     let mut h = h0 * tau;
     loop {
-        let (lf_b, ub, db) = pts.last().cloned().expect("a point");
+        // `pts` starts with the fold's point and only grows.
+        let Some((lf_b, ub, db)) = pts.last().cloned() else {
+            return Ok((here, d0, Some(format!("{name}: no point to walk from"))));
+        };
         if Instant::now() > deadline {
             return Ok((here, db, Some(budget_spent(case, name, db))));
         }
