@@ -210,7 +210,7 @@ impl GeoOcp {
         lit: bool,
     ) -> Result<Eval, SteeringError> {
         let n = self.control(l, y, lam, lit)?;
-        Ok(self.eval_at(l, y, lam, n.as_ref(), self.light(lit)))
+        Ok(self.eval_at(l, y, lam, n.as_ref(), lit))
     }
 
     /// The share of the sail's acceleration left on one side of the shadow boundary: 1 in
@@ -235,24 +235,24 @@ impl GeoOcp {
     }
 
     /// [`GeoOcp::eval`] at a given normal (`None`: sail off), the normal held fixed in the
-    /// costate equations, the sail's acceleration times `light` ([`GeoOcp::light`]). With
-    /// a smoothed shadow `light` is ignored: the share is
-    /// [`super::forces::GeoModel::smooth_light`] at `(L, y)`, and its gradient enters `λ'`
-    /// through `∂Δ/∂y`.
+    /// costate equations, the sail's acceleration times the share of sunlight: with the
+    /// sharp shadow [`GeoOcp::light`] on the side `lit` of the boundary; with a smoothed
+    /// one [`super::forces::GeoModel::smooth_light`] at `(L, y)` (no side: `lit` is not
+    /// read), its gradient entering `λ'` through `∂Δ/∂y`.
     pub fn eval_at(
         &self,
         l: f64,
         y: &[f64; 6],
         lam: &[f64; 6],
         n_rtn: Option<&[f64; 3]>,
-        light: f64,
+        lit: bool,
     ) -> Eval {
         let mu = self.model.mu_km3_s2;
         let (yd, ld) = seeded(y, l);
         let light = if self.model.smoothed() {
             self.model.smooth_light(&yd, ld)
         } else {
-            D7::from(light)
+            D7::from(self.light(lit))
         };
         let dd = self.model.perturbation_dimmed(&yd, ld, n_rtn, light);
         let delta = [dd[0].re, dd[1].re, dd[2].re];
