@@ -3,7 +3,7 @@
 //! with `e` free and `κ = 0`, then `e_max` down from the free `e_f`, then `κ → 1`, each
 //! step warm-started, a failed step halved; all at the case's `start_area_to_mass_m2_kg`,
 //! then A/m down to the sail's by [`super::averaged_am`]), and its `λ̄(L₀)`, `L̄_f`, `ν̄` are the guess for
-//! the full problem's shooting ([`DeorbitShooting`]). The averaged extremal has no windows
+//! the full problem's shooting ([`super::deorbit::DeorbitShooting`]). The averaged extremal has no windows
 //! in `L_f`, so the full solve is tried at `L̄_f` and then at `L̄_f` moved by
 //! [`LF_SCAN_REV`] revolutions, nearest first (001's Algorithm 1 keeps the smallest
 //! revolution count that converges; here the first that converges is kept and the others
@@ -14,10 +14,8 @@ use std::time::Instant;
 use super::average::{averaged_options, AveragedDynamics, AveragedShooting};
 use super::averaged_am::{first_walk, secant, walk_area_to_mass, OnStep, WalkPoint};
 use super::averaged_walk::{walk_e_max_in_revolutions, START_FRACTION};
-use super::cold::{condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep};
-use super::deorbit::{
-    flight_options, ActiveSet, DeorbitShooting, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM,
-};
+use super::cold::{gauss_newton, record, solve_at, DeorbitCase, Here, PathStep};
+use super::deorbit::{ActiveSet, Targets, Unknowns, COST_SCALE_S, RP_SCALE_KM};
 use super::forces::seed001;
 use super::ocp::GeoOcp;
 use super::stepper::Stepper;
@@ -79,14 +77,7 @@ pub(super) fn averaged_problem<'a>(
     active: ActiveSet,
 ) -> AveragedShooting<'a> {
     AveragedShooting {
-        base: DeorbitShooting {
-            ocp,
-            l0: case.l0_rad,
-            y0: case.y0(),
-            targets,
-            active,
-            ode: flight_options(case.rtol),
-        },
+        base: case.shooting(ocp, targets, active),
         avg: AveragedDynamics::new(ocp, route.nodes),
         ode: averaged_options(route.rtol),
     }
@@ -112,14 +103,7 @@ pub fn solve_averaged_at(
         ..gauss_newton(case)
     };
     let s = solve_problem(&pb, pb.base.scale_unknowns(guess), &gn, stats)?;
-    Ok(Here {
-        u: pb.base.unscale(&s.unknowns),
-        flown: s.shot.flown,
-        residual: s.shot.residual,
-        norm: s.residual_norm,
-        status: s.status,
-        condition: condition(&s.rank.singular_values),
-    })
+    Ok(Here::from_solved(pb.base.unscale(&s.unknowns), s))
 }
 
 /// The averaged guess at a small raise: costates of "maximise `p`" scaled so that the

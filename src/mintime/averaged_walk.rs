@@ -19,7 +19,7 @@ use nalgebra::DVector;
 
 use super::average::AveragedShooting;
 use super::averaged_cold::{averaged_problem, solve_averaged_at, AveragedRoute};
-use super::cold::{budget_spent, condition, gauss_newton, record, DeorbitCase, Here, PathStep};
+use super::cold::{budget_spent, gauss_newton, record, DeorbitCase, Here, PathStep};
 use super::deorbit::{ActiveSet, DeorbitFlown, Targets, Unknowns};
 use super::ocp::GeoOcp;
 use crate::error::Error;
@@ -161,19 +161,13 @@ pub fn walk_e_max_in_revolutions(
         let ok = match solve_problem(&pb, guess, &gn, stats) {
             Ok(s) => {
                 let (u, e_max) = pb.unscale(&s.unknowns);
-                let hh = Here {
-                    u,
-                    flown: s.shot.flown,
-                    residual: s.shot.residual,
-                    norm: s.residual_norm,
-                    status: s.status,
-                    condition: condition(&s.rank.singular_values),
-                };
+                let unknowns = s.unknowns.clone();
+                let hh = Here::from_solved(u, s);
                 let it = stats.iterations - it0;
                 record(path, "avg_lf_e_max", e_max, &hh, it, 0.0, case);
                 let converged = hh.status == Status::Converged && e_max < e_b;
                 if converged {
-                    pts.push((lf, s.unknowns, e_max));
+                    pts.push((lf, unknowns, e_max));
                     here = hh;
                     if it <= 4 {
                         h = (h * 1.5).min(h_max * tau);

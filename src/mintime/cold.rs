@@ -39,7 +39,7 @@ use super::route::EclipseRoute;
 use super::stepper::Stepper;
 use crate::astro::time::Epoch;
 use crate::error::Error;
-use crate::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Status};
+use crate::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Solved, Status};
 
 /// Halvings of a continuation step before the walk looks for another branch.
 pub const MAX_HALVINGS: usize = 6;
@@ -139,6 +139,22 @@ impl DeorbitCase {
     pub fn y0(&self) -> [f64; 6] {
         [seed001::r_geo_km(), 0.0, 0.0, 0.0, 0.0, 0.0]
     }
+    /// The deorbit shooting problem of `ocp`, `targets` and `active` from this case's start.
+    pub fn shooting<'a>(
+        &self,
+        ocp: &'a GeoOcp,
+        targets: Targets,
+        active: ActiveSet,
+    ) -> DeorbitShooting<'a> {
+        DeorbitShooting {
+            ocp,
+            l0: self.l0_rad,
+            y0: self.y0(),
+            targets,
+            active,
+            ode: flight_options(self.rtol),
+        }
+    }
 }
 
 /// One step of the homotopy path.
@@ -212,6 +228,21 @@ pub struct Here {
     pub condition: f64,
 }
 
+impl Here {
+    /// What the solve `s` left, its unknowns `u` unscaled by the caller (the scaling is
+    /// the problem's).
+    pub(super) fn from_solved(u: Unknowns, s: Solved<DeorbitFlown>) -> Here {
+        Here {
+            u,
+            flown: s.shot.flown,
+            residual: s.shot.residual,
+            norm: s.residual_norm,
+            status: s.status,
+            condition: condition(&s.rank.singular_values),
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve_at(
     ocp: &GeoOcp,
@@ -221,23 +252,9 @@ pub(super) fn solve_at(
     guess: &Unknowns,
     stats: &mut SolveStats,
 ) -> Result<Here, Error> {
-    let pb = DeorbitShooting {
-        ocp,
-        l0: case.l0_rad,
-        y0: case.y0(),
-        targets,
-        active,
-        ode: flight_options(case.rtol),
-    };
+    let pb = case.shooting(ocp, targets, active);
     let s = solve_problem(&pb, pb.scale_unknowns(guess), &gauss_newton(case), stats)?;
-    Ok(Here {
-        u: pb.unscale(&s.unknowns),
-        flown: s.shot.flown,
-        residual: s.shot.residual,
-        norm: s.residual_norm,
-        status: s.status,
-        condition: condition(&s.rank.singular_values),
-    })
+    Ok(Here::from_solved(pb.unscale(&s.unknowns), s))
 }
 
 /// The Gauss–Newton settings of every solve of the path.
