@@ -1,5 +1,6 @@
 //! Continuation in the final true longitude `L_f` (the revolutions): the raise
-//! `δ = p_f − r_GEO` becomes an unknown and `L_f` the parameter. Where the raise
+//! `δ = p_f − r_GEO` becomes an unknown and `L_f` the parameter
+//! ([`super::longitude_walk`] with [`LongitudeParam::Raise`]). Where the raise
 //! continuation of [`super::cold`] meets a fold of its branch of extremals (`dδ/dL_f = 0`:
 //! measured once per revolution, the Jacobian in `(λ₀, ν, L_f)` singular there), the
 //! Jacobian in `(λ₀, ν, δ)` at fixed `L_f` stays regular, so walking `L_f` passes the fold
@@ -8,83 +9,52 @@
 //! negative); the walk stops at the first `L_f` whose raise reaches the target, the
 //! smallest transfer of the path that does (001's Algorithm 1 keeps the smallest
 //! revolution count `N` for the same reason), and solves the free-`L_f` problem there.
+//! The same walk, stopped by other rules, bridges a fold of the raise continuation
+//! ([`bridge_fold`]).
 
 use std::time::Instant;
 
-use nalgebra::DVector;
-
-use super::cold::{
-    budget_spent, condition, gauss_newton, record, solve_at, DeorbitCase, Here, PathStep,
-};
-use super::deorbit::{
-    flight_options, ActiveSet, DeorbitFlown, DeorbitShooting, Targets, Unknowns, RP_SCALE_KM,
-};
+use super::cold::{budget_spent, DeorbitCase, Here, PathStep};
+use super::deorbit::{ActiveSet, Targets, Unknowns};
+use super::longitude_walk::{Ended, LongitudeParam, LongitudeWalk, Measured, Point, Recorded};
 use super::ocp::GeoOcp;
 use crate::error::Error;
-use crate::shoot::{solve_problem, ShootingProblem, Shot, SolveStats, Status};
-
-/// The deorbit's free-`e` raise at fixed `L_f` with the raise `δ` an unknown.
-///
-/// Unknowns (scaled): `λ(L₀)·σ` (as [`DeorbitShooting`]), `ν_e`, `ν_r`, `δ/R`; residuals:
-/// the nine of [`DeorbitShooting`] with `r_p,min = r₀ + δ` (`r₀` the initial `p`).
-#[derive(Debug, Clone)]
-pub struct RaiseAtLongitude<'a> {
-    pub base: DeorbitShooting<'a>,
-    pub l_f: f64,
-}
-
-impl RaiseAtLongitude<'_> {
-    fn with_raise(&self, delta_km: f64) -> DeorbitShooting<'_> {
-        DeorbitShooting {
-            targets: Targets {
-                rp_min_km: self.base.y0[0] + delta_km,
-                ..self.base.targets
-            },
-            ..self.base.clone()
-        }
-    }
-
-    /// Scaled unknowns of `x` (its `l_f` ignored) and the raise `delta_km`.
-    pub fn scale(&self, x: &Unknowns, delta_km: f64) -> DVector<f64> {
-        let mut u = self.base.scale_unknowns(x);
-        u[6] = delta_km / RP_SCALE_KM;
-        u
-    }
-
-    /// The unknowns of the free-`L_f` problem (with this `L_f`) and the raise, km.
-    pub fn unscale(&self, u: &DVector<f64>) -> (Unknowns, f64) {
-        let mut v = u.clone();
-        v[6] = (self.l_f - self.base.l0) / std::f64::consts::TAU;
-        (self.base.unscale(&v), u[6] * RP_SCALE_KM)
-    }
-}
-
-impl ShootingProblem for RaiseAtLongitude<'_> {
-    type Flown = DeorbitFlown;
-    fn n_unknowns(&self) -> usize {
-        9
-    }
-    fn flight(
-        &self,
-        u: &DVector<f64>,
-        stats: &mut SolveStats,
-    ) -> Result<Shot<DeorbitFlown>, Error> {
-        let (x, delta) = self.unscale(u);
-        let pb = self.with_raise(delta);
-        pb.flight(&pb.scale_unknowns(&x), stats)
-    }
-    fn fd_steps(&self, u: &DVector<f64>, rel: f64) -> Vec<f64> {
-        u.iter().map(|x| rel * x.abs().max(1.0)).collect()
-    }
-}
+use crate::shoot::{SolveStats, Status};
 
 /// First step, largest step and smallest step of the `L_f` walk, revolutions.
 pub const REV_STEP: (f64, f64, f64) = (0.05, 0.25, 1e-3);
 
+/// The raise walk in `L_f` of [`walk_revolutions`] on the problem of `ocp`, `targets`
+/// and `active` from `case`'s start: its points carry the raise flown to, its path steps
+/// (`revolutions`, value: the revolutions) the unconverged solves too.
+fn revolutions_walk<'a>(
+    case: &'a DeorbitCase,
+    ocp: &'a GeoOcp,
+    targets: Targets,
+    active: ActiveSet,
+) -> LongitudeWalk<'a> {
+    LongitudeWalk {
+        case,
+        base: case.shooting(ocp, targets, active),
+        param: LongitudeParam::Raise,
+        measured: Measured::FlownRaise,
+        steps: REV_STEP,
+        name: "revolutions",
+        recorded: Recorded::Revolutions,
+        record_unconverged: true,
+    }
+}
+
+/// The raise `p_f − r₀` of `h`, km.
+fn raise(case: &DeorbitCase, h: &Here) -> f64 {
+    h.flown.y_f[0] - case.y0()[0]
+}
+
 /// Walks `L_f` up from the converged free-`L_f` extremal `start` (free `e`, `κ = 0`, at
 /// `A/m` of `ocp`) until the raise reaches `delta_target_km`, then solves the free-`L_f`
 /// problem at that raise; returns it, or the last converged extremal with the reason the
-/// walk stopped.
+/// walk stopped. Path steps `revolutions` (value: the revolutions) and, for the final
+/// solve, `delta_rp_km`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn walk_revolutions(
     case: &DeorbitCase,
@@ -97,192 +67,34 @@ pub(super) fn walk_revolutions(
     stats: &mut SolveStats,
     deadline: Instant,
 ) -> Result<(Here, Option<String>), Error> {
-    let tau = std::f64::consts::TAU;
-    let l0 = case.l0_rad;
-    let base = deorbit_shooting(case, ocp, targets, active);
-    let at = |l_f: f64| RaiseAtLongitude {
-        base: base.clone(),
-        l_f,
-    };
-    let raise = |h: &Here| h.flown.y_f[0] - case.y0()[0];
-    // Converged points (L_f, scaled unknowns, raise).
-    let first = at(start.flown.l_f);
-    let mut pts = vec![(
-        start.flown.l_f,
-        first.scale(&start.u, raise(&start)),
-        raise(&start),
-    )];
-    let mut here = start;
-    let (h0, h_max, h_min) = REV_STEP;
-    let mut h = h0 * tau;
-    loop {
-        if Instant::now() > deadline {
-            return Ok((
-                here,
-                Some(budget_spent(case, "revolutions", revs(&pts, l0))),
-            ));
-        }
-        let (lf_b, ub, _) = pts.last().cloned().expect("a point");
-        let lf = lf_b + h;
-        let guess = match pts.len() {
-            1 => ub.clone(),
-            n => {
-                let (lf_a, ua, _) = &pts[n - 2];
-                &ub + (&ub - ua) * (h / (lf_b - lf_a))
-            }
-        };
-        let pb = at(lf);
-        let it0 = stats.iterations;
-        let trial = solve_problem(&pb, guess, &gauss_newton(case), stats);
-        let ok = match trial {
-            Ok(s) => {
-                let (u, _) = pb.unscale(&s.unknowns);
-                let h_here = Here {
-                    u,
-                    flown: s.shot.flown,
-                    residual: s.shot.residual,
-                    norm: s.residual_norm,
-                    status: s.status,
-                    condition: condition(&s.rank.singular_values),
-                };
-                let converged = h_here.status == Status::Converged;
-                record(
-                    path,
-                    "revolutions",
-                    (lf - l0) / tau,
-                    &h_here,
-                    stats.iterations - it0,
-                    0.0,
-                    case,
-                );
-                if converged {
-                    let d = raise(&h_here);
-                    pts.push((lf, s.unknowns, d));
-                    here = h_here;
-                    if stats.iterations - it0 <= 5 {
-                        h = (h * 1.5).min(h_max * tau);
-                    }
-                    if d >= delta_target_km {
-                        return finish_at_target(
-                            case,
-                            ocp,
-                            targets,
-                            active,
-                            &pts,
-                            delta_target_km,
-                            here,
-                            path,
-                            stats,
-                        );
-                    }
-                }
-                converged
-            }
-            Err(_) => false,
-        };
-        if !ok {
-            h *= 0.5;
-            if h < h_min * tau {
-                return Ok((
-                    here,
-                    Some(format!(
-                        "the L_f continuation stalled at {:.6} revolutions (step below {h_min} rev)",
-                        revs(&pts, l0)
-                    )),
-                ));
-            }
-        }
-    }
-}
-
-/// The deorbit shooting problem from `case`'s start, on which both walks vary `L_f`.
-fn deorbit_shooting<'a>(
-    case: &DeorbitCase,
-    ocp: &'a GeoOcp,
-    targets: Targets,
-    active: ActiveSet,
-) -> DeorbitShooting<'a> {
-    DeorbitShooting {
-        ocp,
-        l0: case.l0_rad,
-        y0: case.y0(),
-        targets,
-        active,
-        ode: flight_options(case.rtol),
-    }
-}
-
-fn revs(pts: &[(f64, DVector<f64>, f64)], l0: f64) -> f64 {
-    pts.last()
-        .map_or(0.0, |p| (p.0 - l0) / std::f64::consts::TAU)
-}
-
-/// The free-`L_f` extremal at the target raise, from the two points of the walk that
-/// bracket it (linear interpolation in `L_f` and the unknowns).
-#[allow(clippy::too_many_arguments)]
-fn finish_at_target(
-    case: &DeorbitCase,
-    ocp: &GeoOcp,
-    targets: Targets,
-    active: ActiveSet,
-    pts: &[(f64, DVector<f64>, f64)],
-    delta_target_km: f64,
-    last: Here,
-    path: &mut Vec<PathStep>,
-    stats: &mut SolveStats,
-) -> Result<(Here, Option<String>), Error> {
-    let n = pts.len();
-    let (lf_b, ub, db) = &pts[n - 1];
-    let guess_b = RaiseAtLongitude {
-        base: DeorbitShooting {
-            ocp,
-            l0: case.l0_rad,
-            y0: case.y0(),
-            targets,
-            active,
-            ode: flight_options(case.rtol),
-        },
-        l_f: *lf_b,
-    };
-    let (mut g, _) = guess_b.unscale(ub);
-    if n >= 2 {
-        let (lf_a, ua, da) = &pts[n - 2];
-        let w = ((delta_target_km - da) / (db - da)).clamp(0.0, 1.0);
-        let lf = lf_a + w * (lf_b - lf_a);
-        let u = ua + (ub - ua) * w;
-        g = RaiseAtLongitude {
-            l_f: lf,
-            ..guess_b.clone()
-        }
-        .unscale(&u)
-        .0;
-    }
-    let t = Targets {
-        rp_min_km: case.y0()[0] + delta_target_km,
-        ..targets
-    };
-    let it0 = stats.iterations;
-    let h = solve_at(ocp, case, t, active, &g, stats)?;
-    record(
-        path,
-        "delta_rp_km",
-        delta_target_km,
-        &h,
-        stats.iterations - it0,
-        0.0,
-        case,
-    );
-    if h.status == Status::Converged {
-        Ok((h, None))
-    } else {
-        Ok((
-            last,
+    let walk = revolutions_walk(case, ocp, targets, active);
+    let d0 = raise(case, &start);
+    let reached = |_: &Point, (_, _, d): &Point| (*d >= delta_target_km).then_some(());
+    let walked = walk.run(start, d0, reached, path, stats, deadline);
+    let revs = walk.revolutions(walked.last.0);
+    let h_min = REV_STEP.2;
+    match walked.ended {
+        Ended::Spent => Ok((walked.here, Some(budget_spent(case, "revolutions", revs)))),
+        Ended::Stalled => Ok((
+            walked.here,
             Some(format!(
-                "the raise target was passed at {:.6} revolutions, but the free-L_f solve there did not converge (|r| = {:.3e})",
-                (lf_b - case.l0_rad) / std::f64::consts::TAU,
-                h.norm
+                "the L_f continuation stalled at {revs:.6} revolutions (step below {h_min} rev)"
             )),
-        ))
+        )),
+        Ended::Stopped(()) => {
+            let h = walk.finish(&walked, delta_target_km, "delta_rp_km", path, stats)?;
+            if h.status == Status::Converged {
+                Ok((h, None))
+            } else {
+                Ok((
+                    walked.here,
+                    Some(format!(
+                        "the raise target was passed at {revs:.6} revolutions, but the free-L_f solve there did not converge (|r| = {:.3e})",
+                        h.norm
+                    )),
+                ))
+            }
+        }
     }
 }
 
@@ -299,13 +111,25 @@ pub const BRIDGE_MIN_REV: f64 = 0.1;
 /// Revolutions past the fold after which a bridge gives up.
 pub const BRIDGE_MAX_REV: f64 = 1.5;
 
+/// Where a bridge's walk stopped.
+enum Bridge {
+    /// [`Bridged::Landed`] on the walk's last extremal, of this raise.
+    Landed(f64),
+    /// [`Bridged::Guess`].
+    Guess(Unknowns),
+    /// More than [`BRIDGE_MAX_REV`] past the fold.
+    TooFar,
+}
+
 /// A guess on the next branch of the raise walk, found by walking `L_f` (the raise an
 /// unknown) on from the extremal `fold` where the raise walk's branch ended: past the
 /// fold the extremals at fixed `L_f` first *lower* the raise (their `δ(L_f)` turns back,
 /// through negative values on the mirror branch that lowers `p`), and where they rise
 /// above `value_km` again — at least [`BRIDGE_MIN_REV`] later — the unknowns there,
 /// interpolated to `value_km`, are the guess for the free-`L_f` extremal at that raise.
-/// `None` when no such extremal appears within [`BRIDGE_MAX_REV`] revolutions.
+/// `None` when no such extremal appears within [`BRIDGE_MAX_REV`] revolutions (or the
+/// walk stalls or the budget is spent). Path steps `bridge_revolutions` (value: the
+/// revolutions; converged steps only).
 ///
 /// When the step that rises above `value_km` comes from the mirror branch (a raise below
 /// zero before it) there is nothing to interpolate: the extremal reached is itself a
@@ -325,85 +149,39 @@ pub(super) fn bridge_fold(
     deadline: Instant,
 ) -> Result<Option<Bridged>, Error> {
     let tau = std::f64::consts::TAU;
-    let l0 = case.l0_rad;
-    let r0 = case.y0()[0];
-    let base = deorbit_shooting(case, ocp, targets, active);
-    let at = |l_f: f64| RaiseAtLongitude {
-        base: base.clone(),
-        l_f,
+    // The walk of `walk_revolutions`, but for its points' raise (the unknown) and its
+    // path steps (converged ones only).
+    let walk = LongitudeWalk {
+        measured: Measured::Unknown,
+        name: "bridge_revolutions",
+        record_unconverged: false,
+        ..revolutions_walk(case, ocp, targets, active)
     };
     let lf_fold = fold.flown.l_f;
-    let d_fold = fold.flown.y_f[0] - r0;
-    let mut pts = vec![(lf_fold, at(lf_fold).scale(&fold.u, d_fold), d_fold)];
-    let (h0, h_max, h_min) = REV_STEP;
-    let mut h = h0 * tau;
-    while Instant::now() <= deadline {
-        let (lf_b, ub, db) = pts.last().cloned().expect("a point");
-        if lf_b - lf_fold > BRIDGE_MAX_REV * tau {
-            return Ok(None);
-        }
-        let lf = lf_b + h;
-        let guess = match pts.len() {
-            1 => ub.clone(),
-            n => {
-                let (lf_a, ua, _) = &pts[n - 2];
-                &ub + (&ub - ua) * (h / (lf_b - lf_a))
-            }
-        };
-        let pb = at(lf);
-        let it0 = stats.iterations;
-        let ok = match solve_problem(&pb, guess, &gauss_newton(case), stats) {
-            Ok(s) if s.status == Status::Converged => {
-                let (u, d) = pb.unscale(&s.unknowns);
-                let here = Here {
-                    u,
-                    flown: s.shot.flown,
-                    residual: s.shot.residual,
-                    norm: s.residual_norm,
-                    status: s.status,
-                    condition: condition(&s.rank.singular_values),
-                };
-                record(
-                    path,
-                    "bridge_revolutions",
-                    (lf - l0) / tau,
-                    &here,
-                    stats.iterations - it0,
-                    0.0,
-                    case,
-                );
-                if d >= value_km && lf - lf_fold >= BRIDGE_MIN_REV * tau {
-                    if db <= 0.0 {
-                        if d < limit_km {
-                            return Ok(Some(Bridged::Landed(Box::new(here), d)));
-                        }
-                        let (x, _) = at(lf).unscale(&s.unknowns);
-                        return Ok(Some(Bridged::Guess(x)));
-                    }
-                    let w = if db < value_km {
-                        ((value_km - db) / (d - db)).clamp(0.0, 1.0)
-                    } else {
-                        1.0
-                    };
-                    let lf_g = lf_b + w * (lf - lf_b);
-                    let u_g = &ub + (&s.unknowns - &ub) * w;
-                    let (x, _) = at(lf_g).unscale(&u_g);
-                    return Ok(Some(Bridged::Guess(x)));
+    let rule = |(lf_b, ub, db): &Point, (lf, u, d): &Point| {
+        let (lf_b, lf, db, d) = (*lf_b, *lf, *db, *d);
+        if d >= value_km && lf - lf_fold >= BRIDGE_MIN_REV * tau {
+            if db <= 0.0 {
+                if d < limit_km {
+                    return Some(Bridge::Landed(d));
                 }
-                pts.push((lf, s.unknowns, d));
-                if stats.iterations - it0 <= 5 {
-                    h = (h * 1.5).min(h_max * tau);
-                }
-                true
+                return Some(Bridge::Guess(walk.at(lf).unscale(u).0));
             }
-            _ => false,
-        };
-        if !ok {
-            h *= 0.5;
-            if h < h_min * tau {
-                return Ok(None);
-            }
+            let w = if db < value_km {
+                ((value_km - db) / (d - db)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let lf_g = lf_b + w * (lf - lf_b);
+            let u_g = ub + (u - ub) * w;
+            return Some(Bridge::Guess(walk.at(lf_g).unscale(&u_g).0));
         }
-    }
-    Ok(None)
+        (lf - lf_fold > BRIDGE_MAX_REV * tau).then_some(Bridge::TooFar)
+    };
+    let walked = walk.run(fold.clone(), raise(case, fold), rule, path, stats, deadline);
+    Ok(match walked.ended {
+        Ended::Stopped(Bridge::Landed(d)) => Some(Bridged::Landed(Box::new(walked.here), d)),
+        Ended::Stopped(Bridge::Guess(x)) => Some(Bridged::Guess(x)),
+        Ended::Stopped(Bridge::TooFar) | Ended::Spent | Ended::Stalled => None,
+    })
 }

@@ -29,6 +29,7 @@ pub mod forces;
 #[rustfmt::skip]
 #[allow(clippy::all)]
 pub mod generated;
+pub mod longitude_walk;
 pub mod meoe;
 pub mod ocp;
 pub mod phasing;

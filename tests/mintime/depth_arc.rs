@@ -6,7 +6,6 @@ use std::path::Path;
 use smartdust::fly::FlyCase;
 use smartdust::mintime::case::deorbit_case;
 use smartdust::mintime::checkpoint::Checkpoint;
-use smartdust::mintime::deorbit::{flight_options, DeorbitShooting};
 use smartdust::mintime::depth_arc::DepthAtLongitude;
 use smartdust::shoot::{solve_problem, GaussNewton, JacobianKind, SolveStats, Status};
 
@@ -27,21 +26,9 @@ fn regress_depth_at_longitude_recovers_the_depth_of_an_extremal() {
     .unwrap()
     .unwrap();
     let ocp = case.ocp(case.area_to_mass_m2_kg);
-    let base = DeorbitShooting {
-        ocp: &ocp,
-        l0: case.l0_rad,
-        y0: case.y0(),
-        targets: ck.targets,
-        active: ck.active,
-        ode: flight_options(case.rtol),
-    };
+    let base = case.shooting(&ocp, ck.targets, ck.active);
     let want = base.scale_unknowns(&ck.unknowns);
-    let pb = DepthAtLongitude {
-        ocp: &ocp,
-        case: &case,
-        pair: (ck.targets, ck.active),
-        l_f: ck.unknowns.l_f,
-    };
+    let pb = DepthAtLongitude::depth(base, ck.unknowns.l_f);
     let mut guess = want.clone();
     guess[6] = 0.95;
     let gn = GaussNewton {
