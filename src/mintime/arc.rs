@@ -42,6 +42,7 @@ fn revolutions_walk<'a>(
         name: "revolutions",
         recorded: Recorded::Revolutions,
         record_unconverged: true,
+        back: false,
     }
 }
 
@@ -155,6 +156,7 @@ pub(super) fn bridge_fold(
         measured: Measured::Unknown,
         name: "bridge_revolutions",
         record_unconverged: false,
+        back: false,
         ..revolutions_walk(case, ocp, targets, active)
     };
     let lf_fold = fold.flown.l_f;

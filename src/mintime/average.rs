@@ -414,6 +414,7 @@ impl AveragedShooting<'_> {
             y_f: fl.y_f,
             lam_f: fl.lam_f,
             h_f: fl.h_f,
+            entry_mu: None,
             crossings: Vec::new(),
             lit0: true,
         };

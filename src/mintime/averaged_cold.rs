@@ -240,7 +240,10 @@ pub fn solve_averaged_cold(
     let ocp = case.ocp(am0);
     let r_geo = seed001::r_geo_km();
     let delta_target = case.targets.rp_min_km - r_geo;
-    let free_e = ActiveSet { e: false, rp: true };
+    let free_e = ActiveSet {
+        e: false,
+        ..ActiveSet::BOTH
+    };
     let targets_at = |d: f64| Targets {
         e_max: 1e3,
         rp_min_km: r_geo + d,
@@ -291,7 +294,7 @@ pub fn solve_averaged_cold(
     };
     let mut active = free_e;
     if e_free > case.targets.e_max {
-        active = ActiveSet { e: true, rp: true };
+        active = ActiveSet::BOTH;
         let both = active;
         let e_start = e_free - START_FRACTION * (e_free - case.targets.e_max);
         let make = |em: f64| {

@@ -17,11 +17,13 @@ use super::averaged_cold::{
     full_from_averaged, solve_averaged_at, solve_averaged_cold, AveragedRoute, AveragedStart,
 };
 use super::checkpoint::{CaseKey, Checkpoint, Stage, FORMAT};
-use super::cold::{finish, record, solve_at, walk, DeorbitCase, DeorbitSolution, Here, PathStep};
+use super::cold::{finish, record, solve_at, DeorbitCase, DeorbitSolution, Here, PathStep};
 use super::deorbit::{ActiveSet, Targets, Unknowns};
 use super::depth_arc::walk_past_fold;
 use super::descent::descend;
+use super::entry_end::end_before_entry;
 use super::forces::Terms;
+use super::parameter_walk::walk;
 use super::route::EclipseRoute;
 use crate::error::Error;
 use crate::shoot::{SolveStats, Status};
@@ -318,6 +320,26 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
             stats,
             deadline,
         )?;
+        // A sharp depth walk whose final point ran into a shadow entry: the transfer
+        // that ends on one of the next entries at the full depth, walked back.
+        if h == Homotopy::Depth && stop.is_some() && Instant::now() < deadline {
+            let f = &here.flown;
+            if f.lit0 ^ (f.crossings.len() % 2 == 1) {
+                let ended = end_before_entry(
+                    case,
+                    &ocp_at(h, b),
+                    pair,
+                    &here.u,
+                    f.entries(),
+                    path,
+                    stats,
+                    deadline,
+                )?;
+                if let Some(h2) = ended {
+                    return Ok::<_, Error>((h2, b, None));
+                }
+            }
+        }
         // A depth walk that stalled at a fold goes on in L_f with the depth an unknown.
         let depth = matches!(h, Homotopy::Depth | Homotopy::SmoothDepth);
         if depth && stop.is_some() && Instant::now() < deadline {
@@ -428,7 +450,7 @@ const SMOOTH_STEPS: usize = 8;
 
 /// The ways [`solve_deorbit_averaged`] brings the eclipses in: the sharp shadow's depth,
 /// the smoothed shadow's depth then width, the sharp shadow's cone scale.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum Homotopy {
     Depth,
     SmoothDepth,

@@ -119,7 +119,7 @@ pub fn walk_e_max_in_revolutions(
 ) -> Result<(Here, Targets, Option<String>), Error> {
     let tau = std::f64::consts::TAU;
     let l0 = case.l0_rad;
-    let both = ActiveSet { e: true, rp: true };
+    let both = ActiveSet::BOTH;
     let e_start = targets.e_max;
     let at = |l_f: f64| EmaxAtLongitude {
         avg: averaged_problem(ocp, case, route, targets, both),
@@ -209,7 +209,7 @@ fn polish(
     path: &mut Vec<PathStep>,
     stats: &mut SolveStats,
 ) -> Result<(Here, Targets, Option<String>), Error> {
-    let both = ActiveSet { e: true, rp: true };
+    let both = ActiveSet::BOTH;
     let n = pts.len();
     let (lf_b, ub, e_b) = &pts[n - 1];
     let (lf_a, ua, e_a) = &pts[n - 2];

@@ -16,7 +16,7 @@
 
 use nalgebra::DVector;
 
-use super::flight::{fly, options, Crossing, FlightError, Flown};
+use super::flight::{fly_to_entry, options, Crossing, FlightError, Flown};
 use super::ocp::GeoOcp;
 use crate::error::Error;
 use crate::ode::Options;
@@ -29,12 +29,31 @@ pub const RP_SCALE_KM: f64 = 250.0;
 /// Costate scales `σ` (the state change each costate is measured against).
 pub const SIGMA: [f64; 6] = [RP_SCALE_KM, 3e-3, 3e-3, 1e-3, 1e-3, COST_SCALE_S];
 
-/// Which terminal inequality constraints are treated as active.
+/// Which terminal inequality constraints are treated as active, and where the final
+/// point lies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ActiveSet {
     pub e: bool,
     pub rp: bool,
+    /// `Some(k)`: the transfer ends on its `k`-th shadow entry `S(y_f, L_f) = 0`, with a
+    /// multiplier `μ` ([`DeorbitFlown::entry_mu`]), the row `H(L_f) = 0` replaced by
+    /// `L_f = L_entry`; `None`: free `L_f`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub entry: Option<u32>,
 }
+
+impl ActiveSet {
+    /// Both constraints active, free `L_f`.
+    pub const BOTH: Self = Self {
+        e: true,
+        rp: true,
+        entry: None,
+    };
+}
+
+/// How far past the unknown `L_f` a flight that ends at a shadow entry looks for it, rad
+/// (a revolution: the entry is fixed by its number, the reach only bounds the search).
+pub const ENTRY_REACH_RAD: f64 = std::f64::consts::TAU;
 
 /// Terminal targets of the deorbit (001 eq 43d–e).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -60,15 +79,32 @@ pub struct DeorbitShooting<'a> {
 /// What one flight of the problem leaves.
 #[derive(Debug, Clone)]
 pub struct DeorbitFlown {
+    /// Where the flight ended: the unknown `L_f`, or the shadow entry it stopped at.
     pub l_f: f64,
     pub y_f: [f64; 6],
     pub lam_f: [f64; 6],
+    /// `H(L_f)` on the side the flight ends (lit when it stopped at an entry).
     pub h_f: f64,
+    /// With [`ActiveSet::entry`]: the multiplier `μ` of the final point's shadow
+    /// boundary `S(y_f, L_f) = 0` (`λ_f` above is then `λ(L_f⁻) + μ ∂S/∂y`).
+    pub entry_mu: Option<f64>,
     pub crossings: Vec<Crossing>,
     pub lit0: bool,
 }
 
 impl DeorbitFlown {
+    /// Shadow entries the flight crossed (not counting one it stopped at).
+    pub fn entries(&self) -> u32 {
+        self.crossings.iter().filter(|c| c.entry).count() as u32
+    }
+
+    /// For a flight that ended at a shadow entry: whether its multiplier has the sign
+    /// of a binding `S ≥ 0` (end lit or on the boundary), `μ ≤ 0` to `tol`: the lit
+    /// transfer would go on into the shadow if it could. `None` for a free final point.
+    pub fn corner_holds(&self, tol: f64) -> Option<bool> {
+        self.entry_mu.map(|mu| mu <= tol)
+    }
+
     /// When the flight ends inside an eclipse: final longitudes just past that eclipse's
     /// exit (its length taken from the eclipse before it, stretched by 1.1 and 1.5), the
     /// guesses for the branch that ends lit beyond it, then just before its entry (0.05
@@ -149,16 +185,33 @@ impl DeorbitShooting<'_> {
     /// # Errors
     /// [`FlightError`].
     pub fn fly_unknowns(&self, x: &Unknowns) -> Result<(Flown, DeorbitFlown), FlightError> {
-        let fl = fly(self.ocp, self.l0, &self.y0, &x.lam0, x.l_f, &self.ode)?;
+        let entry = self.active.entry;
+        let l_max = x.l_f + entry.map_or(0.0, |_| ENTRY_REACH_RAD);
+        let fl = fly_to_entry(
+            self.ocp, self.l0, &self.y0, &x.lam0, l_max, entry, &self.ode,
+        )?;
+        if let Some(entry) = entry.filter(|_| !fl.stopped_at_entry) {
+            return Err(FlightError::NoEntry { entry, l_max });
+        }
+        let l_end = fl.trajectory.t_final;
         let z = &fl.trajectory.y_final;
         let y_f: [f64; 6] = std::array::from_fn(|j| z[j]);
-        let lam_f: [f64; 6] = std::array::from_fn(|j| z[6 + j]);
-        let h_f = self.ocp.eval(x.l_f, &y_f, &lam_f, fl.lit_final)?.h;
+        let mut lam_f: [f64; 6] = std::array::from_fn(|j| z[6 + j]);
+        let h_f = self.ocp.eval(l_end, &y_f, &lam_f, fl.lit_final)?.h;
+        // Ending on the boundary S = 0: λ(L_f⁻) = −∂G/∂y − μ ∂S/∂y and H(L_f⁻) = μ ∂S/∂L
+        // (the explicit partial), so μ from the second and λ_f shifted by it.
+        let entry_mu = fl.stopped_at_entry.then(|| {
+            let (_, gs) = self.ocp.shadow_with_gradient(l_end, &y_f);
+            let mu = h_f / gs[6];
+            lam_f = std::array::from_fn(|j| lam_f[j] + mu * gs[j]);
+            mu
+        });
         let d = DeorbitFlown {
-            l_f: x.l_f,
+            l_f: l_end,
             y_f,
             lam_f,
             h_f,
+            entry_mu,
             crossings: fl.crossings.clone(),
             lit0: fl.lit0,
         };
@@ -183,7 +236,10 @@ impl DeorbitShooting<'_> {
         r.push(d.lam_f[3] * SIGMA[3]);
         r.push(d.lam_f[4] * SIGMA[4]);
         r.push((d.lam_f[5] + 1.0 / COST_SCALE_S) * SIGMA[5]);
-        r.push(d.h_f * std::f64::consts::TAU);
+        r.push(match self.active.entry {
+            None => d.h_f * std::f64::consts::TAU,
+            Some(_) => x.l_f - d.l_f,
+        });
         DVector::from_vec(r)
     }
 }
@@ -199,6 +255,11 @@ pub(crate) fn flight_error(e: FlightError) -> Error {
         FlightError::OutsideSky { t_s, .. } => ShootError::Unphysical {
             what: "flight time beyond the tabulated ephemeris, s",
             value: t_s,
+        }
+        .into(),
+        FlightError::NoEntry { l_max, .. } => ShootError::Unphysical {
+            what: "true longitude searched for the final shadow entry without meeting it, rad",
+            value: l_max,
         }
         .into(),
     }

@@ -65,6 +65,7 @@ pub(super) fn walk_past_fold(
         name,
         recorded: Recorded::Value,
         record_unconverged: true,
+        back: false,
     };
     let rule = |_: &Point, (_, _, d): &Point| {
         if *d >= target {

@@ -39,6 +39,9 @@ pub struct Flown {
     pub lit0: bool,
     /// Lit at the end.
     pub lit_final: bool,
+    /// The flight stopped at the shadow entry [`fly_to_entry`] asked for, at
+    /// `trajectory.t_final`: it ends lit on the boundary, that entry not crossed.
+    pub stopped_at_entry: bool,
     pub stats: Stats,
 }
 
@@ -51,6 +54,8 @@ pub enum FlightError {
     Steering(#[from] SteeringError),
     #[error("flight leaves the tabulated ephemeris span at t = {t_s:.0} s (ends at {end_s:.0} s)")]
     OutsideSky { t_s: f64, end_s: f64 },
+    #[error("flight meets no shadow entry number {entry} before L = {l_max:.6} rad")]
+    NoEntry { entry: u32, l_max: f64 },
 }
 
 struct Flow<'a> {
@@ -141,6 +146,25 @@ pub fn fly(
     l_f: f64,
     opts: &Options,
 ) -> Result<Flown, FlightError> {
+    fly_to_entry(ocp, l0, y0, lam0, l_f, None, opts)
+}
+
+/// As [`fly`], but with `entry = Some(k)` the flight stops at its `k`-th shadow entry
+/// (counted from 1) when it meets it before `l_max`: the final point then lies on the
+/// boundary, lit, the entry not crossed ([`Flown::stopped_at_entry`]).
+///
+/// # Errors
+/// As [`fly`].
+pub fn fly_to_entry(
+    ocp: &GeoOcp,
+    l0: f64,
+    y0: &[f64; 6],
+    lam0: &[f64; 6],
+    l_max: f64,
+    entry: Option<u32>,
+    opts: &Options,
+) -> Result<Flown, FlightError> {
+    let l_f = l_max;
     let shadowed = ocp.model.terms.shadow && ocp.model.a_c_km_s2 > 0.0;
     let lit0 = !shadowed || ocp.model.shadow_function(y0, l0) >= 0.0;
     let mut flow = Flow {
@@ -154,7 +178,16 @@ pub fn fly(
     let mut st = Adams::new(opts.clone())?;
     let mut crossings = Vec::new();
     let mut jump_err: Option<FlightError> = None;
+    let mut entries = 0u32;
+    let mut stopped = false;
     let out = solve_dense_with(&mut st, &mut flow, l0, &z0, l_f, |sys, _i, l, z| {
+        if sys.lit {
+            entries += 1;
+            if Some(entries) == entry {
+                stopped = true;
+                return Action::Stop;
+            }
+        }
         let (y, lam) = split(z);
         match sys.ocp.jump(l, &y, &lam, sys.lit) {
             Ok(j) => {
@@ -188,5 +221,6 @@ pub fn fly(
         crossings,
         lit0,
         lit_final: flow.lit,
+        stopped_at_entry: stopped,
     })
 }

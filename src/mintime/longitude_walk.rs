@@ -6,7 +6,7 @@
 //! raise `δ = r_p,min − r₀` ([`super::arc`]) and the shadow's depth `d`
 //! ([`super::depth_arc`]).
 //!
-//! The walk ([`LongitudeWalk::run`]) steps `L_f` up from a converged free-`L_f` extremal,
+//! The walk ([`LongitudeWalk::run`]) steps `L_f` up (or down) from a converged extremal,
 //! each guess the secant through the last two converged points in `L_f` and the scaled
 //! unknowns (the first: the start's unknowns); a step that converges within
 //! [`GROW_ITERATIONS`] iterations lets the next grow by 1.5 (up to the largest step), a
@@ -184,6 +184,8 @@ pub(super) struct LongitudeWalk<'a> {
     pub recorded: Recorded,
     /// Whether solves that end unconverged are recorded too (else only converged steps).
     pub record_unconverged: bool,
+    /// Walk `L_f` down instead of up ([`super::entry_end`]).
+    pub back: bool,
 }
 
 /// Why a walk ended.
@@ -220,7 +222,8 @@ impl LongitudeWalk<'_> {
         (l_f - self.case.l0_rad) / std::f64::consts::TAU
     }
 
-    /// Walks `L_f` up from the converged free-`L_f` extremal `start`, of value `value`
+    /// Walks `L_f` up (down when [`LongitudeWalk::back`]) from the converged free-`L_f`
+    /// extremal `start`, of value `value`
     /// ([`Measured`]; module docs). After each converged step `stop` is asked with the point
     /// before it and its own; the walk ends at its first verdict, when the budget is
     /// spent at `deadline`, or when it stalls.
@@ -251,10 +254,11 @@ impl LongitudeWalk<'_> {
                 return walked;
             }
             let (lf_b, ub, _) = &walked.last;
-            let lf = lf_b + h;
+            let step = if self.back { -h } else { h };
+            let lf = lf_b + step;
             let guess = match &walked.before {
                 None => ub.clone(),
-                Some((lf_a, ua, _)) => ub + (ub - ua) * (h / (lf_b - lf_a)),
+                Some((lf_a, ua, _)) => ub + (ub - ua) * (step / (lf_b - lf_a)),
             };
             let pb = self.at(lf);
             let it0 = stats.iterations;

@@ -24,6 +24,7 @@ pub mod cold;
 pub mod deorbit;
 pub mod depth_arc;
 pub mod descent;
+pub mod entry_end;
 pub mod flight;
 pub mod forces;
 #[rustfmt::skip]
@@ -32,6 +33,7 @@ pub mod generated;
 pub mod longitude_walk;
 pub mod meoe;
 pub mod ocp;
+pub mod parameter_walk;
 pub mod phasing;
 pub mod phasing_cold;
 pub mod refly;

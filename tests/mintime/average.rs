@@ -195,7 +195,10 @@ fn regress_averaged_extremal_lands_the_full_deorbit_shooting() {
         &ocp,
         &c,
         st.targets,
-        ActiveSet { e: false, rp: true },
+        ActiveSet {
+            e: false,
+            ..ActiveSet::BOTH
+        },
         &st.here.u,
         &mut path,
         &mut s2,

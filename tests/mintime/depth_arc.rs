@@ -80,6 +80,7 @@ fn regress_guesses_beside_the_final_eclipse() {
         y_f: [0.0; 6],
         lam_f: [0.0; 6],
         h_f: 0.0,
+        entry_mu: None,
         crossings,
         lit0: true,
     };

@@ -479,7 +479,8 @@ fn regress_p_raise_converges_from_a_cold_start() {
 /// residual, and `λ_t(L_f) = −1/T`, `H(L_f) = 0`, `ν_r > 0`).
 #[test]
 fn regress_raise_fold_is_crossed_by_a_branch_jump() {
-    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage, FOLD_CONDITION};
+    use smartdust::mintime::cold::{solve_deorbit_cold, DeorbitCase, FirstStage};
+    use smartdust::mintime::parameter_walk::FOLD_CONDITION;
     use smartdust::shoot::Status;
     let epoch = parse_epoch_utc("epoch", "2018-03-20T16:15:00Z").unwrap();
     let terms = Terms {
