@@ -9,7 +9,10 @@ pub enum EclipseRoute {
     /// stalls too, [`EclipseRoute::Scale`] (each from the extremal without eclipses).
     Auto,
     /// The sharp shadow's depth `d` walked from 0 to 1
-    /// ([`super::forces::GeoModel::shadow_depth`]).
+    /// ([`super::forces::GeoModel::shadow_depth`]); where it stalls with the final point
+    /// run into a shadow entry, the transfer that ends on a later entry at `d` = 1,
+    /// walked back to the free final longitude ([`super::entry_end`]); where it stalls
+    /// at a fold, `L_f` walked with `d` an unknown ([`super::depth_arc`]).
     Depth,
     /// A smoothed shadow ([`super::forces::GeoModel::shadow_width`]): its depth walked
     /// from 0 to 1 at the widest width, the width walked down to the narrowest, then the

@@ -242,6 +242,7 @@ fn regress_shipped_checkpoints_warm_solve_to_the_readme_numbers() {
         ("autumnal_no_eclipse", 96.2524, 0, 0.0),
         ("autumnal", 96.2579, 23, 22.002),
         ("winter_no_eclipse", 95.9866, 0, 0.0),
+        ("winter", 99.6751, 33, 33.401),
         ("vernal_no_eclipse_eq48", 54.6604, 0, 0.0),
         ("vernal_eq48", 55.6032, 23, 21.909),
         ("summer_no_eclipse_eq48", 59.2136, 0, 0.0),

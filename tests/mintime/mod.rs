@@ -11,6 +11,7 @@
 mod average;
 mod cli;
 mod depth_arc;
+mod entry_end;
 mod phasing;
 mod refly;
 mod smooth;
