@@ -320,24 +320,29 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
             stats,
             deadline,
         )?;
-        // A sharp depth walk whose final point ran into a shadow entry: the transfer
-        // that ends on one of the next entries at the full depth, walked back.
-        if h == Homotopy::Depth && stop.is_some() && Instant::now() < deadline {
-            let f = &here.flown;
-            if f.lit0 ^ (f.crossings.len() % 2 == 1) {
-                let ended = end_before_entry(
-                    case,
-                    &ocp_at(h, b),
-                    pair,
-                    &here.u,
-                    f.entries(),
-                    path,
-                    stats,
-                    deadline,
-                )?;
-                if let Some(h2) = ended {
-                    return Ok::<_, Error>((h2, b, None));
-                }
+        // A sharp depth walk whose final point ran into a shadow entry (where the walk
+        // stalled, or where its walk in L_f past the fold did): the transfer that ends on
+        // one of the next entries at the full depth, walked back.
+        let past_entry = |from: &Here, path: &mut Vec<PathStep>, stats: &mut SolveStats| {
+            let f = &from.flown;
+            let lit_end = f.lit0 ^ (f.crossings.len() % 2 == 1);
+            if h != Homotopy::Depth || !lit_end || Instant::now() >= deadline {
+                return Ok(None);
+            }
+            end_before_entry(
+                case,
+                &ocp_at(h, b),
+                pair,
+                &from.u,
+                f.entries(),
+                path,
+                stats,
+                deadline,
+            )
+        };
+        if stop.is_some() {
+            if let Some(h2) = past_entry(&here, path, stats)? {
+                return Ok::<_, Error>((h2, b, None));
             }
         }
         // A depth walk that stalled at a fold goes on in L_f with the depth an unknown.
@@ -356,6 +361,9 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
             )?;
             if s2.is_none() {
                 return Ok::<_, Error>((h2, b, None));
+            }
+            if let Some(h3) = past_entry(&h2, path, stats)? {
+                return Ok::<_, Error>((h3, b, None));
             }
         }
         Ok((here, at, stop))
