@@ -325,8 +325,7 @@ pub fn solve_deorbit_averaged(case: &DeorbitCase) -> Result<DeorbitSolution, Err
         // one of the next entries at the full depth, walked back.
         let past_entry = |from: &Here, path: &mut Vec<PathStep>, stats: &mut SolveStats| {
             let f = &from.flown;
-            let lit_end = f.lit0 ^ (f.crossings.len() % 2 == 1);
-            if h != Homotopy::Depth || !lit_end || Instant::now() >= deadline {
+            if h != Homotopy::Depth || !f.ends_lit() || Instant::now() >= deadline {
                 return Ok(None);
             }
             end_before_entry(

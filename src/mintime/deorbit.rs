@@ -93,6 +93,12 @@ pub struct DeorbitFlown {
 }
 
 impl DeorbitFlown {
+    /// Whether the flight ends lit (it starts lit and crossed an even number of
+    /// boundaries, or in shadow and an odd number).
+    pub fn ends_lit(&self) -> bool {
+        self.lit0 ^ (self.crossings.len() % 2 == 1)
+    }
+
     /// Shadow entries the flight crossed (not counting one it stopped at).
     pub fn entries(&self) -> u32 {
         self.crossings.iter().filter(|c| c.entry).count() as u32
@@ -117,8 +123,7 @@ impl DeorbitFlown {
     /// to measure.
     pub fn beside_final_eclipse(&self) -> Vec<f64> {
         let n = self.crossings.len();
-        let lit_final = self.lit0 ^ (n % 2 == 1);
-        if lit_final || n < 3 || !self.crossings[n - 1].entry {
+        if self.ends_lit() || n < 3 || !self.crossings[n - 1].entry {
             return Vec::new();
         }
         let (entry, exit) = (&self.crossings[n - 3], &self.crossings[n - 2]);

@@ -164,7 +164,6 @@ pub fn fly_to_entry(
     entry: Option<u32>,
     opts: &Options,
 ) -> Result<Flown, FlightError> {
-    let l_f = l_max;
     let shadowed = ocp.model.terms.shadow && ocp.model.a_c_km_s2 > 0.0;
     let lit0 = !shadowed || ocp.model.shadow_function(y0, l0) >= 0.0;
     let mut flow = Flow {
@@ -180,7 +179,7 @@ pub fn fly_to_entry(
     let mut jump_err: Option<FlightError> = None;
     let mut entries = 0u32;
     let mut stopped = false;
-    let out = solve_dense_with(&mut st, &mut flow, l0, &z0, l_f, |sys, _i, l, z| {
+    let out = solve_dense_with(&mut st, &mut flow, l0, &z0, l_max, |sys, _i, l, z| {
         if sys.lit {
             entries += 1;
             if Some(entries) == entry {
